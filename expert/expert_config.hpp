@@ -1,0 +1,103 @@
+// The expert's part of an experiment file (the `expert:` section): the NMPC problem of
+// paper eq. (10), the Ipopt options and the worker pool. Every default is here and nowhere else.
+#pragma once
+
+#include <string>
+
+#include "engine/config_io.hpp"
+
+namespace swarmsim::expert {
+
+using engine::Choices;
+using engine::Range;
+
+// Options handed to Ipopt verbatim (names follow Ipopt's option names).
+struct IpoptConfig {
+  double tol = 1e-4;                  // desired convergence tolerance (scaled NLP error)
+  double acceptable_tol = 1e-2;       // a solve stuck at this level still counts as solved
+  int acceptable_iter = 5;            // iterations at the acceptable level before accepting
+  double constr_viol_tol = 1e-4;      // absolute constraint violation tolerance (m^2 rows)
+  int max_iter = 60;                  // iterations; hitting it is a failure (fallback)
+  double max_cpu_time = 0.5;          // s per solve; hitting it is a failure (fallback)
+  double mu_init = 1e-3;              // initial barrier parameter (small: warm starts)
+  double bound_push = 1e-6;           // keep the warm start close to its bounds
+  double bound_frac = 1e-6;
+  std::string mu_strategy = "monotone";  // monotone | adaptive
+  int mumps_pivot_order = 0;          // 0 AMD, 2 AMF, 4 PORD, 6 QAMD: fixed, deterministic ordering
+  int print_level = 0;                // Ipopt console output, 0 = silent
+  template <class V>
+  void visit(V& v) {
+    v("tol", tol, Range{1e-12, 1});
+    v("acceptable_tol", acceptable_tol, Range{1e-12, 1e3});
+    v("acceptable_iter", acceptable_iter, Range{0, 1000});
+    v("constr_viol_tol", constr_viol_tol, Range{1e-12, 1});
+    v("max_iter", max_iter, Range{0, 100000});
+    v("max_cpu_time", max_cpu_time, Range{1e-3, 1e4});
+    v("mu_init", mu_init, Range{1e-12, 1e3});
+    v("bound_push", bound_push, Range{1e-12, 1});
+    v("bound_frac", bound_frac, Range{1e-12, 0.5});
+    v("mu_strategy", mu_strategy, Choices{{"monotone", "adaptive"}});
+    v("mumps_pivot_order", mumps_pivot_order, Range{0, 7});
+    v("print_level", print_level, Range{0, 12});
+  }
+};
+
+struct ExpertConfig {
+  // Prediction model, eq. (3): double integrator x = [p, v], u = a.
+  int horizon = 20;               // P, steps
+  double dt = 0.1;                // s, prediction step (= the control period)
+  // The executed command is v(t + command_step | t), counting the predicted sequence
+  // X(t) = x(t+1|t) ... x(t+P|t) from 1 as the paper does; 2 = "the second velocity".
+  int command_step = 2;
+  // Cost, eqs. (4)-(7).
+  double d_ref = 2.2;             // m, preferred neighbour distance of eq. (4)
+  double w_sep = 0.02;            // 1/m^4 weight of eq. (4), divided by |N_i|
+  double w_mig = 1.0;             // s^2/m^2 weight of eq. (5)
+  double w_u = 0.1;               // s^4/m^2 weight of eq. (7)
+  double v_ref = 2.05;            // m/s, migration speed of eq. (6)
+  double goal_smoothing = 1.0;    // m, v* = v_ref r / sqrt(|r|^2 + s^2): smooth near the goal
+  // Bounds of eq. (10), per axis.
+  double v_max = 3.0;             // m/s, |v_x|, |v_y| <= v_max
+  double vz_max = 1.0;            // m/s, |v_z| <= vz_max
+  double u_max = 2.0;             // m/s^2, |u_k| <= u_max per axis
+  double z_min = 1.0;             // m, lowest predicted altitude (keeps plans off the ground)
+  // Safety constraints, eqs. (8)-(9).
+  double d_agent_safety = 1.2;    // m, centre-to-centre distance to every neighbour
+  double d_obs_safety = 1.4;      // m, distance from the centre to an obstacle surface
+  double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
+  int max_neighbours = 6;         // nearest neighbours of N_i(t) in the problem
+  int max_obstacles = 6;          // nearest obstacles in the problem
+  // A constraint row at step l is dropped when even full acceleration cannot bring the pair
+  // within its safety distance plus this margin by then (fewer rows, same solution).
+  double prune_margin = 0.5;      // m
+  IpoptConfig ipopt;
+  // Ipopt 3.11 with sequential MUMPS is not thread-safe: solves run in this many forked worker
+  // processes; 0 solves in-process, one at a time.
+  int workers = 2;
+  template <class V>
+  void visit(V& v) {
+    v("horizon", horizon, Range{2, 200});
+    v("dt", dt, Range{1e-3, 1});
+    v("command_step", command_step, Range{1, 200});
+    v("d_ref", d_ref, Range{0, 100});
+    v("w_sep", w_sep, Range{0, 1e6});
+    v("w_mig", w_mig, Range{0, 1e6});
+    v("w_u", w_u, Range{0, 1e6});
+    v("v_ref", v_ref, Range{0, 100});
+    v("goal_smoothing", goal_smoothing, Range{1e-3, 100});
+    v("v_max", v_max, Range{0.01, 100});
+    v("vz_max", vz_max, Range{0.01, 100});
+    v("u_max", u_max, Range{0.01, 100});
+    v("z_min", z_min, Range{-1e3, 1e3});
+    v("d_agent_safety", d_agent_safety, Range{0, 100});
+    v("d_obs_safety", d_obs_safety, Range{0, 100});
+    v("obstacle_range", obstacle_range, Range{0, 1000});
+    v("max_neighbours", max_neighbours, Range{0, 256});
+    v("max_obstacles", max_obstacles, Range{0, 256});
+    v("prune_margin", prune_margin, Range{0, 100});
+    v("ipopt", ipopt);
+    v("workers", workers, Range{0, 256});
+  }
+};
+
+}  // namespace swarmsim::expert
