@@ -1,0 +1,497 @@
+#include "engine/render.hpp"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "engine/detector.hpp"
+#include "engine/rng.hpp"
+
+namespace swarmsim::engine {
+
+struct RenderWorld {
+  RTCDevice device = nullptr;
+  RTCScene statics = nullptr;           // ground, cylinders, boxes: one triangle mesh
+  std::string isa;                      // what the device was pinned to
+  int packet = 16;                      // lanes per rtcIntersectN
+  std::vector<std::uint8_t> tri_gray;   // (triangles) shaded gray of each static triangle
+  std::uint8_t sky_gray = 0;
+  std::uint8_t drone_gray = 0;
+  RenderWorld() = default;
+  RenderWorld(const RenderWorld&) = delete;
+  RenderWorld& operator=(const RenderWorld&) = delete;
+  ~RenderWorld() {
+    if (statics) rtcReleaseScene(statics);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+struct RenderState {
+  RTCScene scene = nullptr;   // instance of the static world (geometry 0) + drones (geometry 1)
+  RTCGeometry drones = nullptr;
+  float* spheres = nullptr;   // (n * 4) x, y, z, radius: the drones' vertex buffer inside Embree
+  int n = 0;
+};
+
+void RenderStateDeleter::operator()(RenderState* r) const {
+  if (r->scene) rtcReleaseScene(r->scene);
+  delete r;
+}
+
+namespace {
+
+constexpr unsigned kInvalid = RTC_INVALID_GEOMETRY_ID;
+constexpr unsigned kDroneGeometry = 1;
+
+std::uint8_t quantise(double v) {
+  return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+}
+
+void check(RTCDevice device, const char* what) {
+  const RTCError e = rtcGetDeviceError(device);
+  if (e != RTC_ERROR_NONE)
+    throw std::runtime_error(std::string("embree: ") + what + " failed (error " +
+                             std::to_string(static_cast<int>(e)) + ")");
+}
+
+bool cpu_has(const std::string& isa) {
+  __builtin_cpu_init();
+  if (isa == "avx512")
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512bw") &&
+           __builtin_cpu_supports("avx512vl");
+  if (isa == "avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return __builtin_cpu_supports("sse4.2");
+}
+
+std::string choose_isa(const std::string& requested) {
+  if (requested != "auto") {
+    if (!cpu_has(requested))
+      throw ConfigError("sensors.isa: this CPU does not support '" + requested + "'");
+    return requested;
+  }
+  for (const char* isa : {"avx512", "avx2", "sse4.2"})
+    if (cpu_has(isa)) return isa;
+  throw ConfigError("sensors.isa: the CPU has none of avx512, avx2, sse4.2");
+}
+
+// Native packet width and the SIMD frequency level that goes with each ISA (pins the BVH width).
+int packet_width(const std::string& isa) { return isa == "avx512" ? 16 : isa == "avx2" ? 8 : 4; }
+const char* frequency_level(const std::string& isa) {
+  return isa == "avx512" ? "simd512" : isa == "avx2" ? "simd256" : "simd128";
+}
+
+struct MeshBuilder {
+  StaticMesh mesh;
+  unsigned vertex(const Vec3& p) {
+    for (int k = 0; k < 3; ++k) mesh.vertices.push_back(static_cast<float>(p[k]));
+    return static_cast<unsigned>(mesh.vertices.size() / 3 - 1);
+  }
+  // Wound so that the geometric normal points to `outward`.
+  void triangle(unsigned a, unsigned b, unsigned c, const Vec3& outward, int material) {
+    const Vec3 n = (at(b) - at(a)).cross(at(c) - at(a));
+    if (n.dot(outward) < 0) std::swap(b, c);
+    mesh.triangles.insert(mesh.triangles.end(), {a, b, c});
+    mesh.material.push_back(material);
+  }
+  void quad(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3, const Vec3& outward,
+            int material) {
+    const unsigned a = vertex(p0), b = vertex(p1), c = vertex(p2), e = vertex(p3);
+    triangle(a, b, c, outward, material);
+    triangle(a, c, e, outward, material);
+  }
+  Vec3 at(unsigned v) const {
+    return {mesh.vertices[3 * v], mesh.vertices[3 * v + 1], mesh.vertices[3 * v + 2]};
+  }
+};
+
+// Segments so that the polygon stays within kCylinderTolerance of the circle: vertices sit
+// outside and edge midpoints inside by the same amount.
+int cylinder_segments(double radius) {
+  const double c = 1.0 - 2.0 * kCylinderTolerance / radius;
+  if (c <= -1.0) return 8;
+  return std::max(8, static_cast<int>(std::ceil(M_PI / std::acos(c))));
+}
+
+void add_cylinder(MeshBuilder& b, const Cylinder& cyl) {
+  const int n = cylinder_segments(cyl.radius);
+  const double ch = std::cos(M_PI / n);
+  const double rv = 2.0 * cyl.radius / (1.0 + ch);
+  const Vec3 axis(cyl.x, cyl.y, 0.0);
+  const unsigned top = b.vertex(axis + Vec3(0, 0, cyl.height));
+  std::vector<unsigned> bottom_ring(n), top_ring(n);
+  for (int k = 0; k < n; ++k) {
+    const double a = 2.0 * M_PI * k / n;
+    const Vec3 r(rv * std::cos(a), rv * std::sin(a), 0.0);
+    bottom_ring[k] = b.vertex(axis + r);
+    top_ring[k] = b.vertex(axis + r + Vec3(0, 0, cyl.height));
+  }
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    const double a = 2.0 * M_PI * (k + 0.5) / n;
+    const Vec3 out(std::cos(a), std::sin(a), 0.0);
+    b.triangle(bottom_ring[k], bottom_ring[k1], top_ring[k1], out, cyl.material);
+    b.triangle(bottom_ring[k], top_ring[k1], top_ring[k], out, cyl.material);
+    b.triangle(top, top_ring[k], top_ring[k1], Vec3::UnitZ(), cyl.material);
+  }
+}
+
+void add_box(MeshBuilder& b, const Box& box) {
+  const Vec3 lo = to_vec(box.min), hi = to_vec(box.max);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+    for (int side = 0; side < 2; ++side) {
+      Vec3 corner[4];
+      for (int k = 0; k < 4; ++k) {
+        corner[k][axis] = side ? hi[axis] : lo[axis];
+        corner[k][u] = (k == 1 || k == 2) ? hi[u] : lo[u];
+        corner[k][v] = (k >= 2) ? hi[v] : lo[v];
+      }
+      Vec3 out = Vec3::Zero();
+      out[axis] = side ? 1.0 : -1.0;
+      b.quad(corner[0], corner[1], corner[2], corner[3], out, box.material);
+    }
+  }
+}
+
+// Ground square far beyond anything the cameras resolve (a 20 km square, exact because z = 0).
+void add_ground(MeshBuilder& b, const Scene& scene) {
+  constexpr double kHalf = 1e4;
+  double cx = 0, cy = 0;
+  for (const auto& s : scene.starts) cx += s[0], cy += s[1];
+  if (!scene.starts.empty()) cx /= scene.starts.size(), cy /= scene.starts.size();
+  b.quad({cx - kHalf, cy - kHalf, 0}, {cx + kHalf, cy - kHalf, 0}, {cx + kHalf, cy + kHalf, 0},
+         {cx - kHalf, cy + kHalf, 0}, Vec3::UnitZ(), 0);
+}
+
+template <int N>
+struct Packet;
+template <>
+struct Packet<16> {
+  using RayHit = RTCRayHit16;
+  static constexpr int tw = 4, th = 4;  // tile
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect16(valid, s, c, r);
+  }
+};
+template <>
+struct Packet<8> {
+  using RayHit = RTCRayHit8;
+  static constexpr int tw = 4, th = 2;
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect8(valid, s, c, r);
+  }
+};
+template <>
+struct Packet<4> {
+  using RayHit = RTCRayHit4;
+  static constexpr int tw = 2, th = 2;
+  static void intersect(const int* valid, RTCScene s, RTCIntersectContext* c, RayHit* r) {
+    rtcIntersect4(valid, s, c, r);
+  }
+};
+
+// Traces every pixel of `cam` in coherent tiles; on_tile(rayhit, px0, py0) sees each packet,
+// lane l covering pixel (px0 + l % tw, py0 + l / tw) when that lies inside the image.
+template <int N, class OnTile>
+void trace_tiles(RTCScene scene, const CameraRays& cam, OnTile&& on_tile) {
+  using P = Packet<N>;
+  alignas(64) typename P::RayHit rh;
+  alignas(64) int valid[N];
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (int py0 = 0; py0 < cam.height; py0 += P::th) {
+    for (int px0 = 0; px0 < cam.width; px0 += P::tw) {
+      for (int l = 0; l < N; ++l) {
+        const int px = px0 + l % P::tw, py = py0 + l / P::tw;
+        valid[l] = (px < cam.width && py < cam.height) ? -1 : 0;
+        const float u = cam.u(px), v = cam.v(py);
+        rh.ray.org_x[l] = cam.org[0];
+        rh.ray.org_y[l] = cam.org[1];
+        rh.ray.org_z[l] = cam.org[2];
+        rh.ray.dir_x[l] = cam.fwd[0] + u * cam.right[0] + v * cam.up[0];
+        rh.ray.dir_y[l] = cam.fwd[1] + u * cam.right[1] + v * cam.up[1];
+        rh.ray.dir_z[l] = cam.fwd[2] + u * cam.right[2] + v * cam.up[2];
+        rh.ray.tnear[l] = cam.tnear;
+        rh.ray.tfar[l] = cam.tfar;
+        rh.ray.time[l] = 0.0f;
+        rh.ray.mask[l] = 0xffffffffu;
+        rh.ray.id[l] = static_cast<unsigned>(l);
+        rh.ray.flags[l] = 0;
+        rh.hit.geomID[l] = kInvalid;
+        rh.hit.instID[0][l] = kInvalid;
+      }
+      P::intersect(valid, scene, &ctx, &rh);
+      on_tile(rh, px0, py0);
+    }
+  }
+}
+
+// Runs f.template operator()<N>() with the world's packet width.
+template <class F>
+void with_packet(const RenderWorld& w, F&& f) {
+  if (w.packet == 16) f.template operator()<16>();
+  else if (w.packet == 8) f.template operator()<8>();
+  else f.template operator()<4>();
+}
+
+CameraRays make_camera(const Model& m, const Data& d, int i, const CameraConfig& c, float tfar) {
+  const auto& s = m.cfg.sensors;
+  const Mat3 r = d.att[i].toRotationMatrix();
+  const double pitch = s.mount_pitch_deg * M_PI / 180.0;
+  const Vec3 mount = to_vec(s.mount);
+  const Vec3 org = d.pos[i] + r * mount;
+  const Vec3 fwd = r * Vec3(std::cos(pitch), 0.0, -std::sin(pitch));
+  const Vec3 up = r * Vec3(std::sin(pitch), 0.0, std::cos(pitch));
+  const Vec3 right = r * Vec3(0.0, -1.0, 0.0);
+  CameraRays cam;
+  for (int k = 0; k < 3; ++k) {
+    cam.org[k] = static_cast<float>(org[k]);
+    cam.fwd[k] = static_cast<float>(fwd[k]);
+    cam.right[k] = static_cast<float>(right[k]);
+    cam.up[k] = static_cast<float>(up[k]);
+  }
+  cam.width = c.width;
+  cam.height = c.height;
+  cam.tan_x = static_cast<float>(std::tan(0.5 * c.hfov_deg * M_PI / 180.0));
+  cam.tan_y = cam.tan_x * static_cast<float>(c.height) / static_cast<float>(c.width);
+  cam.du = 2.0f * cam.tan_x / static_cast<float>(c.width);
+  cam.dv = 2.0f * cam.tan_y / static_cast<float>(c.height);
+  // Any ray leaves the own body sphere within r_body + |mount| of the camera.
+  cam.tnear = static_cast<float>(m.cfg.quad.r_body + mount.norm());
+  cam.tfar = tfar;
+  return cam;
+}
+
+const RenderWorld& world(const Model& m) {
+  if (!m.render) throw std::logic_error("render: the model was compiled without frames");
+  return *m.render;
+}
+
+}  // namespace
+
+StaticMesh tessellate_scene(const Scene& scene) {
+  MeshBuilder b;
+  if (scene.ground) add_ground(b, scene);
+  for (const auto& c : scene.cylinders) add_cylinder(b, c);
+  for (const auto& box : scene.boxes) add_box(b, box);
+  return std::move(b.mesh);
+}
+
+std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, const Scene& scene) {
+  const auto& s = cfg.sensors;
+  const auto& albedo = scene.albedo;
+  if (static_cast<int>(albedo.size()) <= kDroneMaterial)
+    throw ConfigError("scene '" + scene.name + "': albedo needs an entry for every material up to " +
+                      std::to_string(kDroneMaterial) + " (drone)");
+  const Vec3 light = to_vec(s.light);
+  if (light.norm() < 1e-9) throw ConfigError("sensors.light: direction must not be zero");
+  const Vec3 l = light.normalized();
+
+  auto w = std::make_shared<RenderWorld>();
+  w->isa = choose_isa(s.isa);
+  w->packet = packet_width(w->isa);
+  // One build thread: builds are small and their result must not depend on scheduling.
+  const std::string config =
+      "isa=" + w->isa + ",frequency_level=" + frequency_level(w->isa) + ",threads=1";
+  w->device = rtcNewDevice(config.c_str());
+  if (!w->device) throw std::runtime_error("embree: rtcNewDevice(\"" + config + "\") failed");
+  w->sky_gray = quantise(s.sky);
+  w->drone_gray = quantise(albedo[kDroneMaterial]);
+  if (w->sky_gray == w->drone_gray)
+    throw ConfigError("sensors.sky: equals the drone albedo; the detector could not tell them apart");
+
+  const StaticMesh mesh = tessellate_scene(scene);
+  const std::size_t nt = mesh.material.size();
+  w->tri_gray.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const int mat = mesh.material[t];
+    if (mat < 0 || mat >= static_cast<int>(albedo.size()))
+      throw ConfigError("scene '" + scene.name + "': material " + std::to_string(mat) +
+                        " has no albedo entry");
+    auto vtx = [&](int k) {
+      const unsigned v = mesh.triangles[3 * t + k];
+      return Vec3(mesh.vertices[3 * v], mesh.vertices[3 * v + 1], mesh.vertices[3 * v + 2]);
+    };
+    const Vec3 n = (vtx(1) - vtx(0)).cross(vtx(2) - vtx(0)).normalized();
+    const double shade = s.ambient + (1.0 - s.ambient) * std::max(0.0, n.dot(l));
+    w->tri_gray[t] = quantise(albedo[mat] * shade);
+    if (w->tri_gray[t] == w->drone_gray)
+      throw ConfigError("scene '" + scene.name + "': material " + std::to_string(mat) +
+                        " shades to the drone's gray value; choose a distinct drone albedo");
+  }
+
+  w->statics = rtcNewScene(w->device);
+  RTCGeometry g = rtcNewGeometry(w->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+      g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size() / 3));
+  std::copy(mesh.vertices.begin(), mesh.vertices.end(), vb);
+  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
+  std::copy(mesh.triangles.begin(), mesh.triangles.end(), ib);
+  rtcCommitGeometry(g);
+  rtcAttachGeometryByID(w->statics, g, 0);
+  rtcReleaseGeometry(g);
+  rtcSetSceneBuildQuality(w->statics, RTC_BUILD_QUALITY_MEDIUM);
+  rtcCommitScene(w->statics);
+  check(w->device, "static scene build");
+  return w;
+}
+
+std::string render_isa(const RenderWorld& world) { return world.isa; }
+int render_packet_width(const RenderWorld& world) { return world.packet; }
+
+std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& m, int n_agents) {
+  const RenderWorld& w = world(m);
+  std::unique_ptr<RenderState, RenderStateDeleter> r(new RenderState);
+  r->n = n_agents;
+  r->scene = rtcNewScene(w.device);
+  // Dynamic scene: only the drones' BVH is rebuilt each tick (Morton, never the SAH-HQ builder).
+  rtcSetSceneFlags(r->scene, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(r->scene, RTC_BUILD_QUALITY_LOW);
+
+  RTCGeometry inst = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(inst, w.statics);
+  const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+  rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
+  rtcCommitGeometry(inst);
+  rtcAttachGeometryByID(r->scene, inst, 0);
+  rtcReleaseGeometry(inst);
+
+  r->drones = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+  r->spheres = static_cast<float*>(rtcSetNewGeometryBuffer(
+      r->drones, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float),
+      static_cast<std::size_t>(std::max(n_agents, 1))));
+  const float radius = static_cast<float>(m.cfg.quad.r_body);
+  for (int j = 0; j < std::max(n_agents, 1); ++j) {  // parked far below ground until moved
+    const float parked[4] = {0.0f, 0.0f, -1e6f, radius};
+    std::copy(parked, parked + 4, r->spheres + 4 * j);
+  }
+  rtcSetGeometryBuildQuality(r->drones, RTC_BUILD_QUALITY_LOW);
+  rtcCommitGeometry(r->drones);
+  rtcAttachGeometryByID(r->scene, r->drones, kDroneGeometry);
+  rtcReleaseGeometry(r->drones);
+  rtcCommitScene(r->scene);
+  check(w.device, "episode scene build");
+  return r;
+}
+
+void move_drones(const Model& m, Data& d) {
+  RenderState& r = *d.render;
+  const float radius = static_cast<float>(m.cfg.quad.r_body);
+  for (int j = 0; j < r.n; ++j) {
+    float* s = r.spheres + 4 * j;
+    s[0] = static_cast<float>(d.pos[j].x());
+    s[1] = static_cast<float>(d.pos[j].y());
+    s[2] = static_cast<float>(d.pos[j].z());
+    s[3] = radius;
+  }
+  rtcUpdateGeometryBuffer(r.drones, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(r.drones);
+  rtcCommitScene(r.scene);
+}
+
+CameraRays gray_camera(const Model& m, const Data& d, int i) {
+  return make_camera(m, d, i, m.cfg.sensors.gray, std::numeric_limits<float>::infinity());
+}
+
+CameraRays depth_camera(const Model& m, const Data& d, int i) {
+  return make_camera(m, d, i, m.cfg.sensors.depth, static_cast<float>(m.cfg.sensors.max_range));
+}
+
+void render_agent(const Model& m, Data& d, int i) {
+  const RenderWorld& w = world(m);
+  const auto& s = m.cfg.sensors;
+  RTCScene scene = d.render->scene;
+
+  const CameraRays gc = gray_camera(m, d, i);
+  std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(i) * gc.width * gc.height;
+  const std::uint8_t* tri_gray = w.tri_gray.data();
+  with_packet(w, [&]<int N>() {
+    using P = Packet<N>;
+    trace_tiles<N>(scene, gc, [&](const typename P::RayHit& rh, int px0, int py0) {
+      for (int l = 0; l < N; ++l) {
+        const int px = px0 + l % P::tw, py = py0 + l / P::tw;
+        if (px >= gc.width || py >= gc.height) continue;
+        const unsigned geom = rh.hit.geomID[l];
+        gray[py * gc.width + px] = geom == kInvalid ? w.sky_gray
+                                   : rh.hit.instID[0][l] == kInvalid ? w.drone_gray
+                                                                    : tri_gray[rh.hit.primID[l]];
+      }
+    });
+  });
+
+  const CameraRays dc = depth_camera(m, d, i);
+  const std::size_t npx = static_cast<std::size_t>(dc.width) * dc.height;
+  float* depth = d.depth.data() + static_cast<std::size_t>(i) * npx;
+  with_packet(w, [&]<int N>() {
+    using P = Packet<N>;
+    trace_tiles<N>(scene, dc, [&](const typename P::RayHit& rh, int px0, int py0) {
+      for (int l = 0; l < N; ++l) {  // a miss leaves tfar = max_range
+        const int px = px0 + l % P::tw, py = py0 + l / P::tw;
+        if (px < dc.width && py < dc.height) depth[py * dc.width + px] = rh.ray.tfar[l];
+      }
+    });
+  });
+  if (s.depth_noise > 0) {
+    const RngKey key{d.seed, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(d.step),
+                     Stream::kDepthNoise};
+    const float far = static_cast<float>(s.max_range);
+    for (std::size_t p = 0; p < npx; ++p) {
+      const double noisy = depth[p] * (1.0 + s.depth_noise * normal(key, p));
+      depth[p] = std::clamp(static_cast<float>(noisy), 0.0f, far);
+    }
+  }
+}
+
+void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& ids) {
+  const RenderWorld& w = world(m);
+  const CameraRays gc = gray_camera(m, d, i);
+  ids.assign(static_cast<std::size_t>(gc.width) * gc.height, -1);
+  with_packet(w, [&]<int N>() {
+    using P = Packet<N>;
+    trace_tiles<N>(d.render->scene, gc, [&](const typename P::RayHit& rh, int px0, int py0) {
+      for (int l = 0; l < N; ++l) {
+        const int px = px0 + l % P::tw, py = py0 + l / P::tw;
+        if (px >= gc.width || py >= gc.height) continue;
+        if (rh.hit.geomID[l] == kDroneGeometry && rh.hit.instID[0][l] == kInvalid)
+          ids[py * gc.width + px] = static_cast<int>(rh.hit.primID[l]);
+      }
+    });
+  });
+}
+
+void detect_agent(const Model& m, Data& d, int i) {
+  const RenderWorld& w = world(m);
+  const auto& s = m.cfg.sensors;
+  const int width = s.gray.width, height = s.gray.height, k_max = s.max_detections;
+  const std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(i) * width * height;
+  const std::vector<PixelBox> comps =
+      find_components(gray, width, height, w.drone_gray, s.min_box_pixels);
+  float* out = d.detections.data() + static_cast<std::size_t>(i) * k_max * 4;
+  std::fill(out, out + static_cast<std::size_t>(k_max) * 4, 0.0f);
+  const RngKey key{d.seed, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(d.step),
+                   Stream::kDetection};
+  // Draw indices: dropout uses uniform(c), jitter normal(kJitterBase + 4c + axis); disjoint.
+  constexpr std::uint64_t kJitterBase = 1u << 20;
+  int count = 0;
+  for (std::size_t c = 0; c < comps.size() && count < k_max; ++c) {
+    if (s.detection_dropout > 0 && uniform(key, c) < s.detection_dropout) continue;
+    float* box = out + 4 * count;
+    normalise_box(comps[c], width, height, box);
+    if (s.box_jitter > 0) {
+      for (int a = 0; a < 4; ++a) {
+        const double j = s.box_jitter * normal(key, kJitterBase + 4 * c + a);
+        box[a] = std::clamp(static_cast<float>(box[a] + j), 0.0f, 1.0f);
+      }
+    }
+    ++count;
+  }
+  d.detection_count[i] = count;
+}
+
+}  // namespace swarmsim::engine

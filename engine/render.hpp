@@ -1,0 +1,65 @@
+// Embree ray casting of gray and depth frames from each drone's forward camera.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/data.hpp"
+#include "engine/model.hpp"
+
+namespace swarmsim::engine {
+
+// Device (pinned ISA) and the static obstacles; shared by all episodes of a model.
+std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, const Scene& scene);
+// The ISA the device was pinned to ("avx2", ...); part of every digest report.
+std::string render_isa(const RenderWorld& world);
+// Scene::albedo index of the drones. Drones are lit uniformly (their markers glow), so their
+// gray value is their albedo and no shaded obstacle may share it: the detector relies on that.
+inline constexpr int kDroneMaterial = 3;
+
+// Lanes per ray packet the renderer traces (16 with avx512, else 8 or 4).
+int render_packet_width(const RenderWorld& world);
+
+// Per-episode scene: the static world plus one moving body per drone.
+std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& m, int n_agents);
+void move_drones(const Model& m, Data& d);        // episode-level, once per tick before rendering
+void render_agent(const Model& m, Data& d, int i); // fills d.gray, d.depth for agent i
+void detect_agent(const Model& m, Data& d, int i); // fills d.detections, d.detection_count
+
+// Ground truth for scoring the detector only: the drone index each gray pixel of agent i
+// shows (-1 for anything else), traced on the scene of the last move_drones().
+void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& ids);
+
+// Pinhole camera of one agent in world coordinates. Pixel (px, py) looks along
+// fwd + u(px) * right + v(py) * up, so the ray parameter t is the depth along the optical axis.
+struct CameraRays {
+  float org[3];      // m, camera centre
+  float fwd[3];      // unit optical axis
+  float right[3];    // unit image x
+  float up[3];       // unit image -y (row 0 is the top)
+  float tan_x = 1;   // tan(hfov / 2)
+  float tan_y = 1;   // tan_x * height / width (square pixels)
+  int width = 1;     // px
+  int height = 1;    // px
+  float tnear = 0;   // m along the axis: skips the agent's own body sphere
+  float tfar = 0;    // m along the axis: max_range for depth, infinity for gray
+  float du = 1;      // 2 tan_x / width: u step per pixel
+  float dv = 1;      // 2 tan_y / height: v step per pixel
+  float u(int px) const { return (static_cast<float>(px) + 0.5f) * du - tan_x; }
+  float v(int py) const { return tan_y - (static_cast<float>(py) + 0.5f) * dv; }
+};
+CameraRays gray_camera(const Model& m, const Data& d, int i);
+CameraRays depth_camera(const Model& m, const Data& d, int i);
+
+// The static obstacles as the triangles the renderer traces (cylinders tessellated so the
+// surface is within `kCylinderTolerance` of the true one).
+inline constexpr double kCylinderTolerance = 0.004;  // m, radial
+struct StaticMesh {
+  std::vector<float> vertices;        // (nv * 3) m, world frame
+  std::vector<unsigned> triangles;    // (nt * 3) vertex indices, counter-clockwise seen from outside
+  std::vector<int> material;          // (nt) index into Scene::albedo
+};
+StaticMesh tessellate_scene(const Scene& scene);
+
+}  // namespace swarmsim::engine
