@@ -1,0 +1,7 @@
+# swarmsim_bench(NAME SOURCES... LIBS ...)
+function(swarmsim_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE SWARMSIM_SOURCE_DIR="${SWARMSIM_ROOT}")
+endfunction()

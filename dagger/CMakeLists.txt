@@ -1,0 +1,1 @@
+# The DAgger collector (issue 6) lands here.

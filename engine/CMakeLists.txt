@@ -1,0 +1,18 @@
+add_library(swarmsim_engine
+  config_io.cpp
+  data.cpp
+  detector.cpp
+  digest.cpp
+  dynamics.cpp
+  metrics.cpp
+  model.cpp
+  obstacles.cpp
+  perception.cpp
+  render.cpp
+  rollout.cpp
+  step.cpp
+)
+target_include_directories(swarmsim_engine PUBLIC ${SWARMSIM_ROOT})
+target_link_libraries(swarmsim_engine
+  PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX
+  PRIVATE embree SUNDIALS::cvode SUNDIALS::nvecserial PkgConfig::XXHASH)

@@ -1,0 +1,166 @@
+// The engine's part of an experiment file: timing, airframe, limits, sensors.
+// Every default is here and nowhere else; the resolved values are written next to results.
+#pragma once
+
+#include <string>
+
+#include "engine/config_io.hpp"
+#include "engine/types.hpp"
+
+namespace swarmsim::engine {
+
+struct SimConfig {
+  double dt_control = 0.1;     // s, policy and camera period (10 Hz)
+  int inner_steps = 10;        // inner-controller ticks per control tick (100 Hz)
+  double t_max = 120.0;        // s, an episode that has not finished by then fails
+  bool stop_on_crash = true;   // end the episode at the first crash
+  double start_jitter = 0.2;   // m, uniform per-axis jitter of start positions (x, y)
+  template <class V>
+  void visit(V& v) {
+    v("dt_control", dt_control, Range{1e-3, 1.0});
+    v("inner_steps", inner_steps, Range{1, 1000});
+    v("t_max", t_max, Range{0.1, 1e5});
+    v("stop_on_crash", stop_on_crash);
+    v("start_jitter", start_jitter, Range{0, 10});
+  }
+};
+
+// Rigid-body quadrotor and its velocity-mode inner controller (a PX4 / Betaflight stand-in).
+struct QuadConfig {
+  double mass = 1.0;                       // kg
+  Triple inertia{0.0082, 0.0082, 0.0149};  // kg m^2, body-frame diagonal
+  double drag = 0.1;                       // N s/m, linear translational drag
+  double thrust_tau = 0.02;                // s, first-order motor/thrust lag
+  double thrust_max = 30.0;                // N, collective
+  double torque_max = 1.0;                 // N m, per axis
+  double r_body = 0.25;                    // m, collision sphere
+  double kv = 3.0;                         // 1/s, velocity-loop gain (horizontal)
+  double kv_z = 4.0;                       // 1/s, velocity-loop gain (vertical)
+  double tilt_max_deg = 35.0;              // deg, attitude limit of the velocity mode
+  double k_att = 900.0;                    // 1/s^2, attitude gain per unit inertia (30 rad/s loop)
+  double k_rate = 48.0;                    // 1/s, rate damping per unit inertia (damping 0.8)
+  double rtol = 1e-6;                      // CVODE relative tolerance
+  double atol = 1e-8;                      // CVODE absolute tolerance
+  std::string method = "adams";            // CVODE linear multistep family: adams | bdf
+  template <class V>
+  void visit(V& v) {
+    v("mass", mass, Range{0.01, 100});
+    v("inertia", inertia, Range{1e-6, 100});
+    v("drag", drag, Range{0, 100});
+    v("thrust_tau", thrust_tau, Range{1e-4, 1});
+    v("thrust_max", thrust_max, Range{0.1, 1e4});
+    v("torque_max", torque_max, Range{1e-4, 1e3});
+    v("r_body", r_body, Range{0.01, 5});
+    v("kv", kv, Range{0.01, 100});
+    v("kv_z", kv_z, Range{0.01, 100});
+    v("tilt_max_deg", tilt_max_deg, Range{1, 80});
+    v("k_att", k_att, Range{0.1, 1e4});
+    v("k_rate", k_rate, Range{0.1, 1e3});
+    v("rtol", rtol, Range{1e-12, 1e-2});
+    v("atol", atol, Range{1e-14, 1e-2});
+    v("method", method, Choices{{"adams", "bdf"}});
+  }
+};
+
+// Section 2.1 of the paper: tanh speed limit and acceleration limit of the command.
+struct LimitsConfig {
+  double v_max = 3.0;  // m/s
+  double a_max = 2.0;  // m/s^2
+  template <class V>
+  void visit(V& v) {
+    v("v_max", v_max, Range{0.01, 100});
+    v("a_max", a_max, Range{0.01, 100});
+  }
+};
+
+// Eq. (2): heading follows the direction of motion plus Gaussian jitter.
+struct LosConfig {
+  double mu_deg = 0.0;     // deg
+  double sigma_deg = 8.0;  // deg, standard deviation of the jitter
+  template <class V>
+  void visit(V& v) {
+    v("mu_deg", mu_deg, Range{-180, 180});
+    v("sigma_deg", sigma_deg, Range{0, 180});
+  }
+};
+
+// Eq. (1): the sector a drone can see other drones in.
+struct FovConfig {
+  double omega_deg = 120.0;  // deg, full angular width
+  double range = 10.0;       // m, R
+  template <class V>
+  void visit(V& v) {
+    v("omega_deg", omega_deg, Range{1, 360});
+    v("range", range, Range{0.1, 1000});
+  }
+};
+
+struct CameraConfig {
+  int width = 224;          // px
+  int height = 224;         // px
+  double hfov_deg = 90.0;   // deg, horizontal field of view
+  template <class V>
+  void visit(V& v) {
+    v("width", width, Range{1, 8192});
+    v("height", height, Range{1, 8192});
+    v("hfov_deg", hfov_deg, Range{1, 170});
+  }
+};
+
+struct SensorConfig {
+  // "auto": render frames only when the policy reads them; "always" or "never" force it.
+  std::string render = "auto";
+  CameraConfig gray{720, 540, 90.0};
+  CameraConfig depth{224, 224, 90.0};
+  double max_range = 20.0;        // m, depth clip
+  Triple mount{0.1, 0.0, 0.0};    // m, camera offset in the body frame (forward, left, up)
+  double mount_pitch_deg = 0.0;   // deg, positive looks down
+  double sky = 0.8;               // gray value of a ray that hits nothing
+  Triple light{0.3, 0.2, 0.93};   // direction towards the light, world frame
+  double ambient = 0.3;           // share of shading that ignores the light
+  int max_detections = 8;         // K, boxes per frame
+  int min_box_pixels = 4;         // px, smaller components are ignored
+  std::string isa = "auto";       // Embree ISA pinned for determinism: auto | sse4.2 | avx2 | avx512
+  // Noise models (off by default).
+  double depth_noise = 0.0;         // depth sigma per metre of range (sigma = depth_noise * d)
+  double detection_dropout = 0.0;   // probability a detection is dropped
+  double box_jitter = 0.0;          // sigma of box jitter, in normalised image units
+  template <class V>
+  void visit(V& v) {
+    v("render", render, Choices{{"auto", "always", "never"}});
+    v("gray", gray);
+    v("depth", depth);
+    v("max_range", max_range, Range{0.1, 1e4});
+    v("mount", mount, Range{-10, 10});
+    v("mount_pitch_deg", mount_pitch_deg, Range{-90, 90});
+    v("sky", sky, Range{0, 1});
+    v("light", light, Range{-1, 1});
+    v("ambient", ambient, Range{0, 1});
+    v("max_detections", max_detections, Range{0, 256});
+    v("min_box_pixels", min_box_pixels, Range{1, 1e6});
+    v("isa", isa, Choices{{"auto", "sse4.2", "avx2", "avx512"}});
+    v("depth_noise", depth_noise, Range{0, 1});
+    v("detection_dropout", detection_dropout, Range{0, 1});
+    v("box_jitter", box_jitter, Range{0, 1});
+  }
+};
+
+struct EngineConfig {
+  SimConfig sim;
+  QuadConfig quad;
+  LimitsConfig limits;
+  LosConfig los;
+  FovConfig fov;
+  SensorConfig sensors;
+  template <class V>
+  void visit(V& v) {
+    v("sim", sim);
+    v("quad", quad);
+    v("limits", limits);
+    v("los", los);
+    v("fov", fov);
+    v("sensors", sensors);
+  }
+};
+
+}  // namespace swarmsim::engine

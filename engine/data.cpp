@@ -1,0 +1,72 @@
+#include "engine/data.hpp"
+
+#include <cmath>
+
+#include "engine/perception.hpp"
+#include "engine/render.hpp"
+#include "engine/rng.hpp"
+
+namespace swarmsim::engine {
+
+Data::Data(const Model& m) : n(m.n_agents) {
+  const auto un = static_cast<std::size_t>(n);
+  pos.resize(un), vel.resize(un), acc.resize(un), att.resize(un), rate.resize(un);
+  thrust.resize(un), heading.resize(un), waypoint.resize(un), crashed.resize(un);
+  action.resize(un), cmd.resize(un), action_from_expert.resize(un);
+  quads.reserve(un);
+  for (int i = 0; i < n; ++i) quads.emplace_back(m.cfg.quad);
+  nb_offset.assign(un + 1, 0);
+  ref_dir.resize(un);
+  imu.resize(un * kImuSize);
+  inner_pos.resize(un * m.cfg.sim.inner_steps);
+  if (m.render_frames) {
+    const auto& s = m.cfg.sensors;
+    gray.resize(un * s.gray.width * s.gray.height);
+    depth.resize(un * s.depth.width * s.depth.height);
+    detections.resize(un * s.max_detections * 4);
+    detection_count.resize(un);
+    render = make_render_state(m, n);
+  }
+}
+
+Data::Data(Data&&) noexcept = default;
+Data& Data::operator=(Data&&) noexcept = default;
+Data::~Data() = default;
+
+void reset(const Model& m, Data& d, std::uint64_t seed) {
+  d.seed = seed;
+  d.step = 0;
+  d.t = 0;
+  d.done = d.success = false;
+  d.metrics = MetricSums{};
+  d.policy_failures = 0;
+  d.digest.reset();
+  const double jitter = m.cfg.sim.start_jitter;
+  for (int i = 0; i < d.n; ++i) {
+    const RngKey key{seed, static_cast<std::uint64_t>(i), 0, Stream::kStart};
+    QuadState s;
+    s.p = to_vec(m.scene.starts[i]);
+    s.p.x() += jitter * (2 * uniform(key, 0) - 1);
+    s.p.y() += jitter * (2 * uniform(key, 1) - 1);
+    s.thrust = m.cfg.quad.mass * kGravity;
+    const Vec3 to_goal = to_vec(m.scene.waypoints.front()) - s.p;
+    const double yaw = std::atan2(to_goal.y(), to_goal.x());
+    s.q = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
+    d.quads[i].reset(s);
+    d.pos[i] = s.p, d.vel[i] = s.v, d.att[i] = s.q, d.rate[i] = s.w, d.thrust[i] = s.thrust;
+    d.acc[i] = Vec3::Zero();
+    d.heading[i] = yaw;
+    d.waypoint[i] = 0;
+    d.crashed[i] = 0;
+    d.action[i] = d.cmd[i] = Vec3::Zero();
+    d.action_from_expert[i] = 0;
+  }
+}
+
+Data make_data(const Model& m, std::uint64_t seed) {
+  Data d(m);
+  reset(m, d, seed);
+  return d;
+}
+
+}  // namespace swarmsim::engine

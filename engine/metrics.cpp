@@ -1,0 +1,69 @@
+#include "engine/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarmsim::engine {
+
+void accumulate_metrics(const Model& m, Data& d) {
+  auto& s = d.metrics;
+  double group = 0, order = 0, speed = 0;
+  int with_neighbours = 0, flying = 0;
+  for (int i = 0; i < d.n; ++i) {
+    if (d.crashed[i]) continue;
+    ++flying;
+    speed += d.vel[i].norm();
+    if (m.scene.obstacle_metric && !m.obstacles.empty())
+      s.d_min_obs = std::min(s.d_min_obs, m.obstacles.distance(m.scene, d.pos[i], s.d_min_obs));
+    for (int j = i + 1; j < d.n; ++j)
+      if (!d.crashed[j]) s.d_min_uav = std::min(s.d_min_uav, (d.pos[j] - d.pos[i]).norm());
+    const int begin = d.nb_offset[i], end = d.nb_offset[i + 1];
+    if (begin == end) continue;
+    double dist = 0, align = 0;
+    for (int k = begin; k < end; ++k) {
+      const int j = d.nb_index[k];
+      dist += (d.pos[j] - d.pos[i]).norm();
+      const double norms = d.vel[i].norm() * d.vel[j].norm();
+      align += norms > 1e-9 ? d.vel[i].dot(d.vel[j]) / norms : 1.0;
+    }
+    group += dist / (end - begin);
+    order += align / (end - begin);
+    ++with_neighbours;
+  }
+  if (with_neighbours > 0) {
+    s.group_sum += group / with_neighbours;
+    s.order_sum += order / with_neighbours;
+    ++s.group_ticks;
+  }
+  if (flying > 0) s.speed_sum += speed / flying;
+  ++s.ticks;
+}
+
+EpisodeMetrics episode_metrics(const Model& m, const Data& d) {
+  const auto& s = d.metrics;
+  EpisodeMetrics e;
+  if (m.scene.obstacle_metric && !m.obstacles.empty()) e.d_min_obs = s.d_min_obs;
+  e.d_min_uav = d.n > 1 ? s.d_min_uav : 0.0;
+  e.d_g = s.group_ticks ? s.group_sum / s.group_ticks : 0.0;
+  e.phi_order = s.group_ticks ? s.order_sum / s.group_ticks : 0.0;
+  e.speed = s.ticks ? s.speed_sum / s.ticks : 0.0;
+  e.success = d.success;
+  e.crashes = s.crashes;
+  e.policy_failures = d.policy_failures;
+  e.sim_time_s = d.t;
+  return e;
+}
+
+MeanStd mean_std(const std::vector<double>& values) {
+  MeanStd r;
+  r.count = static_cast<int>(values.size());
+  if (values.empty()) return r;
+  for (double v : values) r.mean += v;
+  r.mean /= r.count;
+  double var = 0;
+  for (double v : values) var += (v - r.mean) * (v - r.mean);
+  r.std = std::sqrt(var / r.count);
+  return r;
+}
+
+}  // namespace swarmsim::engine

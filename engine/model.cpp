@@ -1,0 +1,27 @@
+#include "engine/model.hpp"
+
+#include <cmath>
+
+#include "engine/render.hpp"
+
+namespace swarmsim::engine {
+
+Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_frames) {
+  if (scene.starts.empty()) throw ConfigError("scene '" + scene.name + "': no start positions");
+  if (scene.waypoints.empty()) throw ConfigError("scene '" + scene.name + "': no waypoints");
+  if (cfg.quad.thrust_max <= cfg.quad.mass * kGravity)
+    throw ConfigError("quad.thrust_max must exceed mass * g (the drone could not hover)");
+  Model m;
+  m.cfg = cfg;
+  m.scene = scene;
+  m.obstacles = ObstacleIndex(m.scene);
+  m.n_agents = static_cast<int>(scene.starts.size());
+  m.dt_inner = cfg.sim.dt_control / cfg.sim.inner_steps;
+  m.cos_half_fov = std::cos(0.5 * cfg.fov.omega_deg * M_PI / 180.0);
+  const auto& mode = cfg.sensors.render;
+  m.render_frames = mode == "always" || (mode == "auto" && policy_reads_frames);
+  if (m.render_frames) m.render = build_render_world(cfg, m.scene);
+  return m;
+}
+
+}  // namespace swarmsim::engine

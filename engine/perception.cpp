@@ -1,0 +1,70 @@
+#include "engine/perception.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarmsim::engine {
+
+const Triple& current_waypoint(const Model& m, const Data& d, int i) {
+  const int last = static_cast<int>(m.scene.waypoints.size()) - 1;
+  return m.scene.waypoints[std::min(d.waypoint[i], last)];
+}
+
+bool in_fov(const Model& m, const Data& d, int i, int j) {
+  if (i == j || d.crashed[j]) return false;
+  const Vec3 pij = d.pos[j] - d.pos[i];
+  const double dist = pij.norm();
+  if (dist > m.cfg.fov.range || dist <= 0) return false;
+  const Vec3 los(std::cos(d.heading[i]), std::sin(d.heading[i]), 0.0);
+  if (pij.dot(los) < m.cos_half_fov * dist) return false;
+  return !m.obstacles.blocked(m.scene, d.pos[i], d.pos[j]);
+}
+
+void neighbour_set(const Model& m, Data& d) {
+  // Drones are binned on a grid of cell R, so the cost per agent does not grow with the swarm.
+  const double cell = m.cfg.fov.range;
+  thread_local std::vector<std::pair<long long, int>> bins;
+  bins.clear();
+  auto key = [&](int cx, int cy) { return (static_cast<long long>(cx) << 32) ^ (cy & 0xffffffffll); };
+  auto cell_of = [&](double v) { return static_cast<int>(std::floor(v / cell)); };
+  for (int j = 0; j < d.n; ++j) bins.emplace_back(key(cell_of(d.pos[j].x()), cell_of(d.pos[j].y())), j);
+  std::sort(bins.begin(), bins.end());
+  d.nb_offset.assign(d.n + 1, 0);
+  d.nb_index.clear();
+  thread_local std::vector<int> found;
+  for (int i = 0; i < d.n; ++i) {
+    found.clear();
+    if (!d.crashed[i]) {
+      const int cx = cell_of(d.pos[i].x()), cy = cell_of(d.pos[i].y());
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const long long k = key(cx + dx, cy + dy);
+          auto it = std::lower_bound(bins.begin(), bins.end(), std::make_pair(k, -1));
+          for (; it != bins.end() && it->first == k; ++it)
+            if (in_fov(m, d, i, it->second)) found.push_back(it->second);
+        }
+      std::sort(found.begin(), found.end());
+    }
+    d.nb_index.insert(d.nb_index.end(), found.begin(), found.end());
+    d.nb_offset[i + 1] = static_cast<int>(d.nb_index.size());
+  }
+}
+
+Vec3 reference_direction(const Model& m, const Data& d, int i) {
+  const Vec3 to_goal = to_vec(current_waypoint(m, d, i)) - d.pos[i];
+  const double len = to_goal.norm();
+  return len > 1e-9 ? Vec3(to_goal / len) : Vec3::Zero();
+}
+
+void imu_sample(const Model& m, Data& d, int i) {
+  d.ref_dir[i] = reference_direction(m, d, i);
+  float* out = d.imu.data() + static_cast<std::size_t>(i) * kImuSize;
+  const Mat3 r = d.att[i].toRotationMatrix();
+  for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(d.vel[i][k]);
+  for (int k = 0; k < 3; ++k) out[3 + k] = static_cast<float>(d.acc[i][k]);
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) out[6 + 3 * row + col] = static_cast<float>(r(row, col));
+  for (int k = 0; k < 3; ++k) out[15 + k] = static_cast<float>(d.ref_dir[i][k]);
+}
+
+}  // namespace swarmsim::engine

@@ -1,0 +1,23 @@
+// What each drone may know each tick: the FOV neighbour set N_i(t) of eq. (1), the IMU sample
+// and the reference direction (the student's third input).
+#pragma once
+
+#include "engine/data.hpp"
+#include "engine/model.hpp"
+
+namespace swarmsim::engine {
+
+// Eq. (1): j is a neighbour of i when ||p_j - p_i|| <= R, the angle between p_ij and the
+// line of sight is <= omega/2, and no obstacle blocks the segment p_i -> p_j.
+bool in_fov(const Model& m, const Data& d, int i, int j);
+void neighbour_set(const Model& m, Data& d);
+
+// Unit vector from the agent to its current migration point (zero when on top of it).
+Vec3 reference_direction(const Model& m, const Data& d, int i);
+// Fills d.imu for agent i: v, a, R (row-major), reference direction.
+void imu_sample(const Model& m, Data& d, int i);
+
+// The migration point agent i flies to (the last one once every point is passed).
+const Triple& current_waypoint(const Model& m, const Data& d, int i);
+
+}  // namespace swarmsim::engine

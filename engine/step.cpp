@@ -1,0 +1,148 @@
+#include "engine/step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "engine/metrics.hpp"
+#include "engine/perception.hpp"
+#include "engine/render.hpp"
+#include "engine/rng.hpp"
+
+namespace swarmsim::engine {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Eq. (2): heading along the direction of motion plus N(mu, sigma^2) jitter; below walking
+// speed the commanded direction (then the previous heading) stands in for the velocity.
+double line_of_sight(const Model& m, const Data& d, int i) {
+  constexpr double kMinSpeed = 0.1;  // m/s
+  double base = d.heading[i];
+  if (std::hypot(d.vel[i].x(), d.vel[i].y()) > kMinSpeed)
+    base = std::atan2(d.vel[i].y(), d.vel[i].x());
+  else if (std::hypot(d.cmd[i].x(), d.cmd[i].y()) > kMinSpeed)
+    base = std::atan2(d.cmd[i].y(), d.cmd[i].x());
+  const RngKey key{d.seed, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(d.step),
+                   Stream::kLos};
+  const double eps = (m.cfg.los.mu_deg + m.cfg.los.sigma_deg * normal(key)) * kDeg;
+  return std::remainder(base + eps, 2 * M_PI);
+}
+
+void mark_crash(Data& d, int i) {
+  if (d.crashed[i]) return;
+  d.crashed[i] = 1;
+  ++d.metrics.crashes;
+}
+
+// Ground, obstacle and drone-drone contact at every inner tick of the last advance.
+void contacts(const Model& m, Data& d) {
+  const double r = m.cfg.quad.r_body;
+  const int steps = m.cfg.sim.inner_steps;
+  thread_local std::vector<int> order;
+  for (int k = 0; k < steps; ++k) {
+    auto p = [&](int i) -> const Vec3& { return d.inner_pos[static_cast<std::size_t>(i) * steps + k]; };
+    for (int i = 0; i < d.n; ++i) {
+      if (d.crashed[i]) continue;
+      if ((m.scene.ground && p(i).z() < r) || m.obstacles.distance(m.scene, p(i), r) < r)
+        mark_crash(d, i);
+    }
+    // Sweep along x: only pairs closer than 2r in x can touch.
+    order.resize(d.n);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return p(a).x() != p(b).x() ? p(a).x() < p(b).x() : a < b;
+    });
+    for (int a = 0; a < d.n; ++a)
+      for (int b = a + 1; b < d.n && p(order[b]).x() - p(order[a]).x() < 2 * r; ++b) {
+        const int i = order[a], j = order[b];
+        if ((p(i) - p(j)).squaredNorm() < 4 * r * r) {
+          mark_crash(d, i);
+          mark_crash(d, j);
+        }
+      }
+  }
+}
+
+void fold_digest(Data& d) {
+  d.digest.update(&d.step, sizeof d.step);
+  d.digest.update(d.pos);
+  d.digest.update(d.vel);
+  d.digest.update(d.att);
+  d.digest.update(d.rate);
+  d.digest.update(d.thrust);
+  d.digest.update(d.heading);
+  d.digest.update(d.waypoint);
+  d.digest.update(d.crashed);
+}
+
+}  // namespace
+
+void begin_observe(const Model& m, Data& d) {
+  neighbour_set(m, d);
+  accumulate_metrics(m, d);
+  if (m.render_frames) move_drones(m, d);
+}
+
+void observe_agent(const Model& m, Data& d, int i) {
+  imu_sample(m, d, i);
+  if (m.render_frames) {
+    render_agent(m, d, i);
+    detect_agent(m, d, i);
+  }
+}
+
+void advance_agent(const Model& m, Data& d, int i) {
+  const int steps = m.cfg.sim.inner_steps;
+  Vec3* trace = d.inner_pos.data() + static_cast<std::size_t>(i) * steps;
+  if (d.crashed[i]) {  // a crashed drone lies where it hit
+    std::fill(trace, trace + steps, d.pos[i]);
+    d.vel[i] = d.acc[i] = Vec3::Zero();
+    return;
+  }
+  d.cmd[i] = limit_command(m.cfg.limits, d.action[i], d.vel[i], m.cfg.sim.dt_control);
+  d.heading[i] = line_of_sight(m, d, i);
+  auto& quad = d.quads[i];
+  QuadInput u;
+  for (int k = 0; k < steps; ++k) {
+    u = inner_control(m.cfg.quad, quad.state(), d.cmd[i], d.heading[i]);
+    quad.advance(u, m.dt_inner);
+    trace[k] = quad.state().p;
+  }
+  const QuadState& s = quad.state();
+  d.pos[i] = s.p, d.vel[i] = s.v, d.att[i] = s.q, d.rate[i] = s.w, d.thrust[i] = s.thrust;
+  d.acc[i] = quad_rates(m.cfg.quad, s, u).dv;
+}
+
+void end_advance(const Model& m, Data& d) {
+  contacts(m, d);
+  const int points = static_cast<int>(m.scene.waypoints.size());
+  const double r_acc = m.scene.acceptance_radius;
+  bool all_arrived = true;
+  for (int i = 0; i < d.n; ++i) {
+    if (!d.crashed[i] && d.waypoint[i] < points &&
+        (to_vec(m.scene.waypoints[d.waypoint[i]]) - d.pos[i]).norm() < r_acc)
+      ++d.waypoint[i];
+    all_arrived = all_arrived && !d.crashed[i] && d.waypoint[i] == points;
+  }
+  ++d.step;
+  d.t = d.step * m.cfg.sim.dt_control;
+  fold_digest(d);
+  const bool crashed = d.metrics.crashes > 0;
+  d.success = all_arrived && !crashed;
+  d.done = all_arrived || (crashed && m.cfg.sim.stop_on_crash) ||
+           d.t >= m.cfg.sim.t_max - 1e-9;
+}
+
+void observe(const Model& m, Data& d) {
+  begin_observe(m, d);
+  for (int i = 0; i < d.n; ++i) observe_agent(m, d, i);
+}
+
+void advance(const Model& m, Data& d) {
+  for (int i = 0; i < d.n; ++i) advance_agent(m, d, i);
+  end_advance(m, d);
+}
+
+}  // namespace swarmsim::engine

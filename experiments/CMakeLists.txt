@@ -1,0 +1,12 @@
+add_library(swarmsim_cli
+  experiment.cpp
+  runner.cpp
+  policy_factory.cpp
+  results.cpp
+  cmd_run.cpp
+)
+target_link_libraries(swarmsim_cli PUBLIC swarmsim_engine swarmsim_scenes swarmsim_policies
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(swarmsim main.cpp)
+target_link_libraries(swarmsim PRIVATE swarmsim_cli)

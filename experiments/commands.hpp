@@ -1,0 +1,31 @@
+// Every `swarmsim` subcommand registers itself on the CLI11 app through one of these.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "experiments/experiment.hpp"
+
+namespace swarmsim::experiments {
+
+// Options shared by the commands that take an experiment file.
+struct ExperimentOptions {
+  std::string file;                     // EXPERIMENT.yaml
+  std::vector<std::string> overrides;   // --set key=value, applied in order
+  std::optional<std::uint64_t> seed;    // --seed
+  std::optional<int> episodes;          // --episodes
+  std::optional<std::string> policy;    // --policy
+  int threads = 0;                      // --threads, 0 = OpenMP default
+};
+void add_experiment_options(CLI::App* cmd, ExperimentOptions& o, bool with_policy = true);
+// Loads the file with every override applied (command-line flags win over --set) and sets
+// the OpenMP thread count.
+Experiment load(const ExperimentOptions& o);
+
+void add_run_commands(CLI::App& app);     // run, eval, digest
+void add_render_command(CLI::App& app);   // render
+
+}  // namespace swarmsim::experiments

@@ -1,0 +1,28 @@
+// swarmsim: the command line (DESIGN.md section 11). Bad input exits with code 2.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "engine/config_io.hpp"
+#include "experiments/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace swarmsim;
+  CLI::App app{"swarmsim: deterministic multi-drone swarm simulation and imitation learning"};
+  app.require_subcommand(1);
+  experiments::add_run_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const engine::ConfigError& e) {
+    std::fprintf(stderr, "swarmsim: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swarmsim: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,14 @@
+#include "experiments/policy_factory.hpp"
+
+#include "policies/baselines.hpp"
+
+namespace swarmsim::experiments {
+
+std::unique_ptr<policies::Policy> make_policy(const Experiment& e, const std::string& spec) {
+  if (spec == "goal") return std::make_unique<policies::GoalPolicy>(e.goal);
+  if (spec == "flocking") return std::make_unique<policies::FlockingPolicy>(e.flocking);
+  throw engine::ConfigError("--policy '" + spec +
+                            "': expected goal, flocking, expert or student:WEIGHTS");
+}
+
+}  // namespace swarmsim::experiments

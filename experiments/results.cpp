@@ -1,0 +1,139 @@
+#include "experiments/results.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/config_io.hpp"
+#include "engine/obstacles.hpp"
+
+namespace swarmsim::experiments {
+
+using nlohmann::json;
+
+namespace {
+json summary_of(const std::vector<double>& values) {
+  const auto s = engine::mean_std(values);
+  return {{"mean", s.mean}, {"std", s.std}};
+}
+}  // namespace
+
+json metrics_json(const std::vector<EpisodeResult>& episodes) {
+  json list = json::array();
+  std::vector<double> obs, uav, group, order, speed;
+  int successes = 0;
+  for (const auto& e : episodes) {
+    const auto& m = e.metrics;
+    list.push_back({{"seed", e.seed},
+                    {"d_min_obs", m.d_min_obs ? json(*m.d_min_obs) : json(nullptr)},
+                    {"d_min_uav", m.d_min_uav},
+                    {"d_g", m.d_g},
+                    {"phi_order", m.phi_order},
+                    {"speed", m.speed},
+                    {"success", m.success},
+                    {"crashes", m.crashes},
+                    {"expert_failures", m.policy_failures},
+                    {"sim_time_s", m.sim_time_s},
+                    {"wall_time_s", e.wall_time_s},
+                    {"digest", e.digest}});
+    if (m.d_min_obs) obs.push_back(*m.d_min_obs);
+    uav.push_back(m.d_min_uav), group.push_back(m.d_g), order.push_back(m.phi_order);
+    speed.push_back(m.speed);
+    successes += m.success;
+  }
+  json summary = {{"d_min_obs", obs.empty() ? json(nullptr) : summary_of(obs)},
+                  {"d_min_uav", summary_of(uav)},
+                  {"d_g", summary_of(group)},
+                  {"phi_order", summary_of(order)},
+                  {"speed", summary_of(speed)},
+                  {"success_rate", episodes.empty() ? 0.0 : double(successes) / episodes.size()},
+                  {"episodes", episodes.size()}};
+  return {{"episodes", list}, {"summary", summary}};
+}
+
+std::vector<EpisodeResult> read_metrics_json(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw engine::ConfigError(file + ": cannot open file");
+  std::vector<EpisodeResult> out;
+  try {
+    const json doc = json::parse(in);
+    for (const auto& e : doc.at("episodes")) {
+      EpisodeResult r;
+      r.seed = e.at("seed").get<std::uint64_t>();
+      if (!e.at("d_min_obs").is_null()) r.metrics.d_min_obs = e.at("d_min_obs").get<double>();
+      r.metrics.d_min_uav = e.at("d_min_uav").get<double>();
+      r.metrics.d_g = e.at("d_g").get<double>();
+      r.metrics.phi_order = e.at("phi_order").get<double>();
+      r.metrics.speed = e.at("speed").get<double>();
+      r.metrics.success = e.at("success").get<bool>();
+      r.metrics.crashes = e.at("crashes").get<int>();
+      r.metrics.policy_failures = e.at("expert_failures").get<int>();
+      r.metrics.sim_time_s = e.at("sim_time_s").get<double>();
+      r.wall_time_s = e.at("wall_time_s").get<double>();
+      r.digest = e.value("digest", "");
+      out.push_back(r);
+    }
+  } catch (const json::exception& ex) {
+    throw engine::ConfigError(file + ": malformed metrics file: " + ex.what());
+  }
+  return out;
+}
+
+std::string table_header() {
+  return "| Scene | Method | d_min_obs (m) | d_min_uav (m) | d_g (m) | phi_order | V (m/s) | "
+         "Success |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+}
+
+std::string table_row(const std::string& scene, const std::string& method,
+                      const std::vector<EpisodeResult>& episodes) {
+  std::vector<double> obs, uav, group, order, speed;
+  int successes = 0;
+  for (const auto& e : episodes) {
+    if (e.metrics.d_min_obs) obs.push_back(*e.metrics.d_min_obs);
+    uav.push_back(e.metrics.d_min_uav), group.push_back(e.metrics.d_g);
+    order.push_back(e.metrics.phi_order), speed.push_back(e.metrics.speed);
+    successes += e.metrics.success;
+  }
+  auto cell = [](const std::vector<double>& v) {
+    if (v.empty()) return std::string("—");
+    const auto s = engine::mean_std(v);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3f ± %.3f", s.mean, s.std);
+    return std::string(buf);
+  };
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.2f", episodes.empty() ? 0.0 : double(successes) / episodes.size());
+  return "| " + scene + " | " + method + " | " + cell(obs) + " | " + cell(uav) + " | " +
+         cell(group) + " | " + cell(order) + " | " + cell(speed) + " | " + rate + " |\n";
+}
+
+std::string trajectory_header() {
+  return "t,agent,x,y,z,vx,vy,vz,cmd_x,cmd_y,cmd_z,heading,waypoint,crashed,neighbours,d_obs\n";
+}
+
+void append_trajectory(std::string& csv, const engine::Model& m, const engine::Data& d) {
+  char buf[512];
+  for (int i = 0; i < d.n; ++i) {
+    const double d_obs = m.obstacles.empty() ? NAN : m.obstacles.distance(m.scene, d.pos[i], 50.0);
+    std::snprintf(buf, sizeof buf, "%.2f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%.4f\n",
+                  d.t, i, d.pos[i].x(), d.pos[i].y(), d.pos[i].z(), d.vel[i].x(), d.vel[i].y(),
+                  d.vel[i].z(), d.cmd[i].x(), d.cmd[i].y(), d.cmd[i].z(), d.heading[i],
+                  d.waypoint[i], int(d.crashed[i]), d.nb_offset[i + 1] - d.nb_offset[i], d_obs);
+    csv += buf;
+  }
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw engine::ConfigError(path + ": cannot write file");
+    out << content;
+    if (!out.flush()) throw engine::ConfigError(path + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace swarmsim::experiments

@@ -1,0 +1,37 @@
+// Result files: metrics.json (DESIGN.md section 9), per-episode trajectories, Table 1 rows.
+// Files are written to a temporary name and renamed, so a crash never leaves half a file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/data.hpp"
+#include "engine/metrics.hpp"
+
+namespace swarmsim::experiments {
+
+struct EpisodeResult {
+  std::uint64_t seed = 0;
+  engine::EpisodeMetrics metrics;
+  double wall_time_s = 0;
+  std::string digest;  // 32 hex digits
+};
+
+nlohmann::json metrics_json(const std::vector<EpisodeResult>& episodes);
+// Reads a metrics.json back (for collect); ConfigError when malformed.
+std::vector<EpisodeResult> read_metrics_json(const std::string& file);
+
+// "| Scene | Method | d_min_obs | d_min_uav | d_g | phi_order | V | Success |" and its row.
+std::string table_header();
+std::string table_row(const std::string& scene, const std::string& method,
+                      const std::vector<EpisodeResult>& episodes);
+
+// Appends one CSV row per agent for the tick just finished.
+void append_trajectory(std::string& csv, const engine::Model& m, const engine::Data& d);
+std::string trajectory_header();
+
+void write_file_atomic(const std::string& path, const std::string& content);
+
+}  // namespace swarmsim::experiments

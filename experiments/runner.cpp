@@ -1,0 +1,66 @@
+#include "experiments/runner.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include "engine/render.hpp"
+#include "engine/rollout.hpp"
+
+namespace swarmsim::experiments {
+
+engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool force_render) {
+  engine::EngineConfig cfg = e.engine;
+  if (force_render) cfg.sensors.render = "always";
+  return engine::compile(cfg, e.scene, policy_reads_frames);
+}
+
+RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt) {
+  using Clock = std::chrono::steady_clock;
+  const engine::Model m = compile_model(e, policy.reads_frames(), opt.frame_digest);
+  RunOutput out;
+  out.episodes.resize(e.episodes);
+  if (opt.trajectories) out.trajectories.assign(e.episodes, trajectory_header());
+  std::vector<std::string> digests(e.episodes);
+  int finished = 0;
+  for (int first = 0; first < e.episodes; first += e.parallel_episodes) {
+    const int count = std::min(e.parallel_episodes, e.episodes - first);
+    std::vector<engine::Data> batch;
+    std::vector<engine::Data*> ptrs;
+    std::vector<engine::Digest> frames(count);
+    batch.reserve(count);
+    for (int k = 0; k < count; ++k) batch.push_back(engine::make_data(m, e.seed + first + k));
+    for (int k = 0; k < count; ++k) batch[k].slot = k, ptrs.push_back(&batch[k]);
+    policy.begin(m, ptrs);
+    const auto start = Clock::now();
+    engine::rollout(
+        m, batch, [&](std::span<engine::Data* const> live) { policy.act(m, live); },
+        [&](const engine::Data& d, int slot) {
+          const int k = first + slot;
+          if (opt.trajectories) append_trajectory(out.trajectories[k], m, d);
+          if (opt.frame_digest) {
+            frames[slot].update(d.gray);
+            frames[slot].update(d.depth);
+          }
+          if (!d.done) return;
+          auto& r = out.episodes[k];
+          r.seed = d.seed;
+          r.metrics = engine::episode_metrics(m, d);
+          r.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+          r.digest = opt.frame_digest ? engine::combine_digests({d.digest.hex(), frames[slot].hex()})
+                                      : d.digest.hex();
+          digests[k] = r.digest;
+          ++finished;
+          if (opt.progress)
+            std::fprintf(stderr, "[%s] episode %d/%d seed %llu: %s, %.1f s simulated, %.1f s wall\n",
+                         opt.label.c_str(), finished, e.episodes,
+                         static_cast<unsigned long long>(d.seed),
+                         r.metrics.success ? "success" : (r.metrics.crashes ? "crash" : "timeout"),
+                         d.t, r.wall_time_s);
+        });
+  }
+  out.digest = engine::combine_digests(digests);
+  if (m.render) out.isa = engine::render_isa(*m.render);
+  return out;
+}
+
+}  // namespace swarmsim::experiments

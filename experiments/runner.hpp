@@ -1,0 +1,32 @@
+// Runs the episodes of an experiment with one policy, in lockstep batches of
+// `parallel_episodes`, and gathers metrics, digests and trajectories.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/model.hpp"
+#include "experiments/experiment.hpp"
+#include "experiments/results.hpp"
+#include "policies/policy.hpp"
+
+namespace swarmsim::experiments {
+
+struct RunOptions {
+  bool trajectories = false;   // keep one CSV per episode
+  bool frame_digest = false;   // render every tick and fold gray + depth into the digests
+  bool progress = true;        // one line per finished episode on stderr
+  std::string label = "run";   // prefix of the progress lines
+};
+
+struct RunOutput {
+  std::vector<EpisodeResult> episodes;    // in seed order
+  std::vector<std::string> trajectories;  // CSV text per episode (when asked for)
+  std::string digest;                     // all episodes' digests folded in order
+  std::string isa;                        // Embree ISA when frames were rendered
+};
+
+engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool force_render = false);
+RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt);
+
+}  // namespace swarmsim::experiments

@@ -1,0 +1,25 @@
+// What chooses the actions in the gap between engine::observe and engine::advance.
+#pragma once
+
+#include <span>
+#include <string>
+
+#include "engine/data.hpp"
+#include "engine/model.hpp"
+
+namespace swarmsim::policies {
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual std::string name() const = 0;
+  // True when the policy reads d.gray / d.depth / d.detections (the model then renders them).
+  virtual bool reads_frames() const { return false; }
+  // Called once before the first tick with every episode of the batch; per-episode state is
+  // keyed by Data::slot.
+  virtual void begin(const engine::Model& m, std::span<engine::Data* const> episodes) {}
+  // Writes d.action (desired velocity, m/s) for every agent of every live episode.
+  virtual void act(const engine::Model& m, std::span<engine::Data* const> live) = 0;
+};
+
+}  // namespace swarmsim::policies

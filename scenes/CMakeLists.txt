@@ -1,0 +1,2 @@
+add_library(swarmsim_scenes scene_loader.cpp random_forest.cpp)
+target_link_libraries(swarmsim_scenes PUBLIC swarmsim_engine)

@@ -1,0 +1,1 @@
+# Tests for dagger/ land here.

@@ -1,0 +1,3 @@
+swarmsim_test(test_engine
+  SOURCES test_config_io.cpp test_rng.cpp test_obstacles.cpp test_step.cpp test_metrics.cpp
+  LIBS swarmsim_engine swarmsim_scenes)

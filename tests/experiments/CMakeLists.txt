@@ -1,0 +1,1 @@
+swarmsim_test(test_experiments SOURCES test_cli.cpp LIBS swarmsim_cli)

@@ -1,0 +1,1 @@
+# Tests for expert/ land here.

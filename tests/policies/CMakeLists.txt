@@ -1,0 +1,1 @@
+# Tests for policies/ land here.
