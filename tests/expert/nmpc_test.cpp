@@ -1,0 +1,173 @@
+// The NMPC problem on its own: derivatives, behaviour in free space, safety constraints,
+// failure reporting, and the binary request/response form.
+#include "expert/nmpc.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace swarmsim::expert {
+namespace {
+
+// A drone among two neighbours, a tree and a building wall, with a non-trivial warm start
+// (so that the derivative check runs away from symmetric points and box kinks).
+Problem crowded_problem(const ExpertConfig& cfg) {
+  Problem p;
+  p.p0 = {0.0, 0.0, 5.0};
+  p.v0 = {1.5, 0.3, 0.1};
+  p.goal = {30.0, 5.0, 5.0};
+  p.neighbours = {{{1.5, 1.8, 5.2}, {1.4, 0.2, 0.0}}, {{-0.7, -2.1, 4.9}, {1.6, 0.5, 0.05}}};
+  ObstacleShape tree;
+  tree.kind = ObstacleShape::kCylinder;
+  tree.a = {4.0, 1.7, 0.8};
+  tree.b = {0, 0, 0};
+  ObstacleShape wall;
+  wall.kind = ObstacleShape::kBox;
+  wall.a = {1.1, -6.0, 0.0};
+  wall.b = {4.3, -2.9, 10.0};
+  p.obstacles = {tree, wall};
+  p.warm_u.resize(3 * cfg.horizon);
+  for (std::size_t k = 0; k < p.warm_u.size(); ++k) p.warm_u[k] = 0.7 * std::sin(0.37 * k + 0.2);
+  return p;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Nmpc, DerivativeCheckerFindsNoErrors) {
+  ExpertConfig cfg;
+  cfg.prune_margin = 100;  // keep every safety row so that all of them are checked
+  const std::string log = std::string(SWARMSIM_BINARY_DIR) + "/nmpc_derivative_test.log";
+  std::remove(log.c_str());
+  NmpcSolver solver(cfg, {{"derivative_test", "second-order"},
+                          {"derivative_test_tol", "1e-5"},
+                          {"derivative_test_perturbation", "1e-6"},
+                          {"output_file", log},
+                          {"file_print_level", "5"},
+                          {"max_iter", "1"}});
+  solver.solve(crowded_problem(cfg));
+  const std::string out = slurp(log);
+  ASSERT_NE(out.find("Starting derivative checker for second derivatives"), std::string::npos)
+      << out.substr(0, 2000);
+  EXPECT_NE(out.find("No errors detected by derivative checker"), std::string::npos)
+      << out.substr(0, 8000);
+  EXPECT_EQ(out.find("Derivative checker detected"), std::string::npos);
+}
+
+// Closed loop on the prediction model itself: execute u_0, shift, re-solve.
+TEST(Nmpc, FreeSpaceFliesToTheGoalAtVref) {
+  ExpertConfig cfg;
+  NmpcSolver solver(cfg);
+  Problem p;
+  p.p0 = {0, 0, 5};
+  p.v0 = {0, 0, 0};
+  p.goal = {200, 30, 5};
+  for (int t = 0; t < 80; ++t) {
+    const Solution s = solver.solve(p);
+    ASSERT_TRUE(s.ok()) << "status " << s.status << " at tick " << t;
+    p.p0 = s.p(1);
+    p.v0 = s.v(1);
+    p.warm_u.assign(s.x.size() / 3, 0.0);
+    for (int l = 0; l + 1 < cfg.horizon; ++l)
+      for (int c = 0; c < 3; ++c) p.warm_u[3 * l + c] = s.u(l + 1)[c];
+  }
+  const Vec3 dir = (p.goal - p.p0).normalized();
+  EXPECT_NEAR(p.v0.norm(), cfg.v_ref, 0.03 * cfg.v_ref);
+  EXPECT_GT(p.v0.normalized().dot(dir), 0.999);
+  EXPECT_NEAR(p.p0.z(), 5.0, 1e-3);
+}
+
+TEST(Nmpc, HeadOnSafetyConstraintsHold) {
+  ExpertConfig cfg;
+  NmpcSolver solver(cfg);
+  Problem p;
+  p.p0 = {0, 0, 5};
+  p.v0 = {2, 0, 0};
+  p.goal = {50, 0, 5};
+  p.neighbours = {{{5.0, 0.05, 5.0}, {-2.0, 0.0, 0.0}}};  // flying straight at us
+  ObstacleShape tree;
+  tree.kind = ObstacleShape::kCylinder;
+  tree.a = {3.5, -0.1, 0.9};
+  tree.b = {0, 0, 0};
+  ObstacleShape wall;
+  wall.kind = ObstacleShape::kBox;
+  wall.a = {0.0, -5.0, 0.0};
+  wall.b = {6.0, -2.5, 10.0};
+  p.obstacles = {tree, wall};
+  const Solution s = solver.solve(p);
+  ASSERT_TRUE(s.ok()) << "status " << s.status;
+  const double tol = 1e-3;
+  double closest_agent = 1e9;
+  for (int l = 1; l <= cfg.horizon; ++l) {
+    const Vec3 q = p.neighbours[0].p + l * cfg.dt * p.neighbours[0].v;
+    closest_agent = std::min(closest_agent, (s.p(l) - q).norm());
+    EXPECT_GE((s.p(l) - q).norm(), cfg.d_agent_safety - tol) << "step " << l;
+    const Vec3 d = s.p(l) - tree.a;
+    EXPECT_GE(std::hypot(d.x(), d.y()) - tree.a.z(), cfg.d_obs_safety - tol) << "step " << l;
+    Vec3 off;
+    for (int c = 0; c < 3; ++c)
+      off[c] = std::max({0.0, wall.a[c] - s.p(l)[c], s.p(l)[c] - wall.b[c]});
+    EXPECT_GE(off.norm(), cfg.d_obs_safety - tol) << "step " << l;
+  }
+  EXPECT_LT(closest_agent, cfg.d_agent_safety + 0.5);  // the constraint was actually binding
+}
+
+TEST(Nmpc, IterationLimitIsReportedAsFailure) {
+  ExpertConfig cfg;
+  cfg.ipopt.max_iter = 1;
+  NmpcSolver solver(cfg);
+  const Solution s = solver.solve(crowded_problem(cfg));
+  EXPECT_FALSE(s.ok());
+  EXPECT_EQ(s.iterations, 1);
+}
+
+TEST(Nmpc, SolveIsAPureFunctionOfItsInputs) {
+  ExpertConfig cfg;
+  NmpcSolver a(cfg), b(cfg);
+  const Problem p = crowded_problem(cfg);
+  Problem other = p;
+  other.p0.x() += 0.3;
+  a.solve(other);  // a different history must not change the next result
+  const Solution sa = a.solve(p), sb = b.solve(p);
+  ASSERT_TRUE(sa.ok());
+  EXPECT_EQ(sa.x, sb.x);
+  EXPECT_EQ(sa.objective, sb.objective);
+}
+
+TEST(Nmpc, BinaryFormRoundTrips) {
+  ExpertConfig cfg;
+  const Problem p = crowded_problem(cfg);
+  std::vector<char> buf;
+  serialize(p, buf);
+  Problem q;
+  ASSERT_TRUE(deserialize(buf.data(), buf.size(), q));
+  EXPECT_EQ(q.p0, p.p0);
+  EXPECT_EQ(q.neighbours.size(), 2u);
+  EXPECT_EQ(q.neighbours[1].v, p.neighbours[1].v);
+  EXPECT_EQ(q.obstacles[1].kind, ObstacleShape::kBox);
+  EXPECT_EQ(q.obstacles[1].b, p.obstacles[1].b);
+  EXPECT_EQ(q.warm_u, p.warm_u);
+  EXPECT_FALSE(deserialize(buf.data(), buf.size() - 1, q));  // truncated
+  Solution s;
+  s.status = 1;
+  s.iterations = 7;
+  s.objective = 2.5;
+  s.x = {1, 2, 3};
+  serialize(s, buf);
+  Solution t;
+  ASSERT_TRUE(deserialize(buf.data(), buf.size(), t));
+  EXPECT_EQ(t.status, 1);
+  EXPECT_EQ(t.iterations, 7);
+  EXPECT_EQ(t.x, s.x);
+}
+
+}  // namespace
+}  // namespace swarmsim::expert
