@@ -44,11 +44,18 @@ QuadState unpack(const double* y) {
   return s;
 }
 
-void check(int flag, const char* what) {
+// detail: CVODE's own message of the failure, if it sent one.
+void check(int flag, const char* what, const std::string& detail = {}) {
   if (flag < 0) {
     throw std::runtime_error(std::string("CVODE ") + what + " failed with flag " +
-                             std::to_string(flag));
+                             std::to_string(flag) + (detail.empty() ? "" : ": " + detail));
   }
+}
+
+// Keeps CVODE's message for the exception instead of printing it from inside a worker thread.
+void keep_message(int /*code*/, const char* /*module*/, const char* function, char* msg,
+                  void* data) {
+  *static_cast<std::string*>(data) = std::string(function) + ": " + msg;
 }
 
 template <class T>
@@ -109,7 +116,7 @@ struct QuadrotorIntegrator::Impl {
   SUNNonlinearSolver NLS = nullptr;
   QuadState state;
   long steps = 0;
-  double h_last = 0.0;  // s, last internal step: the next tick's initial step
+  std::string message;  // CVODE's last error or warning text
 
   explicit Impl(const QuadConfig& cfg) : problem{cfg, {}} {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
@@ -120,6 +127,7 @@ struct QuadrotorIntegrator::Impl {
     check(CVodeInit(cvode, rhs, 0.0, y), "CVodeInit");
     check(CVodeSStolerances(cvode, cfg.rtol, cfg.atol), "CVodeSStolerances");
     check(CVodeSetUserData(cvode, &problem), "CVodeSetUserData");
+    check(CVodeSetErrHandlerFn(cvode, keep_message, &message), "CVodeSetErrHandlerFn");
     // One tick is 10 ms; the default 500 steps would only hide a broken configuration.
     check(CVodeSetMaxNumSteps(cvode, 5000), "CVodeSetMaxNumSteps");
     if (bdf) {
@@ -152,19 +160,18 @@ QuadrotorIntegrator& QuadrotorIntegrator::operator=(QuadrotorIntegrator&&) noexc
 void QuadrotorIntegrator::reset(const QuadState& s) {
   impl_->state = s;
   impl_->state.q.normalize();
-  impl_->h_last = 0.0;
 }
 
 void QuadrotorIntegrator::advance(const QuadInput& u, double dt) {
   Impl& m = *impl_;
   m.problem.u = u;
   pack(m.state, N_VGetArrayPointer(m.y));
+  // CVODE's own initial-step estimate beat carrying the last step over (bench_dynamics).
   check(CVodeReInit(m.cvode, 0.0, m.y), "CVodeReInit");
   // The input jumps at every tick; the stop time keeps CVODE from stepping past it.
   check(CVodeSetStopTime(m.cvode, dt), "CVodeSetStopTime");
-  if (m.h_last > 0.0) check(CVodeSetInitStep(m.cvode, std::min(m.h_last, dt)), "CVodeSetInitStep");
   sunrealtype t = 0.0;
-  check(CVode(m.cvode, dt, m.y, &t, CV_NORMAL), "CVode");
+  check(CVode(m.cvode, dt, m.y, &t, CV_NORMAL), "CVode", m.message);
   long nst = 0;
   check(CVodeGetNumSteps(m.cvode, &nst), "CVodeGetNumSteps");
   m.steps += nst;

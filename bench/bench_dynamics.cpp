@@ -1,0 +1,70 @@
+// Dynamics-stage throughput in agent-steps (0.1 s of flight = 10 inner ticks) per second.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include "engine/dynamics.hpp"
+
+namespace {
+
+using namespace swarmsim::engine;
+
+constexpr double kTick = 0.01;  // s, inner-controller period
+constexpr int kTicksPerStep = 10;
+
+std::vector<QuadrotorIntegrator> make_swarm(const QuadConfig& cfg, int n) {
+  std::vector<QuadrotorIntegrator> swarm;
+  for (int i = 0; i < n; ++i) {
+    swarm.emplace_back(cfg);
+    QuadState s;
+    s.p = Vec3(2.0 * i, 0.0, 5.0);
+    s.thrust = cfg.mass * kGravity;
+    swarm.back().reset(s);
+  }
+  return swarm;
+}
+
+// Full stage: a command that keeps turning, the inner controller at 100 Hz, CVODE between ticks.
+void BM_DynamicsStage(benchmark::State& state) {
+  const QuadConfig cfg;
+  const int n = static_cast<int>(state.range(0));
+  auto swarm = make_swarm(cfg, n);
+  long step = 0;
+  for (auto _ : state) {
+    const double t = 0.1 * static_cast<double>(step++);
+    for (int i = 0; i < n; ++i) {
+      const double a = 0.5 * t + i;
+      const Vec3 v_des(2.0 * std::cos(a), 2.0 * std::sin(a), 0.3 * std::sin(2.0 * a));
+      for (int k = 0; k < kTicksPerStep; ++k) {
+        const QuadInput u = inner_control(cfg, swarm[i].state(), v_des, a);
+        swarm[i].advance(u, kTick);
+      }
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  long cv_steps = 0;
+  for (const auto& q : swarm) cv_steps += q.steps_taken();
+  state.counters["cvode_steps_per_tick"] =
+      static_cast<double>(cv_steps) / static_cast<double>(state.iterations() * n * kTicksPerStep);
+}
+
+// Reference: the same right-hand side and re-initialisation every tick, hover input, no controller.
+void BM_BareCvode(benchmark::State& state) {
+  const QuadConfig cfg;
+  const int n = static_cast<int>(state.range(0));
+  auto swarm = make_swarm(cfg, n);
+  QuadInput hover;
+  hover.thrust_cmd = cfg.mass * kGravity;
+  for (auto _ : state) {
+    for (auto& q : swarm) {
+      for (int k = 0; k < kTicksPerStep; ++k) q.advance(hover, kTick);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
+BENCHMARK(BM_DynamicsStage)->Arg(5)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BareCvode)->Arg(5)->Arg(100)->Unit(benchmark::kMillisecond);
+
+}  // namespace
