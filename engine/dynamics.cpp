@@ -119,6 +119,16 @@ struct QuadrotorIntegrator::Impl {
   std::string message;  // CVODE's last error or warning text
 
   explicit Impl(const QuadConfig& cfg) : problem{cfg, {}} {
+    try {
+      create(cfg);
+    } catch (...) {
+      release();  // the destructor does not run for a half-built Impl
+      throw;
+    }
+  }
+  ~Impl() { release(); }
+
+  void create(const QuadConfig& cfg) {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = check_ptr(N_VNew_Serial(kStateSize, ctx), "N_VNew_Serial");
     pack(state, N_VGetArrayPointer(y));
@@ -141,7 +151,7 @@ struct QuadrotorIntegrator::Impl {
     }
   }
 
-  ~Impl() {
+  void release() {
     if (cvode != nullptr) CVodeFree(&cvode);
     if (NLS != nullptr) SUNNonlinSolFree(NLS);
     if (LS != nullptr) SUNLinSolFree(LS);

@@ -367,7 +367,9 @@ TEST(InnerControl, TiltAndTorqueStayWithinLimits) {
 }
 
 TEST(LimitCommand, CapsSpeedAndAcceleration) {
-  LimitsConfig lim;  // v_max 3, a_max 2
+  LimitsConfig lim;
+  lim.v_max = 3.0;  // explicit: the cases below are built around these numbers
+  lim.a_max = 2.0;
   const double dt = 0.1;
   // Within both limits: unchanged.
   const Vec3 small(0.1, -0.1, 0.05);
