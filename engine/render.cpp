@@ -404,10 +404,13 @@ CameraRays depth_camera(const Model& m, const Data& d, int i) {
 }
 
 void render_agent(const Model& m, Data& d, int i) {
-  const RenderWorld& w = world(m);
-  const auto& s = m.cfg.sensors;
-  RTCScene scene = d.render->scene;
+  render_gray(m, d, i);
+  render_depth(m, d, i);
+}
 
+void render_gray(const Model& m, Data& d, int i) {
+  const RenderWorld& w = world(m);
+  RTCScene scene = d.render->scene;
   const CameraRays gc = gray_camera(m, d, i);
   std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(i) * gc.width * gc.height;
   const std::uint8_t* tri_gray = w.tri_gray.data();
@@ -424,7 +427,12 @@ void render_agent(const Model& m, Data& d, int i) {
       }
     });
   });
+}
 
+void render_depth(const Model& m, Data& d, int i) {
+  const RenderWorld& w = world(m);
+  const auto& s = m.cfg.sensors;
+  RTCScene scene = d.render->scene;
   const CameraRays dc = depth_camera(m, d, i);
   const std::size_t npx = static_cast<std::size_t>(dc.width) * dc.height;
   float* depth = d.depth.data() + static_cast<std::size_t>(i) * npx;

@@ -25,6 +25,8 @@ int render_packet_width(const RenderWorld& world);
 std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& m, int n_agents);
 void move_drones(const Model& m, Data& d);        // episode-level, once per tick before rendering
 void render_agent(const Model& m, Data& d, int i); // fills d.gray, d.depth for agent i
+void render_gray(const Model& m, Data& d, int i);  // the two halves of render_agent
+void render_depth(const Model& m, Data& d, int i);
 void detect_agent(const Model& m, Data& d, int i); // fills d.detections, d.detection_count
 
 // Ground truth for scoring the detector only: the drone index each gray pixel of agent i

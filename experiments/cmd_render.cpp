@@ -1,0 +1,154 @@
+// swarmsim render: one agent's frames at one control tick, as images a person can check.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/detector.hpp"
+#include "engine/render.hpp"
+#include "engine/rollout.hpp"
+#include "engine/step.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/png.hpp"
+#include "experiments/policy_factory.hpp"
+#include "experiments/results.hpp"
+#include "experiments/runner.hpp"
+
+namespace swarmsim::experiments {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RenderCommand {
+  ExperimentOptions exp;
+  int step = 0;
+  int agent = 0;
+  std::string isa;
+  std::string out;
+};
+
+// Turbo colour map (Mikhailov 2019, polynomial fit), x in [0, 1].
+void turbo(double x, std::uint8_t rgb[3]) {
+  x = std::clamp(x, 0.0, 1.0);
+  const double r = 0.13572138 + x * (4.61539260 + x * (-42.66032258 + x * (132.13108234 + x * (-152.94239396 + x * 59.28637943))));
+  const double g = 0.09140261 + x * (2.19418839 + x * (4.84296658 + x * (-14.18503333 + x * (4.27729857 + x * 2.82956604))));
+  const double b = 0.10667330 + x * (12.64194608 + x * (-60.58204836 + x * (110.36276771 + x * (-89.90310912 + x * 27.34824973))));
+  for (int c = 0; c < 3; ++c)
+    rgb[c] = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(c == 0 ? r : c == 1 ? g : b, 0.0, 1.0)));
+}
+
+// Outline of a normalised box on an RGB image.
+void draw_box(std::vector<std::uint8_t>& rgb, int w, int h, const engine::NormBox& b,
+              const std::uint8_t colour[3]) {
+  const int x0 = std::clamp(static_cast<int>(std::floor((b[0] - b[2] / 2) * w)), 0, w - 1);
+  const int x1 = std::clamp(static_cast<int>(std::ceil((b[0] + b[2] / 2) * w)) - 1, 0, w - 1);
+  const int y0 = std::clamp(static_cast<int>(std::floor((b[1] - b[3] / 2) * h)), 0, h - 1);
+  const int y1 = std::clamp(static_cast<int>(std::ceil((b[1] + b[3] / 2) * h)) - 1, 0, h - 1);
+  auto put = [&](int x, int y) { std::copy(colour, colour + 3, rgb.begin() + 3 * (static_cast<std::size_t>(y) * w + x)); };
+  for (int x = x0; x <= x1; ++x) put(x, y0), put(x, y1);
+  for (int y = y0; y <= y1; ++y) put(x0, y), put(x1, y);
+}
+
+nlohmann::json box_json(const engine::NormBox& b) {
+  return {{"x", b[0]}, {"y", b[1]}, {"size_x", b[2]}, {"size_y", b[3]}};
+}
+
+void render_command(const RenderCommand& c) {
+  ExperimentOptions opt = c.exp;
+  if (!c.isa.empty()) opt.overrides.push_back("sensors.isa=" + c.isa);
+  const Experiment e = load(opt);
+  auto policy = make_policy(e, e.policy);
+  const engine::Model m = compile_model(e, policy->reads_frames(), true);
+  if (c.agent < 0 || c.agent >= m.n_agents)
+    throw engine::ConfigError("--agent " + std::to_string(c.agent) + ": the scene has " +
+                              std::to_string(m.n_agents) + " drones");
+  engine::Data d = engine::make_data(m, e.seed);
+  engine::Data* live[] = {&d};
+  policy->begin(m, live);
+  const engine::ActFn act = [&](std::span<engine::Data* const> l) { policy->act(m, l); };
+  while (d.step < c.step) {
+    if (d.done)
+      throw engine::ConfigError("--step " + std::to_string(c.step) + ": the episode ended at step " +
+                                std::to_string(d.step));
+    engine::tick(m, live, act);
+  }
+  engine::observe(m, d);
+
+  const auto& s = m.cfg.sensors;
+  const int gw = s.gray.width, gh = s.gray.height, dw = s.depth.width, dh = s.depth.height;
+  const std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(c.agent) * gw * gh;
+  const float* depth = d.depth.data() + static_cast<std::size_t>(c.agent) * dw * dh;
+
+  std::vector<std::uint8_t> depth_rgb(static_cast<std::size_t>(dw) * dh * 3);
+  for (std::size_t p = 0; p < static_cast<std::size_t>(dw) * dh; ++p)
+    turbo(1.0 - depth[p] / s.max_range, &depth_rgb[3 * p]);  // near is red, far is blue
+
+  std::vector<int> ids;
+  engine::render_drone_ids(m, d, c.agent, ids);
+  std::vector<engine::NormBox> truth;
+  nlohmann::json truth_json = nlohmann::json::array();
+  for (const auto& b : engine::id_boxes(ids, gw, gh)) {
+    engine::NormBox n;
+    engine::normalise_box(b, gw, gh, n.data());
+    truth.push_back(n);
+    nlohmann::json j = box_json(n);
+    j["drone"] = ids[b.first];
+    j["pixels"] = b.pixels;
+    truth_json.push_back(j);
+  }
+  const float* det = d.detections.data() + static_cast<std::size_t>(c.agent) * s.max_detections * 4;
+  const int count = d.detection_count[c.agent];
+  nlohmann::json det_json = nlohmann::json::array();
+  std::vector<std::uint8_t> boxes_rgb(static_cast<std::size_t>(gw) * gh * 3);
+  for (std::size_t p = 0; p < static_cast<std::size_t>(gw) * gh; ++p)
+    std::fill_n(&boxes_rgb[3 * p], 3, gray[p]);
+  const std::uint8_t red[3] = {230, 40, 40}, green[3] = {40, 220, 60};
+  for (const auto& t : truth) draw_box(boxes_rgb, gw, gh, t, red);
+  for (int k = 0; k < count; ++k) {
+    const engine::NormBox b{det[4 * k], det[4 * k + 1], det[4 * k + 2], det[4 * k + 3]};
+    draw_box(boxes_rgb, gw, gh, b, green);
+    det_json.push_back(box_json(b));
+  }
+  const engine::DetectionScore score = engine::score_detections(det, count, truth);
+  const nlohmann::json doc = {
+      {"step", d.step},
+      {"agent", c.agent},
+      {"seed", d.seed},
+      {"isa", engine::render_isa(*m.render)},
+      {"gray_size", {gw, gh}},
+      {"detections", det_json},
+      {"ground_truth", truth_json},
+      {"precision", score.precision()},
+      {"recall", score.recall()},
+      {"note", "boxes are [x, y] centre and size normalised to the gray image; "
+               "boxes.png: green = detections, red = ground truth"}};
+
+  fs::create_directories(c.out);
+  const fs::path out(c.out);
+  write_file_atomic((out / "gray.png").string(), encode_png(gw, gh, 1, gray));
+  write_file_atomic((out / "depth.png").string(), encode_png(dw, dh, 3, depth_rgb.data()));
+  write_file_atomic((out / "boxes.png").string(), encode_png(gw, gh, 3, boxes_rgb.data()));
+  write_file_atomic((out / "boxes.json").string(), doc.dump(2) + "\n");
+  std::cout << "step " << d.step << " agent " << c.agent << ": " << count << " detections, "
+            << truth.size() << " visible drones, isa=" << engine::render_isa(*m.render) << "\n";
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  auto r = std::make_shared<RenderCommand>();
+  auto* cmd = app.add_subcommand("render", "write one agent's gray, depth and boxes at a control tick");
+  add_experiment_options(cmd, r->exp);
+  cmd->add_option("--step", r->step, "control tick to render (0 = the start)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--agent", r->agent, "agent index")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--isa", r->isa, "Embree ISA (overrides sensors.isa)")
+      ->check(CLI::IsMember({"auto", "sse4.2", "avx2", "avx512"}));
+  cmd->add_option("--out", r->out, "output folder")->required();
+  cmd->callback([r] { render_command(*r); });
+}
+
+}  // namespace swarmsim::experiments

@@ -1,0 +1,284 @@
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <vector>
+
+#include "engine/detector.hpp"
+#include "engine/digest.hpp"
+#include "engine/perception.hpp"
+#include "engine/render.hpp"
+#include "engine/rollout.hpp"
+#include "scenes/scene_loader.hpp"
+
+namespace swarmsim::engine {
+namespace {
+
+// A scene with `n` drones in a row at 5 m altitude and small frames (tests stay fast).
+EngineConfig small_config() {
+  EngineConfig cfg;
+  cfg.sensors.render = "always";
+  cfg.sensors.gray = {320, 240, 90.0};
+  cfg.sensors.depth = {96, 96, 90.0};
+  cfg.sim.start_jitter = 0.0;
+  return cfg;
+}
+
+Scene row_scene(int n) {
+  Scene s;
+  s.name = "test";
+  for (int j = 0; j < n; ++j) s.starts.push_back({0.0, 3.0 * j, 5.0});
+  s.waypoints.push_back({100.0, 0.0, 5.0});
+  return s;
+}
+
+// Puts agent j at p looking along yaw (level) and refreshes the drone geometry.
+void place(const Model& m, Data& d, int j, const Vec3& p, double yaw = 0.0) {
+  d.pos[j] = p;
+  d.heading[j] = yaw;
+  d.att[j] = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
+  move_drones(m, d);
+}
+
+Vec3 ray_dir(const CameraRays& c, int px, int py) {
+  const float u = c.u(px), v = c.v(py);
+  return {c.fwd[0] + u * c.right[0] + v * c.up[0], c.fwd[1] + u * c.right[1] + v * c.up[1],
+          c.fwd[2] + u * c.right[2] + v * c.up[2]};
+}
+
+const float* depth_of(const Model& m, const Data& d, int i) {
+  return d.depth.data() + static_cast<std::size_t>(i) * m.cfg.sensors.depth.width * m.cfg.sensors.depth.height;
+}
+
+TEST(Render, DepthMatchesRayPlane) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.mount_pitch_deg = 30.0;  // looks down at the ground
+  Scene scene = row_scene(1);
+  const Model m = compile(cfg, scene, true);
+  Data d = make_data(m, 1);
+  place(m, d, 0, {0.0, 0.0, 5.0}, 0.3);
+  render_agent(m, d, 0);
+  const CameraRays c = depth_camera(m, d, 0);
+  const float* depth = depth_of(m, d, 0);
+  int hits = 0, misses = 0;
+  for (int py = 0; py < c.height; ++py) {
+    for (int px = 0; px < c.width; ++px) {
+      const Vec3 dir = ray_dir(c, px, py);
+      const double t = dir.z() < 0 ? -double(c.org[2]) / dir.z() : 1e30;  // along the axis
+      const double expect = std::min(t, cfg.sensors.max_range);
+      ASSERT_NEAR(depth[py * c.width + px], expect, 1e-3 * std::max(1.0, expect)) << px << "," << py;
+      (t < cfg.sensors.max_range ? hits : misses)++;
+    }
+  }
+  EXPECT_GT(hits, 1000);   // both cases occur in the frame
+  EXPECT_GT(misses, 100);
+}
+
+// Ray against the infinite vertical cylinder (x - cx)^2 + (y - cy)^2 = r^2; t along `dir`.
+double ray_cylinder(const Vec3& o, const Vec3& dir, double cx, double cy, double r, double* impact) {
+  const double ox = o.x() - cx, oy = o.y() - cy;
+  const double a = dir.x() * dir.x() + dir.y() * dir.y();
+  const double b = 2 * (ox * dir.x() + oy * dir.y());
+  const double c = ox * ox + oy * oy - r * r;
+  const double disc = b * b - 4 * a * c;
+  if (disc < 0) return -1;
+  *impact = std::sqrt(std::max(0.0, c + r * r - b * b / (4 * a)));  // distance of the line to the axis
+  return (-b - std::sqrt(disc)) / (2 * a);
+}
+
+TEST(Render, DepthMatchesRayCylinderWithinOneCentimetreAt20m) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.max_range = 30.0;
+  Scene scene = row_scene(1);
+  scene.ground = false;
+  scene.cylinders.push_back({19.0, 0.5, 1.0, 10.0, 1});  // front surface about 18 m away
+  scene.cylinders.push_back({6.0, -4.0, 0.7, 10.0, 1});
+  const Model m = compile(cfg, scene, true);
+  Data d = make_data(m, 1);
+  place(m, d, 0, {0.0, 0.0, 5.0});
+  render_agent(m, d, 0);
+  const CameraRays c = depth_camera(m, d, 0);
+  const float* depth = depth_of(m, d, 0);
+  int checked = 0;
+  double worst = 0;
+  for (int py = 0; py < c.height; ++py) {
+    for (int px = 0; px < c.width; ++px) {
+      const Vec3 o(c.org[0], c.org[1], c.org[2]), dir = ray_dir(c, px, py);
+      for (const auto& cyl : scene.cylinders) {
+        double impact = 0;
+        const double t = ray_cylinder(o, dir, cyl.x, cyl.y, cyl.radius, &impact);
+        const double z = o.z() + t * dir.z();
+        // Away from the silhouette (grazing rays) and the caps.
+        if (t <= 0 || impact > 0.8 * cyl.radius || z < 0.5 || z > 9.5) continue;
+        const double err = std::abs(depth[py * c.width + px] - t) * dir.norm();  // metres along the ray
+        worst = std::max(worst, err);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 500);
+  RecordProperty("worst_error_um", static_cast<int>(worst * 1e6));
+  EXPECT_LT(worst, 0.01);
+}
+
+TEST(Render, DroneInFrontAppearsAtItsProjectionAndIsDetected) {
+  const EngineConfig cfg = small_config();
+  const Model m = compile(cfg, row_scene(2), true);
+  Data d = make_data(m, 1);
+  d.pos[1] = {8.0, 1.0, 5.5};
+  place(m, d, 0, {0.0, 0.0, 5.0});
+  render_agent(m, d, 0);
+  detect_agent(m, d, 0);
+  const CameraRays c = gray_camera(m, d, 0);
+  const Vec3 rel = d.pos[1] - Vec3(c.org[0], c.org[1], c.org[2]);
+  const Vec3 fwd(c.fwd[0], c.fwd[1], c.fwd[2]), right(c.right[0], c.right[1], c.right[2]),
+      up(c.up[0], c.up[1], c.up[2]);
+  const double u = rel.dot(right) / rel.dot(fwd), v = rel.dot(up) / rel.dot(fwd);
+  const double px = (u + c.tan_x) / c.du, py = (c.tan_y - v) / c.dv;  // continuous pixel coords
+  const int W = c.width, H = c.height;
+  const std::uint8_t drone = static_cast<std::uint8_t>(std::lround(m.scene.albedo[kDroneMaterial] * 255));
+  EXPECT_EQ(d.gray[static_cast<int>(py) * W + static_cast<int>(px)], drone);
+  ASSERT_EQ(d.detection_count[0], 1);
+  const float* box = d.detections.data();
+  EXPECT_NEAR(box[0] * W, px, 1.0);
+  EXPECT_NEAR(box[1] * H, py, 1.0);
+  const double diameter_px = 2 * m.cfg.quad.r_body / rel.dot(fwd) / c.du;
+  EXPECT_NEAR(box[2] * W, diameter_px, 2.0);
+  EXPECT_NEAR(box[3] * H, diameter_px, 2.0);
+
+  std::vector<int> ids;
+  render_drone_ids(m, d, 0, ids);
+  std::vector<NormBox> truth;
+  for (const auto& b : id_boxes(ids, W, H)) {
+    NormBox n;
+    normalise_box(b, W, H, n.data());
+    truth.push_back(n);
+  }
+  ASSERT_EQ(truth.size(), 1u);
+  const DetectionScore s = score_detections(box, 1, truth);
+  EXPECT_EQ(s.true_positives, 1);
+  EXPECT_GT(box_iou({box[0], box[1], box[2], box[3]}, truth[0]), 0.99);
+}
+
+TEST(Render, DroneBehindCylinderIsNeitherDetectedNorNeighbour) {
+  const EngineConfig cfg = small_config();
+  Scene scene = row_scene(4);
+  scene.cylinders.push_back({5.0, 0.0, 1.0, 10.0, 1});
+  const Model m = compile(cfg, scene, true);
+  Data d = make_data(m, 1);
+  d.pos[1] = {9.0, 0.0, 5.0};   // hidden behind the trunk
+  d.pos[2] = {0.0, 6.0, 5.0};   // 90 deg off the line of sight, outside omega / 2 = 60 deg
+  d.pos[3] = {6.0, 4.0, 5.0};   // in the open, inside the sector: the control case
+  place(m, d, 0, {0.0, 0.0, 5.0});
+  render_agent(m, d, 0);
+  detect_agent(m, d, 0);
+  std::vector<int> ids;
+  render_drone_ids(m, d, 0, ids);
+  const auto seen = id_boxes(ids, cfg.sensors.gray.width, cfg.sensors.gray.height);
+  ASSERT_EQ(seen.size(), 1u);  // only drone 3 has visible pixels
+  EXPECT_EQ(d.detection_count[0], 1);
+  EXPECT_FALSE(in_fov(m, d, 0, 1));
+  EXPECT_FALSE(in_fov(m, d, 0, 2));
+  EXPECT_TRUE(in_fov(m, d, 0, 3));
+  neighbour_set(m, d);
+  ASSERT_EQ(d.nb_offset[1] - d.nb_offset[0], 1);
+  EXPECT_EQ(d.nb_index[d.nb_offset[0]], 3);
+}
+
+TEST(Render, DetectorSplitsComponentsAndSortsBySize) {
+  const int W = 12, H = 6;
+  std::vector<std::uint8_t> img(W * H, 10);
+  auto fill = [&](int x0, int y0, int x1, int y1) {
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) img[y * W + x] = 200;
+  };
+  fill(0, 0, 1, 1);    // 4 px
+  fill(4, 1, 7, 4);    // 16 px
+  fill(9, 5, 9, 5);    // 1 px, below min_pixels
+  img[2 * W + 8] = 200;  // touches the big one: joins it (U-shapes merge through union-find)
+  img[0 * W + 11] = 200, img[1 * W + 11] = 200, img[1 * W + 10] = 200, img[0 * W + 9] = 200,
+  img[1 * W + 9] = 200;
+  const auto comps = find_components(img.data(), W, H, 200, 2);
+  ASSERT_EQ(comps.size(), 3u);
+  EXPECT_EQ(comps[0].pixels, 17);
+  EXPECT_EQ(comps[0].x1, 8);
+  EXPECT_EQ(comps[1].pixels, 5);
+  EXPECT_EQ(comps[2].pixels, 4);
+  float n[4];
+  normalise_box(comps[2], W, H, n);
+  EXPECT_FLOAT_EQ(n[0], 1.0f / W);
+  EXPECT_FLOAT_EQ(n[2], 2.0f / W);
+}
+
+TEST(Render, NoiseIsSeededAndDropoutRemovesBoxes) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.depth_noise = 0.05;
+  const Model clean_m = compile(small_config(), row_scene(2), true);
+  const Model noisy_m = compile(cfg, row_scene(2), true);
+  auto frame = [&](const Model& m, std::uint64_t seed) {
+    Data d = make_data(m, seed);
+    d.pos[1] = {8.0, 0.0, 5.0};
+    place(m, d, 0, {0.0, 0.0, 5.0});
+    render_agent(m, d, 0);
+    detect_agent(m, d, 0);
+    return d;
+  };
+  const Data a = frame(noisy_m, 7), b = frame(noisy_m, 7), c = frame(noisy_m, 8), clean = frame(clean_m, 7);
+  EXPECT_EQ(a.depth, b.depth);
+  EXPECT_NE(a.depth, c.depth);
+  EXPECT_NE(a.depth, clean.depth);
+  EXPECT_EQ(clean.detection_count[0], 1);
+  cfg.sensors.depth_noise = 0.0;
+  cfg.sensors.detection_dropout = 1.0;
+  EXPECT_EQ(frame(compile(cfg, row_scene(2), true), 7).detection_count[0], 0);
+}
+
+TEST(Render, IsaIsPinnedAndNamed) {
+  const Model m = compile(small_config(), row_scene(1), true);
+  const std::string isa = render_isa(*m.render);
+  EXPECT_TRUE(isa == "avx512" || isa == "avx2" || isa == "sse4.2") << isa;
+  EngineConfig cfg = small_config();
+  cfg.sensors.isa = "sse4.2";
+  const Model m4 = compile(cfg, row_scene(1), true);
+  EXPECT_EQ(render_isa(*m4.render), "sse4.2");
+  EXPECT_EQ(render_packet_width(*m4.render), 4);
+}
+
+// Frames of a few ticks of the forest, hashed; the swarm flies towards its first waypoint.
+std::string forest_frame_digest(int threads, const std::string& isa = "auto") {
+  EngineConfig cfg = small_config();
+  cfg.sensors.isa = isa;
+  const Scene scene = scenes::load_scene(std::string(SWARMSIM_SOURCE_DIR) + "/scenes/forest.yaml");
+  const Model m = compile(cfg, scene, true);
+  std::vector<Data> eps;
+  eps.push_back(make_data(m, 3));
+  eps.push_back(make_data(m, 4));
+  std::vector<Data*> live{&eps[0], &eps[1]};
+  Digest digest;
+  const ActFn act = [&](std::span<Data* const> l) {
+    for (Data* d : l)
+      for (int i = 0; i < d->n; ++i) d->action[i] = 2.0 * reference_direction(m, *d, i);
+  };
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  for (int t = 0; t < 4; ++t) {
+    tick(m, live, act);
+    for (const Data* d : live) {
+      digest.update(d->gray);
+      digest.update(d->depth);
+      digest.update(d->detections);
+      digest.update(d->detection_count);
+    }
+  }
+  omp_set_num_threads(saved);
+  return digest.hex();
+}
+
+TEST(Render, FrameDigestsRepeatAcrossRunsAndThreads) {
+  const std::string one = forest_frame_digest(1);
+  EXPECT_EQ(one, forest_frame_digest(1));
+  EXPECT_EQ(one, forest_frame_digest(2));
+}
+
+}  // namespace
+}  // namespace swarmsim::engine
