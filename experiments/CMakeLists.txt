@@ -4,9 +4,11 @@ add_library(swarmsim_cli
   policy_factory.cpp
   results.cpp
   cmd_run.cpp
+  cmd_render.cpp
+  png.cpp
 )
 target_link_libraries(swarmsim_cli PUBLIC swarmsim_engine swarmsim_scenes swarmsim_policies
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
+  CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
 
 add_executable(swarmsim main.cpp)
 target_link_libraries(swarmsim PRIVATE swarmsim_cli)

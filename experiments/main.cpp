@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{"swarmsim: deterministic multi-drone swarm simulation and imitation learning"};
   app.require_subcommand(1);
   experiments::add_run_commands(app);
+  experiments::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
