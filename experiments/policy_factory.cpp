@@ -1,5 +1,6 @@
 #include "experiments/policy_factory.hpp"
 
+#include "expert/expert_policy.hpp"
 #include "policies/baselines.hpp"
 
 namespace swarmsim::experiments {
@@ -7,6 +8,7 @@ namespace swarmsim::experiments {
 std::unique_ptr<policies::Policy> make_policy(const Experiment& e, const std::string& spec) {
   if (spec == "goal") return std::make_unique<policies::GoalPolicy>(e.goal);
   if (spec == "flocking") return std::make_unique<policies::FlockingPolicy>(e.flocking);
+  if (spec == "expert") return std::make_unique<expert::ExpertPolicy>(e.expert);
   throw engine::ConfigError("--policy '" + spec +
                             "': expected goal, flocking, expert or student:WEIGHTS");
 }

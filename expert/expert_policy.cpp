@@ -1,0 +1,162 @@
+#include "expert/expert_policy.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "engine/perception.hpp"
+
+namespace swarmsim::expert {
+
+namespace {
+
+// The previous controls advanced by one tick; the last step holds zero acceleration.
+std::vector<double> shifted(const std::vector<double>& u) {
+  std::vector<double> s(u.size(), 0.0);
+  if (u.size() > 3) std::copy(u.begin() + 3, u.end(), s.begin());
+  return s;
+}
+
+Plan plan_from(const ExpertConfig& cfg, const std::vector<double>& x, bool solved) {
+  Solution view;
+  view.x = x;
+  Plan plan;
+  plan.command = view.v(cfg.command_step);
+  plan.positions.resize(cfg.horizon);
+  for (int l = 1; l <= cfg.horizon; ++l) plan.positions[l - 1] = view.p(l);
+  plan.solved = solved;
+  return plan;
+}
+
+// Full deceleration per axis, then hover: the plan DAgger sees while the agent brakes.
+Plan brake_plan(const ExpertConfig& cfg, const Problem& pr) {
+  std::vector<double> u(3 * cfg.horizon, 0.0);
+  Vec3 v = pr.v0;
+  for (int l = 0; l < cfg.horizon; ++l)
+    for (int c = 0; c < 3; ++c) {
+      u[3 * l + c] = std::clamp(-v[c] / cfg.dt, -cfg.u_max, cfg.u_max);
+      v[c] += cfg.dt * u[3 * l + c];
+    }
+  Plan plan = plan_from(cfg, rollout(cfg, pr.p0, pr.v0, u), false);
+  plan.command = Vec3::Zero();
+  return plan;
+}
+
+ObstacleShape shape_of(const engine::Scene& s, const engine::ObstacleRef& r) {
+  ObstacleShape o;
+  if (r.kind == engine::ObstacleRef::kCylinder) {
+    const engine::Cylinder& c = s.cylinders[r.index];
+    o.kind = ObstacleShape::kCylinder;
+    o.a = {c.x, c.y, c.radius};
+    o.b = Vec3::Zero();
+  } else {
+    const engine::Box& b = s.boxes[r.index];
+    o.kind = ObstacleShape::kBox;
+    o.a = engine::to_vec(b.min);
+    o.b = engine::to_vec(b.max);
+  }
+  return o;
+}
+
+}  // namespace
+
+Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engine::Data& d, int i,
+                     const WarmStart& warm) {
+  Problem pr;
+  pr.p0 = d.pos[i];
+  pr.v0 = d.vel[i];
+  pr.goal = engine::to_vec(engine::current_waypoint(m, d, i));
+  // Nearest neighbours of N_i(t) first (ties by id, nb_index is ascending).
+  std::vector<int> nb(d.nb_index.begin() + d.nb_offset[i], d.nb_index.begin() + d.nb_offset[i + 1]);
+  std::stable_sort(nb.begin(), nb.end(), [&](int a, int b) {
+    return (d.pos[a] - pr.p0).squaredNorm() < (d.pos[b] - pr.p0).squaredNorm();
+  });
+  if (static_cast<int>(nb.size()) > cfg.max_neighbours) nb.resize(cfg.max_neighbours);
+  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j]});
+  if (!m.obstacles.empty() && cfg.max_obstacles > 0) {
+    std::vector<engine::ObstacleRef> refs;
+    m.obstacles.near(m.scene, pr.p0, cfg.obstacle_range, refs);
+    if (static_cast<int>(refs.size()) > cfg.max_obstacles) refs.resize(cfg.max_obstacles);
+    for (const engine::ObstacleRef& r : refs) pr.obstacles.push_back(shape_of(m.scene, r));
+  }
+  if (!warm.u.empty()) pr.warm_u = shifted(warm.u);
+  return pr;
+}
+
+Plan make_plan(const ExpertConfig& cfg, const Problem& pr, const Solution& s, WarmStart& warm) {
+  if (s.ok()) {
+    warm.u.resize(3 * cfg.horizon);
+    for (int l = 0; l < cfg.horizon; ++l)
+      for (int c = 0; c < 3; ++c) warm.u[3 * l + c] = s.u(l)[c];
+    warm.age = 0;
+    return plan_from(cfg, s.x, true);
+  }
+  // The problem's warm start is the previous plan already shifted to this tick.
+  if (!warm.u.empty() && warm.age + 1 + cfg.command_step < cfg.horizon) {
+    warm.u = pr.warm_u;
+    ++warm.age;
+    return plan_from(cfg, rollout(cfg, pr.p0, pr.v0, warm.u), false);
+  }
+  warm = WarmStart{};
+  return brake_plan(cfg, pr);
+}
+
+ExpertPolicy::ExpertPolicy(const ExpertConfig& cfg)
+    : cfg_(cfg), pool_(std::make_unique<SolverPool>(cfg)) {
+  if (cfg.command_step > cfg.horizon)
+    throw engine::ConfigError("expert.command_step: must not exceed expert.horizon");
+}
+
+void ExpertPolicy::begin(const engine::Model& m, std::span<engine::Data* const> episodes) {
+  for (engine::Data* d : episodes) {
+    if (d->slot >= static_cast<int>(warm_.size())) warm_.resize(d->slot + 1);
+    warm_[d->slot].assign(d->n, WarmStart{});
+  }
+}
+
+WarmStart& ExpertPolicy::warm(const engine::Data& d, int i) {
+  if (d.slot >= static_cast<int>(warm_.size())) warm_.resize(d.slot + 1);
+  std::vector<WarmStart>& w = warm_[d.slot];
+  if (static_cast<int>(w.size()) < d.n) w.resize(d.n);
+  return w[i];
+}
+
+std::vector<std::vector<Plan>> ExpertPolicy::plan(const engine::Model& m,
+                                                  std::span<engine::Data* const> live) {
+  problems_.clear();
+  for (engine::Data* d : live)
+    for (int i = 0; i < d->n; ++i)
+      if (!d->crashed[i]) problems_.push_back(make_problem(cfg_, m, *d, i, warm(*d, i)));
+  solutions_.assign(problems_.size(), Solution{});
+  pool_->solve(problems_, solutions_);
+  std::vector<std::vector<Plan>> plans(live.size());
+  std::size_t k = 0;
+  for (std::size_t e = 0; e < live.size(); ++e) {
+    engine::Data& d = *live[e];
+    plans[e].resize(d.n);
+    for (int i = 0; i < d.n; ++i) {
+      if (d.crashed[i]) continue;
+      plans[e][i] = make_plan(cfg_, problems_[k], solutions_[k], warm(d, i));
+      if (!plans[e][i].solved) ++d.policy_failures;
+      ++k;
+    }
+  }
+  return plans;
+}
+
+Plan ExpertPolicy::plan_agent(const engine::Model& m, engine::Data& d, int i) {
+  WarmStart& w = warm(d, i);
+  const Problem pr = make_problem(cfg_, m, d, i, w);
+  Solution s;
+  pool_->solve(std::span<const Problem>(&pr, 1), std::span<Solution>(&s, 1));
+  Plan plan = make_plan(cfg_, pr, s, w);
+  if (!plan.solved) ++d.policy_failures;
+  return plan;
+}
+
+void ExpertPolicy::act(const engine::Model& m, std::span<engine::Data* const> live) {
+  const std::vector<std::vector<Plan>> plans = plan(m, live);
+  for (std::size_t e = 0; e < live.size(); ++e)
+    for (int i = 0; i < live[e]->n; ++i) live[e]->action[i] = plans[e][i].command;
+}
+
+}  // namespace swarmsim::expert
