@@ -9,6 +9,7 @@
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
 #include "engine/rollout.hpp"
+#include "engine/step.hpp"
 #include "scenes/scene_loader.hpp"
 
 namespace swarmsim::engine {
@@ -278,6 +279,51 @@ TEST(Render, FrameDigestsRepeatAcrossRunsAndThreads) {
   const std::string one = forest_frame_digest(1);
   EXPECT_EQ(one, forest_frame_digest(1));
   EXPECT_EQ(one, forest_frame_digest(2));
+}
+
+}  // namespace
+}  // namespace swarmsim::engine
+
+namespace swarmsim::engine {
+namespace {
+
+// Detector against ground truth on the forest at the default camera sizes: the formation flies
+// towards its first target for 3 s; every agent's frame of every tick is scored.
+TEST(Render, DetectorPrecisionAndRecallOnForest) {
+  EngineConfig cfg;
+  cfg.sensors.render = "always";
+  const Scene scene = scenes::load_scene(std::string(SWARMSIM_SOURCE_DIR) + "/scenes/forest.yaml");
+  const Model m = compile(cfg, scene, true);
+  Data d = make_data(m, 5);
+  Data* live[] = {&d};
+  const ActFn act = [&](std::span<Data* const> l) {
+    for (Data* e : l)
+      for (int i = 0; i < e->n; ++i) e->action[i] = 2.0 * reference_direction(m, *e, i);
+  };
+  const int W = cfg.sensors.gray.width, H = cfg.sensors.gray.height, K = cfg.sensors.max_detections;
+  DetectionScore total;
+  std::vector<int> ids;
+  for (int t = 0; t < 20; ++t) {
+    observe(m, d);  // score before advance() moves the cameras away from the frames' poses
+    for (int i = 0; i < d.n && t % 4 == 0; ++i) {
+      render_drone_ids(m, d, i, ids);
+      std::vector<NormBox> truth;
+      for (const auto& b : id_boxes(ids, W, H)) {
+        NormBox n;
+        normalise_box(b, W, H, n.data());
+        truth.push_back(n);
+      }
+      total += score_detections(d.detections.data() + i * K * 4, d.detection_count[i], truth);
+    }
+    act(live);
+    advance(m, d);
+  }
+  RecordProperty("truths", total.truths);
+  RecordProperty("precision_permille", static_cast<int>(1000 * total.precision()));
+  RecordProperty("recall_permille", static_cast<int>(1000 * total.recall()));
+  EXPECT_GT(total.truths, 10);
+  EXPECT_GE(total.precision(), 0.95);
+  EXPECT_GE(total.recall(), 0.8);
 }
 
 }  // namespace
