@@ -65,7 +65,7 @@ struct QuadConfig {
 // Section 2.1 of the paper: tanh speed limit and acceleration limit of the command.
 struct LimitsConfig {
   double v_max = 3.0;  // m/s
-  double a_max = 2.0;  // m/s^2
+  double a_max = 4.0;  // m/s^2
   template <class V>
   void visit(V& v) {
     v("v_max", v_max, Range{0.01, 100});

@@ -22,14 +22,17 @@ void tick(const Model& m, std::span<Data* const> live, const ActFn& act) {
   const auto pairs = agent_pairs(live);
   const int n_live = static_cast<int>(live.size());
   const int n_pairs = static_cast<int>(pairs.size());
-#pragma omp parallel for schedule(dynamic, 1)
+  // A fork-join costs more than a few agents' work when nothing is rendered.
+  constexpr int kMinPairs = 16;
+  const bool wide = m.render_frames || n_pairs >= kMinPairs;
+#pragma omp parallel for schedule(dynamic, 1) if (wide)
   for (int e = 0; e < n_live; ++e) begin_observe(m, *live[e]);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (wide)
   for (int k = 0; k < n_pairs; ++k) observe_agent(m, *live[pairs[k].first], pairs[k].second);
   act(live);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (wide)
   for (int k = 0; k < n_pairs; ++k) advance_agent(m, *live[pairs[k].first], pairs[k].second);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (wide)
   for (int e = 0; e < n_live; ++e) end_advance(m, *live[e]);
 }
 

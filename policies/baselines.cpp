@@ -19,21 +19,28 @@ Vec3 FlockingPolicy::command(const engine::Model& m, const engine::Data& d, int 
   Vec3 migrate = cfg_.v_ref * engine::reference_direction(m, d, i);
   Vec3 social = Vec3::Zero();
   Vec3 mean_v = Vec3::Zero();
-  const int begin = d.nb_offset[i], end = d.nb_offset[i + 1];
-  for (int k = begin; k < end; ++k) {
-    const int j = d.nb_index[k];
+  int count = 0;
+  auto react = [&](int j) {
     const Vec3 away = p - d.pos[j];
     const double dist = std::max(away.norm(), 1e-6);
     const double gap = dist - cfg_.d_ref;
-    social += (gap < 0 ? -cfg_.k_rep * gap : -cfg_.k_att * gap) * away / dist;
+    social += (gap < 0 ? -cfg_.k_rep * gap / dist : -cfg_.k_att * gap) * away / dist;
     mean_v += d.vel[j];
+    ++count;
+  };
+  if (cfg_.omnidirectional) {
+    for (int j = 0; j < d.n; ++j)
+      if (j != i && !d.crashed[j] && (d.pos[j] - p).norm() <= m.cfg.fov.range) react(j);
+  } else {
+    for (int k = d.nb_offset[i]; k < d.nb_offset[i + 1]; ++k) react(d.nb_index[k]);
   }
-  if (end > begin) social += cfg_.k_align * (mean_v / (end - begin) - d.vel[i]);
+  if (count > 0) social += cfg_.k_align * (mean_v / count - d.vel[i]);
   thread_local std::vector<engine::ObstacleRef> near;
-  m.obstacles.near(m.scene, p, cfg_.obs_range, near);
+  const Vec3 ahead = p + cfg_.lookahead * d.vel[i];
+  m.obstacles.near(m.scene, ahead, cfg_.obs_range, near);
   Vec3 push = Vec3::Zero();
   for (const auto& o : near) {
-    Vec3 n = engine::obstacle_normal(m.scene, o, p);
+    Vec3 n = engine::obstacle_normal(m.scene, o, ahead);
     n.z() = 0;
     if (n.norm() < 1e-9) continue;
     n.normalize();

@@ -18,12 +18,14 @@ struct GoalConfig {
 struct FlockingConfig {
   double v_ref = 2.0;        // m/s, migration speed
   double d_ref = 2.4;        // m, preferred spacing
-  double k_rep = 1.5;        // 1/s, repulsion gain below d_ref
+  double k_rep = 3.0;        // 1/s, repulsion gain below d_ref
   double k_att = 0.3;        // 1/s, attraction gain above d_ref
   double k_align = 0.4;      // alignment (velocity friction) gain
-  double k_obs = 2.5;        // 1/s, obstacle repulsion gain
-  double obs_range = 3.0;    // m, obstacles closer than this push
+  double k_obs = 3.0;        // 1/s, obstacle repulsion gain
+  double obs_range = 2.0;    // m, obstacles closer than this push
+  double lookahead = 0.8;    // s, obstacles are judged from where the drone will be
   double slip = 1.0;         // share of the migration pushed around an obstacle instead of into it
+  bool omnidirectional = true;  // privileged: react to every drone within fov.range, not only N_i
   template <class V>
   void visit(V& v) {
     v("v_ref", v_ref, engine::Range{0.01, 50});
@@ -33,7 +35,9 @@ struct FlockingConfig {
     v("k_align", k_align, engine::Range{0, 10});
     v("k_obs", k_obs, engine::Range{0, 100});
     v("obs_range", obs_range, engine::Range{0, 100});
+    v("lookahead", lookahead, engine::Range{0, 10});
     v("slip", slip, engine::Range{0, 1});
+    v("omnidirectional", omnidirectional);
   }
 };
 
