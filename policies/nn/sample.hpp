@@ -1,0 +1,56 @@
+// What the student learns from: sequences of observations with expert labels (one agent's
+// track, or a piece of it), the input normalisation fitted on them, and the conversion of raw
+// observations into the network's normalised Inputs.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/data.hpp"
+#include "policies/nn/network.hpp"
+#include "policies/student_config.hpp"
+
+namespace swarmsim::policies {
+
+// One agent's consecutive control ticks. Depth is stored already pooled to the student's
+// depth_height x depth_width (see pool_depth), so a tick costs ~4 KB instead of ~200 KB.
+struct Sequence {
+  int ticks = 0;
+  int max_boxes = 8;                 // K, boxes per tick in `detections`
+  std::vector<float> detections;     // (ticks * K * 4) [x, y, size_x, size_y] in [0, 1]
+  std::vector<int> detection_count;  // (ticks) valid boxes, <= K
+  std::vector<float> depth;          // (ticks * depth_height * depth_width) m, pooled
+  std::vector<float> imu;            // (ticks * engine::kImuSize) see engine::kImuSize
+  std::vector<float> actions;        // (ticks * 3) m/s, expert labels
+  // Appends one tick; `depth_pooled` has depth_height * depth_width values.
+  void push_back(std::span<const float> boxes, int count, std::span<const float> depth_pooled,
+                 std::span<const float> imu_tick, const engine::Vec3& action);
+};
+
+// Per-feature affine normalisation x -> (x - mean) / std, fitted on training data.
+struct InputStats {
+  std::array<float, nn::kBoxSize> box_mean{}, box_std{1, 1, 1, 1};
+  float depth_mean = 0, depth_std = 1;
+  std::array<float, engine::kImuSize> imu_mean{}, imu_std{};
+  InputStats() { imu_std.fill(1); }
+  bool operator==(const InputStats&) const = default;
+};
+
+// Mean and standard deviation over every tick (boxes: over valid boxes) of `data`, summed in
+// sequence order; a constant feature gets std 1.
+InputStats fit_stats(std::span<const Sequence> data);
+
+// Pools a raw h x w depth frame (row-major, metres) to cfg.depth_height x cfg.depth_width by
+// min or mean over equal-as-possible blocks. Throws engine::ConfigError if the frame is smaller.
+void pool_depth(const float* raw, int height, int width, const StudentConfig& cfg, float* out);
+
+// Sizes `in` for `columns` columns with `boxes` valid boxes in total; then fill columns in order.
+template <class T>
+void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int depth_pixels);
+template <class T>
+void fill_column(nn::Inputs<T>& in, const InputStats& st, int column, const float* boxes,
+                 int count, const float* depth_pooled, int depth_pixels, const float* imu);
+
+}  // namespace swarmsim::policies

@@ -1,0 +1,67 @@
+// Supervised training of the student on expert-labelled sequences (loss of eq. 11) with Adam.
+// Sequences are cut into chunks of TrainConfig::chunk_ticks loss-carrying ticks, each preceded by
+// up to window-1 context ticks, so every tick's branch features are computed once per chunk and
+// shared by all the windows that contain it. A minibatch is split into fixed tasks of
+// task_chunks chunks; each task's gradient goes to its own buffer and the buffers are summed in
+// task order, so the weights after training are bit-identical for any thread count.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "policies/nn/network.hpp"
+#include "policies/nn/sample.hpp"
+#include "policies/weights.hpp"
+
+namespace swarmsim::policies {
+
+struct TrainReport {
+  int epochs = 0;                   // epochs run (early stop may cut them short)
+  int best_epoch = -1;              // epoch whose weights were kept
+  std::vector<double> train_loss;   // (epochs) mean loss per agent-step, dropout on
+  std::vector<double> val_loss;     // (epochs) mean loss per agent-step, dropout off
+  long long samples = 0;            // loss-carrying agent-steps trained on
+  double seconds = 0;               // wall time of the training epochs
+};
+
+class Trainer {
+ public:
+  // A piece of a sequence: loss on ticks [start, start + ticks), inputs from start - context.
+  struct Chunk {
+    int seq, start, ticks, context;
+  };
+
+  // Fresh network: parameters initialised from cfg.train.seed, stats fitted at the first fit().
+  Trainer(const StudentConfig& cfg, double v_max);
+  // Continues from saved weights (keeps their normalisation).
+  explicit Trainer(Weights w);
+
+  // Trains on `data` (validation split by TrainConfig::val_fraction, per sequence); keeps the
+  // weights of the best validation epoch. `threads` OpenMP threads; the result does not depend
+  // on it.
+  TrainReport fit(std::span<const Sequence> data, int threads);
+  // Mean loss per agent-step with dropout off.
+  double evaluate(std::span<const Sequence> data, int threads) const;
+  // Network outputs (ticks * 3, m/s) of one whole sequence, dropout off.
+  std::vector<float> predict(const Sequence& s) const;
+
+  const Weights& weights() const { return w_; }
+  const nn::Network& network() const { return net_; }
+
+ private:
+  std::vector<Chunk> chunks(std::span<const Sequence> data, std::span<const int> seqs) const;
+  void make_batch(std::span<const Sequence> data, std::span<const Chunk> task, bool train,
+                  int epoch, nn::Batch<float>& b) const;
+  // Loss summed over the task's loss ticks; adds d(loss * scale)/dparams into g if non-null.
+  double task_loss(std::span<const Sequence> data, std::span<const Chunk> task, bool train,
+                   int epoch, double scale, float* g, nn::Tape<float>& tape) const;
+  double mean_loss(std::span<const Sequence> data, std::span<const Chunk> all, int threads) const;
+
+  Weights w_;
+  nn::Network net_;
+  bool stats_fitted_ = false;
+};
+
+}  // namespace swarmsim::policies

@@ -1,0 +1,168 @@
+#include "policies/weights.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include <xxhash.h>
+
+#include "engine/config_io.hpp"
+#include "policies/nn/network.hpp"
+
+namespace swarmsim::policies {
+
+namespace {
+
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+void put_floats(std::string& out, const float* v, std::size_t n) {
+  out.append(reinterpret_cast<const char*>(v), n * sizeof(float));
+}
+
+// Sequential reader over the file bytes; running past the end is a truncated file.
+struct Reader {
+  const std::string& bytes;
+  const std::string& path;
+  std::size_t at = 0;
+  std::size_t end;
+  void need(std::size_t n) const {
+    if (end - at < n) throw engine::ConfigError(path + ": truncated student weight file");
+  }
+  template <class T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, bytes.data() + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  void get_floats(float* v, std::size_t n) {
+    if (n > (end - at) / sizeof(float)) need(n * sizeof(float));
+    std::memcpy(v, bytes.data() + at, n * sizeof(float));
+    at += n * sizeof(float);
+  }
+};
+
+constexpr std::size_t kStatsFloats = 2 * nn::kBoxSize + 2 + 2 * engine::kImuSize;
+
+void pack_stats(const InputStats& s, float* f) {
+  std::size_t k = 0;
+  for (float v : s.box_mean) f[k++] = v;
+  for (float v : s.box_std) f[k++] = v;
+  f[k++] = s.depth_mean;
+  f[k++] = s.depth_std;
+  for (float v : s.imu_mean) f[k++] = v;
+  for (float v : s.imu_std) f[k++] = v;
+}
+
+InputStats unpack_stats(const float* f) {
+  InputStats s;
+  std::size_t k = 0;
+  for (float& v : s.box_mean) v = f[k++];
+  for (float& v : s.box_std) v = f[k++];
+  s.depth_mean = f[k++];
+  s.depth_std = f[k++];
+  for (float& v : s.imu_mean) v = f[k++];
+  for (float& v : s.imu_std) v = f[k++];
+  return s;
+}
+
+// The architecture part of a config as YAML (everything but the training settings).
+YAML::Node architecture(const StudentConfig& c) {
+  YAML::Node n = YAML::Load(engine::write_config(c));
+  n.remove("train");
+  return n;
+}
+
+}  // namespace
+
+void save_weights(const std::string& path, const Weights& w) {
+  const nn::Network net(w.config, w.v_max);
+  if (w.params.size() != net.size())
+    throw engine::ConfigError(path + ": refusing to save " + std::to_string(w.params.size()) +
+                              " parameters for an architecture of " + std::to_string(net.size()));
+  std::string out(kWeightsMagic, sizeof(kWeightsMagic));
+  put(out, kWeightsVersion);
+  const std::string yaml = engine::write_config(w.config);
+  put(out, std::uint64_t(yaml.size()));
+  out += yaml;
+  put(out, w.v_max);
+  float stats[kStatsFloats];
+  pack_stats(w.stats, stats);
+  put_floats(out, stats, kStatsFloats);
+  put(out, std::uint64_t(w.params.size()));
+  put_floats(out, w.params.data(), w.params.size());
+  put(out, std::uint64_t(XXH3_64bits(out.data(), out.size())));
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(out.data(), std::streamsize(out.size()));
+    if (!f) throw engine::ConfigError(path + ": cannot write student weight file");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw engine::ConfigError(path + ": cannot move the student weight file into place");
+}
+
+Weights load_weights(const std::string& path, const StudentConfig* expect) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw engine::ConfigError(path + ": cannot open student weight file");
+  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (bytes.size() < sizeof(kWeightsMagic) ||
+      std::memcmp(bytes.data(), kWeightsMagic, sizeof(kWeightsMagic)) != 0)
+    throw engine::ConfigError(path + ": not a student weight file (bad magic)");
+  Reader r{bytes, path, sizeof(kWeightsMagic), bytes.size()};
+  const auto version = r.get<std::uint32_t>();
+  if (version != kWeightsVersion)
+    throw engine::ConfigError(path + ": student weight file version " + std::to_string(version) +
+                              ", this build reads version " + std::to_string(kWeightsVersion));
+  if (bytes.size() < r.at + 8) throw engine::ConfigError(path + ": truncated student weight file");
+  r.end = bytes.size() - 8;  // the checksum trails everything it covers
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + r.end, 8);
+  if (stored != XXH3_64bits(bytes.data(), r.end))
+    throw engine::ConfigError(path + ": student weight file is corrupt or truncated (checksum mismatch)");
+
+  Weights w;
+  const auto yaml_size = r.get<std::uint64_t>();
+  r.need(yaml_size);
+  const std::string yaml = bytes.substr(r.at, yaml_size);
+  r.at += yaml_size;
+  try {
+    w.config = engine::read_config<StudentConfig>(YAML::Load(yaml), path + " (embedded student config)");
+  } catch (const YAML::Exception& e) {
+    throw engine::ConfigError(path + ": unreadable embedded student config: " + e.what());
+  }
+  w.v_max = r.get<double>();
+  float stats[kStatsFloats];
+  r.get_floats(stats, kStatsFloats);
+  w.stats = unpack_stats(stats);
+  const auto n = r.get<std::uint64_t>();
+  const nn::Network net(w.config, w.v_max);
+  if (n != net.size())
+    throw engine::ConfigError(path + ": holds " + std::to_string(n) + " parameters, its architecture needs " +
+                              std::to_string(net.size()));
+  w.params.resize(n);
+  r.get_floats(w.params.data(), n);
+  if (r.at != r.end) throw engine::ConfigError(path + ": trailing bytes in student weight file");
+
+  if (expect) {
+    const YAML::Node mine = architecture(w.config), want = architecture(*expect);
+    for (auto it = want.begin(); it != want.end(); ++it) {
+      const std::string key = it->first.as<std::string>();
+      YAML::Emitter a, b;
+      a << mine[key];
+      b << it->second;
+      if (std::string(a.c_str()) != b.c_str())
+        throw engine::ConfigError(path + ": architecture mismatch at student." + key + ": file has " +
+                                  a.c_str() + ", config has " + b.c_str());
+    }
+  }
+  return w;
+}
+
+}  // namespace swarmsim::policies

@@ -1,0 +1,34 @@
+// Student weight files: a versioned little-endian binary that carries everything needed to
+// rebuild the network (architecture, v_max, input normalisation), then the parameters and an
+// XXH3-64 checksum. Layout (version 1):
+//   "SWSTUDNT" | u32 version | u64 n, n bytes of StudentConfig YAML | f64 v_max |
+//   f32 x 46 InputStats (box mean 4, box std 4, depth mean, depth std, imu mean 18, imu std 18) |
+//   u64 n, n x f32 parameters (order of nn::Network's allocation) | u64 XXH3-64 of all before.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "policies/nn/sample.hpp"
+#include "policies/student_config.hpp"
+
+namespace swarmsim::policies {
+
+inline constexpr char kWeightsMagic[8] = {'S', 'W', 'S', 'T', 'U', 'D', 'N', 'T'};
+inline constexpr std::uint32_t kWeightsVersion = 1;
+
+struct Weights {
+  StudentConfig config;       // architecture (and the training settings it was made with)
+  double v_max = 3.0;         // m/s, output scale of tanh
+  InputStats stats;
+  std::vector<float> params;  // (nn::Network(config, v_max).size())
+};
+
+// Writes atomically (temporary file + rename); throws engine::ConfigError naming the file.
+void save_weights(const std::string& path, const Weights& w);
+// Throws engine::ConfigError naming the file when it is missing, truncated, corrupt, of another
+// version, or its parameter count does not match its architecture; and, when `expect` is given,
+// when its architecture differs from *expect (training settings are not compared).
+Weights load_weights(const std::string& path, const StudentConfig* expect = nullptr);
+
+}  // namespace swarmsim::policies

@@ -1,0 +1,55 @@
+// Shared fixtures of the student tests: a tiny architecture and synthetic sequences.
+#pragma once
+
+#include <vector>
+
+#include "engine/rng.hpp"
+#include "policies/nn/sample.hpp"
+#include "policies/student_config.hpp"
+
+namespace swarmsim::policies::testing {
+
+// Every branch and layer kind present, small enough for finite differences in double.
+inline StudentConfig tiny_config() {
+  StudentConfig c;
+  c.depth_height = 8;
+  c.depth_width = 8;
+  c.det_layers = {5, 6};
+  c.det_fc = 4;
+  c.depth_stem = 3;
+  c.depth_blocks = {4};
+  c.depth_conv1d = {5, 4};
+  c.depth_fc = 4;
+  c.imu_layers = {6, 5};
+  c.imu_fc = 4;
+  c.tcn_channels = 6;
+  c.head_layers = {5};
+  c.dropout = 0.2;
+  return c;
+}
+
+inline double draw(std::uint64_t seed, std::uint64_t a, std::uint64_t b, double lo, double hi) {
+  return lo + (hi - lo) * engine::uniform({seed, a, b, engine::Stream::kUser}, 0);
+}
+
+// Random observations; the label is the linear policy a = A * imu[0..5] + c (m/s, |a| < 2).
+inline Sequence random_sequence(const StudentConfig& cfg, int ticks, std::uint64_t seed, int K = 3) {
+  Sequence s;
+  s.max_boxes = K;
+  const int pixels = cfg.depth_height * cfg.depth_width;
+  std::uint64_t n = 0;
+  for (int t = 0; t < ticks; ++t) {
+    std::vector<float> boxes(std::size_t(K) * 4), depth(pixels), imu(engine::kImuSize);
+    const int count = int(draw(seed, t, n++, 0, K + 0.999));
+    for (auto& b : boxes) b = float(draw(seed, t, n++, 0, 1));
+    for (auto& d : depth) d = float(draw(seed, t, n++, 0.5, 20));
+    for (auto& v : imu) v = float(draw(seed, t, n++, -1, 1));
+    const engine::Vec3 a(0.8 * imu[0] - 0.4 * imu[1] + 0.3 * imu[15] + 0.2,
+                         0.5 * imu[2] + 0.6 * imu[16] - 0.1,
+                         -0.3 * imu[3] + 0.4 * imu[17]);
+    s.push_back(boxes, count, depth, imu, a);
+  }
+  return s;
+}
+
+}  // namespace swarmsim::policies::testing

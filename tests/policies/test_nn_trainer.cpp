@@ -1,0 +1,86 @@
+// Training: fits a known linear policy, and gives bit-identical weights for 1 and 2 threads.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "policies/nn/trainer.hpp"
+#include "student_fixtures.hpp"
+
+namespace swarmsim::policies {
+namespace {
+
+using testing::random_sequence;
+using testing::tiny_config;
+
+std::vector<Sequence> dataset(const StudentConfig& cfg, int sequences, int ticks, std::uint64_t seed) {
+  std::vector<Sequence> data;
+  for (int i = 0; i < sequences; ++i) data.push_back(random_sequence(cfg, ticks, seed + i));
+  return data;
+}
+
+TEST(NnTrainer, FitsALinearPolicy) {
+  StudentConfig cfg = tiny_config();
+  cfg.imu_layers = {32, 32};
+  cfg.imu_fc = 16;
+  cfg.tcn_channels = 16;
+  cfg.head_layers = {32};
+  cfg.dropout = 0;
+  cfg.train.loss = "l2";
+  cfg.train.lr = 3e-3;
+  cfg.train.epochs = 60;
+  cfg.train.patience = 60;
+  cfg.train.batch_chunks = 8;
+  cfg.train.chunk_ticks = 20;
+  const auto train = dataset(cfg, 48, 40, 100);
+  const auto test = dataset(cfg, 6, 40, 900);
+  Trainer trainer(cfg, 3.0);
+  const TrainReport rep = trainer.fit(train, 2);
+  ASSERT_GT(rep.epochs, 0);
+  EXPECT_LT(rep.train_loss.back(), rep.train_loss.front());
+  double err = 0, mag = 0;
+  for (const Sequence& s : test) {
+    const std::vector<float> out = trainer.predict(s);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      err += std::abs(out[i] - s.actions[i]);
+      mag += std::abs(s.actions[i]);
+    }
+  }
+  EXPECT_LT(err / mag, 0.01) << "relative L1 error of the fitted policy on unseen sequences";
+}
+
+TEST(NnTrainer, SameWeightsForOneAndTwoThreads) {
+  StudentConfig cfg = tiny_config();
+  cfg.train.epochs = 2;
+  cfg.train.batch_chunks = 6;
+  cfg.train.task_chunks = 2;
+  cfg.train.chunk_ticks = 8;
+  const auto data = dataset(cfg, 10, 20, 7);
+  Trainer one(cfg, 2.0), two(cfg, 2.0);
+  const TrainReport r1 = one.fit(data, 1);
+  const TrainReport r2 = two.fit(data, 2);
+  EXPECT_EQ(r1.train_loss, r2.train_loss);
+  EXPECT_EQ(one.weights().params, two.weights().params);
+  EXPECT_NE(one.weights().params, Trainer(cfg, 2.0).weights().params);  // it did train
+}
+
+TEST(NnTrainer, ChunkedTrainingSeesWholeWindows) {
+  // A chunk's loss ticks carry window-1 ticks of context, so the loss over chunks equals the
+  // loss of whole sequences evaluated at once.
+  StudentConfig cfg = tiny_config();
+  cfg.train.chunk_ticks = 7;
+  cfg.train.loss = "l1";
+  const auto data = dataset(cfg, 3, 30, 50);
+  const Trainer t(cfg, 2.0);
+  double whole = 0;
+  int n = 0;
+  for (const Sequence& s : data) {
+    const std::vector<float> out = t.predict(s);
+    for (std::size_t i = 0; i < out.size(); ++i) whole += std::abs(out[i] - s.actions[i]);
+    n += s.ticks;
+  }
+  EXPECT_NEAR(t.evaluate(data, 1), whole / n, 1e-5);
+}
+
+}  // namespace
+}  // namespace swarmsim::policies

@@ -1,0 +1,90 @@
+// The student Policy: batched over episodes, per-slot histories, equal to the training path.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "engine/data.hpp"
+#include "engine/model.hpp"
+#include "policies/nn/trainer.hpp"
+#include "policies/student.hpp"
+#include "student_fixtures.hpp"
+
+namespace swarmsim::policies {
+namespace {
+
+// Two episodes of different sizes fed tick by tick to one StudentPolicy give, per agent, the
+// same actions as Trainer::predict on that agent's whole track.
+TEST(StudentPolicy, MatchesWholeSequencePrediction) {
+  StudentConfig cfg = testing::tiny_config();
+  cfg.train.epochs = 2;
+  Trainer trainer(cfg, 2.0);
+  engine::Model m;
+  m.cfg.sensors.depth.height = 16;  // pooled 2x2 to the student's 8x8
+  m.cfg.sensors.depth.width = 16;
+  m.cfg.sensors.max_detections = 3;
+  const int K = 3, ticks = 13, raw = 16 * 16, pixels = 8 * 8;
+  std::vector<engine::Data> eps;
+  std::vector<std::vector<Sequence>> tracks(2);
+  for (int e = 0; e < 2; ++e) {
+    m.n_agents = e == 0 ? 2 : 3;
+    eps.emplace_back(m);
+    eps.back().slot = e;
+    for (int i = 0; i < m.n_agents; ++i) tracks[e].push_back(testing::random_sequence(cfg, ticks, 10 * e + i, K));
+  }
+  std::vector<Sequence> all;
+  for (auto& t : tracks)
+    for (auto& s : t) all.push_back(s);
+  trainer.fit(all, 1);  // fits the normalisation too
+  StudentPolicy policy(trainer.weights());
+  std::vector<engine::Data*> ptrs{&eps[0], &eps[1]};
+  policy.begin(m, ptrs);
+  for (int t = 0; t < ticks; ++t) {
+    for (int e = 0; e < 2; ++e) {
+      engine::Data& d = eps[e];
+      d.depth.assign(std::size_t(d.n) * raw, 0.0f);
+      d.detections.assign(std::size_t(d.n) * K * 4, 0.0f);
+      d.detection_count.assign(d.n, 0);
+      for (int i = 0; i < d.n; ++i) {
+        const Sequence& s = tracks[e][i];
+        // Every raw pixel of a 2x2 block equals the pooled value, so min-pooling recovers it.
+        for (int y = 0; y < 16; ++y)
+          for (int x = 0; x < 16; ++x)
+            d.depth[std::size_t(i) * raw + y * 16 + x] = s.depth[t * pixels + (y / 2) * 8 + x / 2];
+        std::copy_n(s.detections.data() + t * K * 4, K * 4, d.detections.data() + i * K * 4);
+        d.detection_count[i] = s.detection_count[t];
+        std::copy_n(s.imu.data() + t * engine::kImuSize, engine::kImuSize, d.imu.data() + i * engine::kImuSize);
+      }
+    }
+    policy.act(m, ptrs);
+    for (int e = 0; e < 2; ++e)
+      for (int i = 0; i < eps[e].n; ++i) {
+        const std::vector<float> want = trainer.predict(tracks[e][i]);
+        for (int k = 0; k < 3; ++k)
+          EXPECT_NEAR(eps[e].action[i][k], want[t * 3 + k], 1e-5) << "episode " << e << " agent " << i << " tick " << t;
+      }
+  }
+  // begin() forgets the past: the first tick again gives the first action.
+  policy.begin(m, ptrs);
+  policy.act(m, std::span<engine::Data* const>(ptrs.data(), 1));
+  const Sequence& s = tracks[0][0];
+  const int last = ticks - 1;
+  Sequence first;
+  first.max_boxes = K;
+  first.push_back(std::span(s.detections).subspan(last * K * 4, K * 4), s.detection_count[last],
+                  std::span(s.depth).subspan(last * pixels, pixels),
+                  std::span(s.imu).subspan(last * engine::kImuSize, engine::kImuSize), engine::Vec3::Zero());
+  const std::vector<float> again = trainer.predict(first);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(eps[0].action[0][k], again[k], 1e-5);
+}
+
+TEST(StudentPolicy, RejectsFramesSmallerThanItsInput) {
+  Trainer trainer(testing::tiny_config(), 2.0);
+  StudentPolicy policy(trainer.weights());
+  engine::Model m;
+  m.cfg.sensors.depth.height = 4;
+  std::vector<engine::Data*> none;
+  EXPECT_THROW(policy.begin(m, none), engine::ConfigError);
+}
+
+}  // namespace
+}  // namespace swarmsim::policies

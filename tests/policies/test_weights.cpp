@@ -1,0 +1,105 @@
+// Weight files: exact round trip; missing, corrupt, truncated, foreign and mismatched files are
+// rejected with a ConfigError naming the file.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "engine/config_io.hpp"
+#include "policies/nn/trainer.hpp"
+#include "policies/weights.hpp"
+#include "student_fixtures.hpp"
+
+namespace swarmsim::policies {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct WeightsFile : ::testing::Test {
+  fs::path dir = fs::temp_directory_path() / ("swarmsim_weights_" + std::to_string(::getpid()));
+  std::string path = (dir / "w.bin").string();
+  Weights w;
+  void SetUp() override {
+    fs::create_directories(dir);
+    Trainer t(testing::tiny_config(), 2.5);
+    w = t.weights();
+    w.stats.depth_mean = 7.25f;
+    w.stats.imu_std[3] = 0.125f;
+    save_weights(path, w);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string bytes() const {
+    std::ifstream f(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+  }
+  void write(const std::string& b) const { std::ofstream(path, std::ios::binary) << b; }
+  void expect_error(const std::string& fragment, const StudentConfig* expect = nullptr) const {
+    try {
+      load_weights(path, expect);
+      FAIL() << "accepted a bad file, expected: " << fragment;
+    } catch (const engine::ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(fragment), std::string::npos) << what;
+    }
+  }
+};
+
+TEST_F(WeightsFile, RoundTripsExactly) {
+  const Weights r = load_weights(path);
+  EXPECT_EQ(r.params, w.params);
+  EXPECT_EQ(r.stats, w.stats);
+  EXPECT_EQ(r.v_max, w.v_max);
+  EXPECT_EQ(engine::write_config(r.config), engine::write_config(w.config));
+  const StudentConfig same = testing::tiny_config();
+  EXPECT_NO_THROW(load_weights(path, &same));
+}
+
+TEST_F(WeightsFile, RejectsMissingFile) {
+  fs::remove(path);
+  expect_error("cannot open");
+}
+
+TEST_F(WeightsFile, RejectsCorruptByte) {
+  std::string b = bytes();
+  b[b.size() / 2] ^= 0x40;
+  write(b);
+  expect_error("checksum");
+}
+
+TEST_F(WeightsFile, RejectsTruncatedFile) {
+  const std::string b = bytes();
+  write(b.substr(0, b.size() - 100));
+  expect_error("checksum");
+  write(b.substr(0, 10));
+  expect_error("truncated");
+}
+
+TEST_F(WeightsFile, RejectsForeignFileAndOtherVersion) {
+  write("this is not a weight file at all");
+  expect_error("bad magic");
+  const std::string v = std::string(kWeightsMagic, 8) + std::string("\x02\x00\x00\x00", 4) + std::string(64, '\0');
+  write(v);
+  expect_error("version 2");
+}
+
+TEST_F(WeightsFile, RejectsMismatchedArchitecture) {
+  StudentConfig other = testing::tiny_config();
+  other.tcn_channels = 7;
+  expect_error("architecture mismatch at student.tcn_channels", &other);
+  StudentConfig retrain = testing::tiny_config();
+  retrain.train.lr = 0.5;  // training settings may differ
+  EXPECT_NO_THROW(load_weights(path, &retrain));
+}
+
+TEST_F(WeightsFile, RefusesToSaveWrongParameterCount) {
+  Weights bad = w;
+  bad.params.pop_back();
+  EXPECT_THROW(save_weights(path, bad), engine::ConfigError);
+}
+
+}  // namespace
+}  // namespace swarmsim::policies
