@@ -46,7 +46,8 @@ struct RawScene {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   int packet = 16;
-  explicit RawScene(const Fixture& f) {
+  // curves: trunks as native round linear curves instead of the engine's triangles.
+  explicit RawScene(const Fixture& f, bool curves = false) {
     const std::string isa = engine::render_isa(*f.m.render);
     packet = engine::render_packet_width(*f.m.render);
     const std::string cfg = "isa=" + isa + ",frequency_level=" +
@@ -54,7 +55,27 @@ struct RawScene {
                             ",threads=1";
     device = rtcNewDevice(cfg.c_str());
     scene = rtcNewScene(device);
-    const engine::StaticMesh mesh = engine::tessellate_scene(f.m.scene);
+    engine::Scene tri_scene = f.m.scene;
+    if (curves) tri_scene.cylinders.clear();
+    const engine::StaticMesh mesh = engine::tessellate_scene(tri_scene);
+    if (curves) {
+      const auto& cyl = f.m.scene.cylinders;
+      RTCGeometry c = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+      auto* cv = static_cast<float*>(rtcSetNewGeometryBuffer(c, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                            16, 2 * cyl.size()));
+      auto* ci = static_cast<unsigned*>(rtcSetNewGeometryBuffer(c, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,
+                                                               4, cyl.size()));
+      for (std::size_t k = 0; k < cyl.size(); ++k) {
+        const float r = static_cast<float>(cyl[k].radius);
+        const float x = static_cast<float>(cyl[k].x), y = static_cast<float>(cyl[k].y);
+        const float seg[8] = {x, y, 0.0f, r, x, y, static_cast<float>(cyl[k].height), r};
+        std::copy(seg, seg + 8, cv + 8 * k);
+        ci[k] = static_cast<unsigned>(2 * k);
+      }
+      rtcCommitGeometry(c);
+      rtcAttachGeometry(scene, c);
+      rtcReleaseGeometry(c);
+    }
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                           12, mesh.vertices.size() / 3));
@@ -123,14 +144,14 @@ float raw_frame(const RawScene& raw, const CameraRays& c) {
 
 enum Kind { kDepth, kGray };
 
-void report(benchmark::State& state, const Fixture& f, Kind kind) {
+void report(benchmark::State& state, const Fixture& f, Kind kind, int packet) {
   const auto& cam = kind == kDepth ? f.m.cfg.sensors.depth : f.m.cfg.sensors.gray;
   const double rays = double(cam.width) * cam.height * f.d.n;
   state.counters["frames/s"] = benchmark::Counter(f.d.n, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["Mrays/s"] = benchmark::Counter(rays * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["s/agent"] = benchmark::Counter(f.d.n, benchmark::Counter::kIsIterationInvariantRate |
                                                           benchmark::Counter::kInvert);
-  state.SetLabel(engine::render_isa(*f.m.render) + " x" + std::to_string(engine::render_packet_width(*f.m.render)));
+  state.SetLabel(engine::render_isa(*f.m.render) + " x" + std::to_string(packet));
 }
 
 void BM_Engine(benchmark::State& state, Kind kind, std::string isa) {
@@ -146,9 +167,11 @@ void BM_Engine(benchmark::State& state, Kind kind, std::string isa) {
   report(state, f, kind);
 }
 
-void BM_Raw(benchmark::State& state, Kind kind, std::string isa) {
+// packet: 0 = the engine's width for the ISA, else force 16 / 8 / 4 lanes.
+void BM_Raw(benchmark::State& state, Kind kind, std::string isa, bool curves = false, int packet = 0) {
   Fixture f(static_cast<int>(state.range(0)), isa);
-  RawScene raw(f);
+  RawScene raw(f, curves);
+  if (packet) raw.packet = packet;
   std::vector<CameraRays> cams;
   for (int i = 0; i < f.d.n; ++i)
     cams.push_back(kind == kDepth ? engine::depth_camera(f.m, f.d, i) : engine::gray_camera(f.m, f.d, i));
@@ -157,7 +180,7 @@ void BM_Raw(benchmark::State& state, Kind kind, std::string isa) {
     for (const auto& c : cams) sum += raw_frame(raw, c);
     benchmark::DoNotOptimize(sum);
   }
-  report(state, f, kind);
+  report(state, f, kind, raw.packet);
 }
 
 // Episode-level cost per tick: update the drone spheres and rebuild their BVH.
@@ -185,6 +208,8 @@ BENCHMARK_CAPTURE(BM_Engine, Gray, kGray, "auto")->Arg(5)->Arg(100)->Unit(benchm
 BENCHMARK_CAPTURE(BM_Raw, Gray, kGray, "auto")->Arg(5)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Engine, DepthAvx2, kDepth, "avx2")->Arg(5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Raw, DepthAvx2, kDepth, "avx2")->Arg(5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Raw, DepthAvx2x16, kDepth, "avx2", false, 16)->Arg(5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Raw, DepthCurves, kDepth, "auto", true)->Arg(5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MoveDrones)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Detect)->Arg(5)->Unit(benchmark::kMicrosecond);
 
