@@ -164,7 +164,7 @@ void BM_Engine(benchmark::State& state, Kind kind, std::string isa) {
     benchmark::DoNotOptimize(f.d.depth.data());
     benchmark::DoNotOptimize(f.d.gray.data());
   }
-  report(state, f, kind);
+  report(state, f, kind, engine::render_packet_width(*f.m.render));
 }
 
 // packet: 0 = the engine's width for the ISA, else force 16 / 8 / 4 lanes.
