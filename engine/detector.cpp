@@ -1,7 +1,7 @@
 #include "engine/detector.hpp"
 
 #include <algorithm>
-#include <numeric>
+#include <cstring>
 
 namespace swarmsim::engine {
 
@@ -23,17 +23,25 @@ void unite(std::vector<int>& parent, int a, int b) {
 
 std::vector<PixelBox> find_components(const std::uint8_t* gray, int width, int height,
                                       std::uint8_t value, int min_pixels) {
-  // Per-thread scratch: detectors of different agents run concurrently.
+  // Per-thread scratch: detectors of different agents run concurrently. Only rows that hold
+  // a drone pixel are labelled (and fully overwritten), so nothing needs clearing per frame.
   thread_local std::vector<int> label;
   thread_local std::vector<int> parent;
-  label.assign(static_cast<std::size_t>(width) * height, -1);
+  thread_local std::vector<char> row_used;
+  label.resize(static_cast<std::size_t>(width) * height);
+  row_used.assign(static_cast<std::size_t>(height), 0);
   parent.clear();
   for (int y = 0; y < height; ++y) {
     const std::uint8_t* row = gray + static_cast<std::size_t>(y) * width;
+    if (!std::memchr(row, value, static_cast<std::size_t>(width))) continue;
+    row_used[y] = 1;
     int* lrow = label.data() + static_cast<std::size_t>(y) * width;
-    const int* lup = y ? lrow - width : nullptr;
+    const int* lup = (y && row_used[y - 1]) ? lrow - width : nullptr;
     for (int x = 0; x < width; ++x) {
-      if (row[x] != value) continue;
+      if (row[x] != value) {
+        lrow[x] = -1;
+        continue;
+      }
       const int left = x ? lrow[x - 1] : -1;
       const int up = lup ? lup[x] : -1;
       if (left < 0 && up < 0) {
@@ -50,6 +58,7 @@ std::vector<PixelBox> find_components(const std::uint8_t* gray, int width, int h
   std::vector<int> slot(parent.size(), -1);  // root label -> index into boxes
   std::vector<PixelBox> boxes;
   for (int y = 0; y < height; ++y) {
+    if (!row_used[y]) continue;
     for (int x = 0; x < width; ++x) {
       const int l = label[static_cast<std::size_t>(y) * width + x];
       if (l < 0) continue;
