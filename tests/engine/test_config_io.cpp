@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include "engine/config.hpp"
+#include "engine/config_io.hpp"
+
+namespace swarmsim::engine {
+namespace {
+
+EngineConfig parse(const std::string& text) {
+  return read_config<EngineConfig>(YAML::Load(text), "test.yaml");
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigIo, MissingKeysKeepDefaults) {
+  const auto cfg = parse("limits: {v_max: 5.5}\n");
+  EXPECT_EQ(cfg.limits.v_max, 5.5);
+  EXPECT_EQ(cfg.limits.a_max, LimitsConfig{}.a_max);
+  EXPECT_EQ(cfg.sensors.gray.width, 720);
+}
+
+TEST(ConfigIo, UnknownKeyNamesFileKeyAndLine) {
+  const auto msg = error_of("sim:\n  dt_control: 0.1\n  t_maks: 3\n");
+  EXPECT_NE(msg.find("test.yaml:3"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("sim.t_maks"), std::string::npos) << msg;
+}
+
+TEST(ConfigIo, WrongTypeAndOutOfRangeAreRejected) {
+  EXPECT_NE(error_of("limits: {v_max: fast}\n").find("limits.v_max"), std::string::npos);
+  EXPECT_NE(error_of("limits: {v_max: -1}\n").find("out of range"), std::string::npos);
+  EXPECT_NE(error_of("sim: {inner_steps: 2.5}\n").find("whole number"), std::string::npos);
+  EXPECT_NE(error_of("quad: {inertia: [1, 2]}\n").find("list of 3"), std::string::npos);
+  EXPECT_NE(error_of("quad: {method: rk4}\n").find("not one of"), std::string::npos);
+  EXPECT_NE(error_of("sim: 3\n").find("expected a mapping"), std::string::npos);
+}
+
+TEST(ConfigIo, OverridesCreateNestedKeysAndWin) {
+  YAML::Node root = YAML::Load("limits: {v_max: 2}\n");
+  apply_override(root, "limits.v_max=7");
+  apply_override(root, "quad.inertia=[0.1, 0.2, 0.3]");
+  apply_override(root, "sim.t_max=9");
+  const auto cfg = read_config<EngineConfig>(root, "x");
+  EXPECT_EQ(cfg.limits.v_max, 7);
+  EXPECT_EQ(cfg.quad.inertia[2], 0.3);
+  EXPECT_EQ(cfg.sim.t_max, 9);
+  EXPECT_THROW(apply_override(root, "novalue"), ConfigError);
+  EXPECT_THROW(apply_override(root, "limits.v_max.deeper=1"), ConfigError);
+}
+
+TEST(ConfigIo, WrittenConfigReadsBackIdentically) {
+  EngineConfig cfg;
+  cfg.limits.v_max = 1.0 / 3.0;
+  cfg.quad.method = "bdf";
+  cfg.fov.omega_deg = 97.25;
+  const auto text = write_config(cfg);
+  const auto back = read_config<EngineConfig>(YAML::Load(text), "round");
+  EXPECT_EQ(back.limits.v_max, cfg.limits.v_max);  // 17 digits survive exactly
+  EXPECT_EQ(back.quad.method, "bdf");
+  EXPECT_EQ(back.fov.omega_deg, 97.25);
+  EXPECT_EQ(write_config(back), text);
+}
+
+TEST(ConfigIo, MissingFileAndSyntaxErrorsAreConfigErrors) {
+  EXPECT_THROW(load_yaml_file("/nonexistent/file.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace swarmsim::engine

@@ -1,0 +1,184 @@
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cmath>
+
+#include "engine/perception.hpp"
+#include "engine/rollout.hpp"
+#include "engine/step.hpp"
+
+namespace swarmsim::engine {
+namespace {
+
+Scene open_field(int agents, double spacing = 3.0) {
+  Scene s;
+  s.name = "open";
+  for (int i = 0; i < agents; ++i) s.starts.push_back({spacing * i, 0.0, 3.0});
+  s.waypoints.push_back({0.0, 20.0, 3.0});
+  return s;
+}
+
+EngineConfig quiet() {
+  EngineConfig cfg;
+  cfg.sim.start_jitter = 0;
+  cfg.los.sigma_deg = 0;
+  cfg.sim.t_max = 30;
+  return cfg;
+}
+
+// Each agent flies at `speed` towards its migration point.
+ActFn go_to_goal(const Model& m, double speed) {
+  return [&m, speed](std::span<Data* const> live) {
+    for (Data* d : live)
+      for (int i = 0; i < d->n; ++i) d->action[i] = speed * reference_direction(m, *d, i);
+  };
+}
+
+TEST(Step, GoalSeekingReachesTheWaypointAndSucceeds) {
+  const Model m = compile(quiet(), open_field(1), false);
+  std::vector<Data> eps;
+  eps.push_back(make_data(m, 1));
+  rollout(m, eps, go_to_goal(m, 2.0));
+  const Data& d = eps[0];
+  EXPECT_TRUE(d.done);
+  EXPECT_TRUE(d.success);
+  EXPECT_EQ(d.waypoint[0], 1);
+  // 17 m at 2 m/s plus the acceleration phase; the episode ends inside r_acc.
+  EXPECT_GT(d.t, 8.5);
+  EXPECT_LT(d.t, 10.5);
+  EXPECT_LT((d.pos[0] - Vec3(0, 20, 3)).norm(), m.scene.acceptance_radius);
+  EXPECT_NEAR(d.heading[0], M_PI / 2, 0.05);  // line of sight along the motion (+y)
+}
+
+TEST(Step, CommandsAreLimitedBeforeTheyFly) {
+  EngineConfig cfg = quiet();
+  cfg.limits.v_max = 1.5;
+  const Model m = compile(cfg, open_field(1), false);
+  Data d = make_data(m, 0);
+  for (int k = 0; k < 40; ++k) {
+    observe(m, d);
+    d.action[0] = Vec3(0, 10, 0);
+    advance(m, d);
+    ASSERT_LE(d.cmd[0].norm(), 1.5 + 1e-12);
+  }
+  EXPECT_NEAR(d.vel[0].y(), 1.5, 0.05);
+}
+
+TEST(Step, SameSeedSameDigestOtherSeedOtherDigest) {
+  auto digest = [](std::uint64_t seed) {
+    EngineConfig cfg;  // jitter on
+    const Model m = compile(cfg, open_field(3), false);
+    std::vector<Data> eps;
+    eps.push_back(make_data(m, seed));
+    rollout(m, eps, go_to_goal(m, 2.0));
+    return eps[0].digest.hex();
+  };
+  EXPECT_EQ(digest(5), digest(5));
+  EXPECT_NE(digest(5), digest(6));
+}
+
+TEST(Step, DigestsDoNotDependOnThreadCount) {
+  EngineConfig cfg;
+  cfg.sim.t_max = 4;
+  const Model m = compile(cfg, open_field(20, 2.0), false);
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    std::vector<Data> eps;
+    for (int k = 0; k < 3; ++k) eps.push_back(make_data(m, 10 + k));
+    rollout(m, eps, go_to_goal(m, 2.5));
+    std::vector<std::string> out;
+    for (auto& d : eps) out.push_back(d.digest.hex());
+    return out;
+  };
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one, two);
+}
+
+TEST(Step, AnAgentsFlightDoesNotDependOnTheOthers) {
+  const EngineConfig cfg = quiet();
+  const Model alone = compile(cfg, open_field(1, 50.0), false);
+  const Model crowd = compile(cfg, open_field(4, 50.0), false);
+  Data a = make_data(alone, 3), c = make_data(crowd, 3);
+  for (int k = 0; k < 30; ++k) {
+    observe(alone, a), observe(crowd, c);
+    a.action[0] = c.action[0] = Vec3(0.5, 1.0, 0.1);
+    for (int i = 1; i < c.n; ++i) c.action[i] = Vec3(-1, 0, 0);
+    advance(alone, a), advance(crowd, c);
+  }
+  EXPECT_EQ(a.pos[0], c.pos[0]);  // bit-identical
+  EXPECT_EQ(a.vel[0], c.vel[0]);
+}
+
+TEST(Step, HeadOnDronesCrashAndEndTheEpisode) {
+  Scene s = open_field(2, 6.0);
+  const Model m = compile(quiet(), s, false);
+  Data d = make_data(m, 0);
+  while (!d.done) {
+    observe(m, d);
+    d.action[0] = Vec3(2, 0, 0), d.action[1] = Vec3(-2, 0, 0);
+    advance(m, d);
+  }
+  EXPECT_EQ(d.crashed[0], 1);
+  EXPECT_EQ(d.crashed[1], 1);
+  EXPECT_FALSE(d.success);
+  EXPECT_EQ(d.metrics.crashes, 2);
+  // They meet near x = 3 after about 1.5 s of flight, not later.
+  EXPECT_LT(d.t, 2.5);
+}
+
+TEST(Step, FlyingIntoATreeOrTheGroundCrashes) {
+  Scene s = open_field(2, 10.0);
+  s.cylinders.push_back({0.0, 4.0, 1.0, 10.0, 1});
+  const Model m = compile(quiet(), s, false);
+  Data d = make_data(m, 0);
+  for (int k = 0; k < 60 && !(d.crashed[0] && d.crashed[1]); ++k) {
+    observe(m, d);
+    d.action[0] = Vec3(0, 2, 0);   // straight into the trunk at y = 3
+    d.action[1] = Vec3(0, 0, -2);  // straight down
+    advance(m, d);
+  }
+  EXPECT_EQ(d.crashed[0], 1);
+  EXPECT_LT(d.pos[0].y(), 4.0 - 1.0 - 0.25 + 0.05);
+  EXPECT_EQ(d.crashed[1], 1);
+  EXPECT_LT(d.pos[1].z(), 0.3);
+}
+
+TEST(Perception, FovNeighbourSetFollowsEquationOne) {
+  Scene s;
+  s.starts = {{0, 0, 3}, {5, 0, 3}, {0, 5, 3}, {-5, 0, 3}, {15, 1, 3}, {4, 4.2, 3}};
+  s.waypoints = {{100, 0, 3}};
+  s.cylinders.push_back({2.0, 2.0, 0.5, 10.0, 1});  // on the line from 0 to agent 5
+  EngineConfig cfg = quiet();
+  cfg.fov.omega_deg = 120;
+  cfg.fov.range = 10;
+  const Model m = compile(cfg, s, false);
+  Data d = make_data(m, 0);
+  d.heading[0] = 0;  // looking along +x
+  EXPECT_TRUE(in_fov(m, d, 0, 1));   // ahead, 5 m
+  EXPECT_FALSE(in_fov(m, d, 0, 2));  // 90 deg off the line of sight
+  EXPECT_FALSE(in_fov(m, d, 0, 3));  // behind
+  EXPECT_FALSE(in_fov(m, d, 0, 4));  // beyond R
+  EXPECT_FALSE(in_fov(m, d, 0, 5));  // 46 deg off but behind the trunk
+  neighbour_set(m, d);
+  const std::vector<int> n0(d.nb_index.begin() + d.nb_offset[0], d.nb_index.begin() + d.nb_offset[1]);
+  EXPECT_EQ(n0, std::vector<int>{1});
+}
+
+TEST(Perception, ImuCarriesStateAndReferenceDirection) {
+  const Model m = compile(quiet(), open_field(1), false);
+  Data d = make_data(m, 0);
+  d.vel[0] = Vec3(1, 2, 3);
+  imu_sample(m, d, 0);
+  EXPECT_FLOAT_EQ(d.imu[1], 2.0f);
+  // The start faces the waypoint (+y): R = Rz(90 deg), stored row-major.
+  EXPECT_NEAR(d.imu[6 + 1], -1.0f, 1e-6);  // R(0, 1)
+  EXPECT_NEAR(d.imu[6 + 3], 1.0f, 1e-6);   // R(1, 0)
+  EXPECT_NEAR(d.imu[6 + 8], 1.0f, 1e-6);   // R(2, 2)
+  EXPECT_NEAR(d.imu[15 + 1], 1.0f, 1e-6);  // reference direction +y
+  EXPECT_NEAR(d.imu[15 + 0], 0.0f, 1e-6);
+}
+
+}  // namespace
+}  // namespace swarmsim::engine
