@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/perception.hpp"
 #include "engine/render.hpp"
 #include "scenes/scene_loader.hpp"
 
@@ -47,7 +48,8 @@ struct RawScene {
   RTCScene scene = nullptr;
   int packet = 16;
   // curves: trunks as native round linear curves instead of the engine's triangles.
-  explicit RawScene(const Fixture& f, bool curves = false) {
+  // with_drones false: the static obstacles only (what blocks lines of sight in eq. 1).
+  explicit RawScene(const Fixture& f, bool curves = false, bool with_drones = true) {
     const std::string isa = engine::render_isa(*f.m.render);
     packet = engine::render_packet_width(*f.m.render);
     const std::string cfg = "isa=" + isa + ",frequency_level=" +
@@ -86,6 +88,10 @@ struct RawScene {
     rtcCommitGeometry(g);
     rtcAttachGeometry(scene, g);
     rtcReleaseGeometry(g);
+    if (!with_drones) {
+      rtcCommitScene(scene);
+      return;
+    }
     RTCGeometry p = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     auto* pb = static_cast<float*>(rtcSetNewGeometryBuffer(p, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
                                                           16, f.d.n));
@@ -201,6 +207,46 @@ void BM_Detect(benchmark::State& state) {
   state.counters["s/agent"] = benchmark::Counter(f.d.n, benchmark::Counter::kIsIterationInvariantRate |
                                                           benchmark::Counter::kInvert);
 }
+
+// Eq. (1) neighbour sets: the engine's analytic grid test against Embree occlusion rays
+// (rtcOccluded1 on the static obstacles) for the same range and sector candidates.
+void BM_NeighbourAnalytic(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), "auto");
+  for (auto _ : state) engine::neighbour_set(f.m, f.d);
+  state.counters["links"] = static_cast<double>(f.d.nb_index.size());
+}
+
+void BM_NeighbourEmbree(benchmark::State& state) {
+  Fixture f(static_cast<int>(state.range(0)), "auto");
+  RawScene raw(f, false, false);
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  std::size_t links = 0;
+  for (auto _ : state) {
+    links = 0;
+    for (int i = 0; i < f.d.n; ++i) {
+      const engine::Vec3 los(std::cos(f.d.heading[i]), std::sin(f.d.heading[i]), 0.0);
+      for (int j = 0; j < f.d.n; ++j) {
+        const engine::Vec3 pij = f.d.pos[j] - f.d.pos[i];
+        const double dist = pij.norm();
+        if (i == j || dist > f.m.cfg.fov.range || pij.dot(los) < f.m.cos_half_fov * dist) continue;
+        RTCRay ray{};
+        ray.org_x = static_cast<float>(f.d.pos[i].x()), ray.org_y = static_cast<float>(f.d.pos[i].y());
+        ray.org_z = static_cast<float>(f.d.pos[i].z());
+        ray.dir_x = static_cast<float>(pij.x()), ray.dir_y = static_cast<float>(pij.y());
+        ray.dir_z = static_cast<float>(pij.z());
+        ray.tnear = 0.0f, ray.tfar = 1.0f, ray.mask = ~0u;
+        rtcOccluded1(raw.scene, &ctx, &ray);
+        links += ray.tfar >= 0;  // tfar = -inf when blocked
+      }
+    }
+    benchmark::DoNotOptimize(links);
+  }
+  state.counters["links"] = static_cast<double>(links);
+}
+
+BENCHMARK(BM_NeighbourAnalytic)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NeighbourEmbree)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_CAPTURE(BM_Engine, Depth, kDepth, "auto")->Arg(5)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Raw, Depth, kDepth, "auto")->Arg(5)->Arg(100)->Unit(benchmark::kMillisecond);
