@@ -1,0 +1,115 @@
+// The expert as a policy in the forest: actions, plans, fallbacks and failure counts.
+#include "expert/expert_policy.hpp"
+
+#include <gtest/gtest.h>
+
+#include "engine/perception.hpp"
+#include "engine/step.hpp"
+#include "scenes/scene_loader.hpp"
+
+namespace swarmsim::expert {
+namespace {
+
+engine::Model forest() {
+  const engine::Scene scene = scenes::load_scene(std::string(SWARMSIM_SOURCE_DIR) + "/scenes/forest.yaml");
+  return engine::compile(engine::EngineConfig{}, scene, false);
+}
+
+// Runs `ticks` control ticks of one episode under `policy`, returning every action taken.
+std::vector<Vec3> fly(const engine::Model& m, ExpertPolicy& policy, int ticks, engine::Data& d) {
+  engine::Data* live[] = {&d};
+  policy.begin(m, live);
+  std::vector<Vec3> actions;
+  for (int t = 0; t < ticks; ++t) {
+    engine::observe(m, d);
+    policy.act(m, live);
+    actions.insert(actions.end(), d.action.begin(), d.action.end());
+    engine::advance(m, d);
+  }
+  return actions;
+}
+
+TEST(ExpertPolicy, HeadsForTheFirstMigrationPoint) {
+  const engine::Model m = forest();
+  ExpertConfig cfg;
+  cfg.workers = 0;
+  ExpertPolicy policy(cfg);
+  engine::Data d = engine::make_data(m, 1);
+  fly(m, policy, 15, d);
+  engine::observe(m, d);
+  engine::Data* live[] = {&d};
+  const std::vector<std::vector<Plan>> plans = policy.plan(m, live);
+  EXPECT_EQ(d.policy_failures, 0);
+  for (int i = 0; i < d.n; ++i) {
+    const Plan& p = plans[0][i];
+    EXPECT_TRUE(p.solved);
+    ASSERT_EQ(static_cast<int>(p.positions.size()), cfg.horizon);
+    const Vec3 to_goal = (engine::to_vec(engine::current_waypoint(m, d, i)) - d.pos[i]).normalized();
+    EXPECT_GT(p.command.normalized().dot(to_goal), 0.7) << "agent " << i;
+    EXPECT_GT(p.command.norm(), 0.5 * cfg.v_ref) << "agent " << i;
+    EXPECT_LT(p.command.norm(), cfg.v_max * std::sqrt(3.0));
+  }
+}
+
+TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
+  const engine::Model m = forest();
+  ExpertConfig cfg;
+  cfg.workers = 0;
+  ExpertPolicy local(cfg);
+  cfg.workers = 2;
+  ExpertPolicy pooled(cfg);
+  engine::Data a = engine::make_data(m, 7), b = engine::make_data(m, 7);
+  EXPECT_EQ(fly(m, local, 12, a), fly(m, pooled, 12, b));
+  EXPECT_EQ(a.policy_failures, b.policy_failures);
+}
+
+TEST(ExpertPolicy, FailedSolvesBrakeAndAreCounted) {
+  const engine::Model m = forest();
+  ExpertConfig cfg;
+  cfg.workers = 0;
+  cfg.ipopt.max_iter = 1;  // no solve converges
+  ExpertPolicy policy(cfg);
+  engine::Data d = engine::make_data(m, 1);
+  const std::vector<Vec3> actions = fly(m, policy, 2, d);
+  for (const Vec3& a : actions) EXPECT_EQ(a, Vec3::Zero());  // no plan to shift: brake
+  EXPECT_EQ(d.policy_failures, 2 * d.n);
+}
+
+TEST(ExpertPolicy, FallbackShiftsThePreviousPlanThenBrakes) {
+  ExpertConfig cfg;
+  Problem pr;
+  pr.p0 = {0, 0, 3};
+  pr.v0 = {1, 0, 0};
+  pr.goal = {20, 0, 3};
+  WarmStart warm;
+  Solution good;
+  good.status = 0;
+  std::vector<double> u(3 * cfg.horizon, 0.0);
+  for (int l = 0; l < cfg.horizon; ++l) u[3 * l] = 0.5;  // accelerate along x
+  good.x = rollout(cfg, pr.p0, pr.v0, u);
+  const Plan solved = make_plan(cfg, pr, good, warm);
+  EXPECT_TRUE(solved.solved);
+  EXPECT_NEAR(solved.command.x(), 1.0 + cfg.command_step * cfg.dt * 0.5, 1e-12);
+  EXPECT_EQ(warm.u, u);
+
+  Solution bad;  // e.g. Maximum_Iterations_Exceeded
+  bad.status = -1;
+  pr.warm_u = std::vector<double>(u.begin() + 3, u.end());
+  pr.warm_u.insert(pr.warm_u.end(), {0.0, 0.0, 0.0});
+  const Plan shifted = make_plan(cfg, pr, bad, warm);
+  EXPECT_FALSE(shifted.solved);
+  EXPECT_EQ(warm.age, 1);
+  EXPECT_NEAR(shifted.command.x(), 1.0 + cfg.command_step * cfg.dt * 0.5, 1e-12);
+  EXPECT_EQ(shifted.positions.size(), static_cast<std::size_t>(cfg.horizon));
+
+  // Once the shifted plan no longer reaches past the executed step: brake.
+  warm.age = cfg.horizon;
+  const Plan brake = make_plan(cfg, pr, bad, warm);
+  EXPECT_FALSE(brake.solved);
+  EXPECT_EQ(brake.command, Vec3::Zero());
+  EXPECT_TRUE(warm.u.empty());
+  EXPECT_LT(brake.positions.back().x() - pr.p0.x(), pr.v0.x() * cfg.horizon * cfg.dt);
+}
+
+}  // namespace
+}  // namespace swarmsim::expert
