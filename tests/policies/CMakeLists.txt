@@ -6,3 +6,14 @@ swarmsim_test(test_student
   SOURCES test_nn_layers.cpp test_nn_network.cpp test_nn_trainer.cpp test_weights.cpp
           test_student_policy.cpp
   LIBS swarmsim_student)
+
+# The same network in PyTorch (policies/tools/torch_crosscheck.py): outputs and gradients on the
+# same weights and inputs. SKIPPED (exit 77) when torch is not importable.
+add_executable(student_crosscheck_dump crosscheck_dump.cpp)
+target_link_libraries(student_crosscheck_dump PRIVATE swarmsim_student)
+if(Python3_EXECUTABLE)
+  add_test(NAME student_torch_crosscheck
+           COMMAND ${Python3_EXECUTABLE} ${SWARMSIM_ROOT}/policies/tools/torch_crosscheck.py
+                   --dump $<TARGET_FILE:student_crosscheck_dump>)
+  set_tests_properties(student_torch_crosscheck PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
