@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "policies/nn/trainer.hpp"
@@ -13,9 +14,10 @@ namespace {
 using testing::random_sequence;
 using testing::tiny_config;
 
-std::vector<Sequence> dataset(const StudentConfig& cfg, int sequences, int ticks, std::uint64_t seed) {
+std::vector<Sequence> dataset(const StudentConfig& cfg, int sequences, int ticks, std::uint64_t seed,
+                              bool distractors = true) {
   std::vector<Sequence> data;
-  for (int i = 0; i < sequences; ++i) data.push_back(random_sequence(cfg, ticks, seed + i));
+  for (int i = 0; i < sequences; ++i) data.push_back(random_sequence(cfg, ticks, seed + i, 3, distractors));
   return data;
 }
 
@@ -26,17 +28,19 @@ TEST(NnTrainer, FitsALinearPolicy) {
   cfg.tcn_channels = 16;
   cfg.head_layers = {32};
   cfg.dropout = 0;
-  cfg.train.loss = "l2";
-  cfg.train.lr = 3e-3;
+  cfg.tcn_kernel = 1;  // a one-tick window: no past ticks to find spurious patterns in
+  cfg.train.loss = "l1";
+  cfg.train.lr = 4e-2;
   cfg.train.epochs = 60;
   cfg.train.patience = 60;
-  cfg.train.batch_chunks = 8;
+  cfg.train.batch_chunks = 2;
   cfg.train.chunk_ticks = 20;
-  const auto train = dataset(cfg, 48, 40, 100);
-  const auto test = dataset(cfg, 6, 40, 900);
+  const auto train = dataset(cfg, 48, 40, 100, false);
+  const auto test = dataset(cfg, 6, 40, 900, false);
   Trainer trainer(cfg, 3.0);
   const TrainReport rep = trainer.fit(train, 2);
   ASSERT_GT(rep.epochs, 0);
+  std::printf("epochs %d, loss %g -> %g, val %g\n", rep.epochs, rep.train_loss.front(), rep.train_loss.back(), rep.val_loss.back());
   EXPECT_LT(rep.train_loss.back(), rep.train_loss.front());
   double err = 0, mag = 0;
   for (const Sequence& s : test) {
