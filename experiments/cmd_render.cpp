@@ -83,9 +83,15 @@ void render_command(const RenderCommand& c) {
   const std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(c.agent) * gw * gh;
   const float* depth = d.depth.data() + static_cast<std::size_t>(c.agent) * dw * dh;
 
-  std::vector<std::uint8_t> depth_rgb(static_cast<std::size_t>(dw) * dh * 3);
+  // Near is red, far (and nothing within max_range) dark blue; a scale bar from 0 m (left) to
+  // max_range (right) runs under the frame.
+  constexpr int kBar = 10;  // px
+  std::vector<std::uint8_t> depth_rgb(static_cast<std::size_t>(dw) * (dh + kBar) * 3, 255);
   for (std::size_t p = 0; p < static_cast<std::size_t>(dw) * dh; ++p)
-    turbo(1.0 - depth[p] / s.max_range, &depth_rgb[3 * p]);  // near is red, far is blue
+    turbo(1.0 - depth[p] / s.max_range, &depth_rgb[3 * p]);
+  for (int y = dh + 2; y < dh + kBar; ++y)
+    for (int x = 0; x < dw; ++x)
+      turbo(1.0 - (x + 0.5) / dw, &depth_rgb[3 * (static_cast<std::size_t>(y) * dw + x)]);
 
   std::vector<int> ids;
   engine::render_drone_ids(m, d, c.agent, ids);
@@ -120,6 +126,8 @@ void render_command(const RenderCommand& c) {
       {"seed", d.seed},
       {"isa", engine::render_isa(*m.render)},
       {"gray_size", {gw, gh}},
+      {"depth_png", "turbo colour map: red = near, dark blue = max_range m; bar below: 0 m (left) to max_range (right)"},
+      {"max_range", s.max_range},
       {"detections", det_json},
       {"ground_truth", truth_json},
       {"precision", score.precision()},
@@ -130,7 +138,7 @@ void render_command(const RenderCommand& c) {
   fs::create_directories(c.out);
   const fs::path out(c.out);
   write_file_atomic((out / "gray.png").string(), encode_png(gw, gh, 1, gray));
-  write_file_atomic((out / "depth.png").string(), encode_png(dw, dh, 3, depth_rgb.data()));
+  write_file_atomic((out / "depth.png").string(), encode_png(dw, dh + kBar, 3, depth_rgb.data()));
   write_file_atomic((out / "boxes.png").string(), encode_png(gw, gh, 3, boxes_rgb.data()));
   write_file_atomic((out / "boxes.json").string(), doc.dump(2) + "\n");
   std::cout << "step " << d.step << " agent " << c.agent << ": " << count << " detections, "
