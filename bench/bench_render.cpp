@@ -18,7 +18,8 @@ namespace {
 using namespace swarmsim;
 using engine::CameraRays;
 
-// The forest with n drones: the scene's own five, or a 10 x 10 block at the forest edge.
+// The forest with n drones: the scene's own five, or a 10 x 10 grid 5 m apart in x, spread
+// over the gaps between tree rows (so each camera sees forest much like the five do).
 struct Fixture {
   engine::Model m;
   engine::Data d;
@@ -36,7 +37,7 @@ struct Fixture {
     if (n != static_cast<int>(scene.starts.size())) {
       scene.starts.clear();
       for (int j = 0; j < n; ++j)
-        scene.starts.push_back({5.0 + 4.0 * (j % 10), -2.0 - 2.0 * (j / 10), 3.0 + 0.3 * (j % 7)});
+        scene.starts.push_back({1.0 + 5.0 * (j % 10), -7.5 + 10.0 * (j / 10), 3.0 + 0.3 * (j % 7)});
     }
     return engine::compile(cfg, scene, true);
   }
