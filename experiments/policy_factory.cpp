@@ -2,6 +2,7 @@
 
 #include "expert/expert_policy.hpp"
 #include "policies/baselines.hpp"
+#include "policies/student.hpp"
 
 namespace swarmsim::experiments {
 
@@ -9,6 +10,7 @@ std::unique_ptr<policies::Policy> make_policy(const Experiment& e, const std::st
   if (spec == "goal") return std::make_unique<policies::GoalPolicy>(e.goal);
   if (spec == "flocking") return std::make_unique<policies::FlockingPolicy>(e.flocking);
   if (spec == "expert") return std::make_unique<expert::ExpertPolicy>(e.expert);
+  if (spec.rfind("student:", 0) == 0) return std::make_unique<policies::StudentPolicy>(spec.substr(8));
   throw engine::ConfigError("--policy '" + spec +
                             "': expected goal, flocking, expert or student:WEIGHTS");
 }

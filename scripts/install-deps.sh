@@ -11,7 +11,7 @@ packages=(
   libxxhash-dev libhdf5-dev libcli11-dev nlohmann-json3-dev libpng-dev
   libopenmpi-dev openmpi-bin
   slurm-wlm munge
-  python3 python3-numpy python3-torch python3-matplotlib python3-pandas python3-h5py
+  python3 python3-numpy python3-yaml python3-torch python3-matplotlib python3-pandas python3-h5py
 )
 
 sudo_cmd=()
