@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/detector.hpp"
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
 #include "scenes/scene_loader.hpp"
@@ -199,14 +200,36 @@ void BM_MoveDrones(benchmark::State& state) {
   }
 }
 
-// The detector alone on the gray frames of agent 0..n-1.
+// The detector alone on the gray frames of agents 0..n-1, with its precision and recall
+// against the ground-truth boxes of the same frames.
 void BM_Detect(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)), "auto");
   for (int i = 0; i < f.d.n; ++i) engine::render_gray(f.m, f.d, i);
   for (auto _ : state)
     for (int i = 0; i < f.d.n; ++i) engine::detect_agent(f.m, f.d, i);
+  const auto& s = f.m.cfg.sensors;
+  // Recall over every visible drone, and over those with at least min_box_pixels visible.
+  engine::DetectionScore score, score_big;
+  std::vector<int> ids;
+  for (int i = 0; i < f.d.n; ++i) {
+    engine::render_drone_ids(f.m, f.d, i, ids);
+    std::vector<engine::NormBox> truth, big;
+    for (const auto& b : engine::id_boxes(ids, s.gray.width, s.gray.height)) {
+      engine::NormBox nb;
+      engine::normalise_box(b, s.gray.width, s.gray.height, nb.data());
+      truth.push_back(nb);
+      if (b.pixels >= s.min_box_pixels) big.push_back(nb);
+    }
+    const float* det = f.d.detections.data() + i * s.max_detections * 4;
+    score += engine::score_detections(det, f.d.detection_count[i], truth);
+    score_big += engine::score_detections(det, f.d.detection_count[i], big);
+  }
+  state.counters["recall_big"] = score_big.recall();
   state.counters["s/agent"] = benchmark::Counter(f.d.n, benchmark::Counter::kIsIterationInvariantRate |
                                                           benchmark::Counter::kInvert);
+  state.counters["truths"] = score.truths;
+  state.counters["precision"] = score.precision();
+  state.counters["recall"] = score.recall();
 }
 
 // Eq. (1) neighbour sets: the engine's analytic grid test against Embree occlusion rays
@@ -258,6 +281,6 @@ BENCHMARK_CAPTURE(BM_Raw, DepthAvx2, kDepth, "avx2")->Arg(5)->Unit(benchmark::kM
 BENCHMARK_CAPTURE(BM_Raw, DepthAvx2x16, kDepth, "avx2", false, 16)->Arg(5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Raw, DepthCurves, kDepth, "auto", true)->Arg(5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MoveDrones)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Detect)->Arg(5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Detect)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
