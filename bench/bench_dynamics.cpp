@@ -4,26 +4,16 @@
 #include <cmath>
 #include <vector>
 
+#include "bench/bare_cvode.hpp"
 #include "engine/dynamics.hpp"
 
 namespace {
 
 using namespace swarmsim::engine;
+using swarmsim::bench::make_swarm;
 
 constexpr double kTick = 0.01;  // s, inner-controller period
 constexpr int kTicksPerStep = 10;
-
-std::vector<QuadrotorIntegrator> make_swarm(const QuadConfig& cfg, int n) {
-  std::vector<QuadrotorIntegrator> swarm;
-  for (int i = 0; i < n; ++i) {
-    swarm.emplace_back(cfg);
-    QuadState s;
-    s.p = Vec3(2.0 * i, 0.0, 5.0);
-    s.thrust = cfg.mass * kGravity;
-    swarm.back().reset(s);
-  }
-  return swarm;
-}
 
 // Full stage: a command that keeps turning, the inner controller at 100 Hz, CVODE between ticks.
 void BM_DynamicsStage(benchmark::State& state) {
@@ -54,12 +44,9 @@ void BM_BareCvode(benchmark::State& state) {
   const QuadConfig cfg;
   const int n = static_cast<int>(state.range(0));
   auto swarm = make_swarm(cfg, n);
-  QuadInput hover;
-  hover.thrust_cmd = cfg.mass * kGravity;
+  const QuadInput hover = swarmsim::bench::hover_input(cfg);
   for (auto _ : state) {
-    for (auto& q : swarm) {
-      for (int k = 0; k < kTicksPerStep; ++k) q.advance(hover, kTick);
-    }
+    for (auto& q : swarm) swarmsim::bench::bare_cvode_step(q, hover, kTick, kTicksPerStep);
   }
   state.SetItemsProcessed(state.iterations() * n);
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/raw_embree.hpp"
 #include "engine/detector.hpp"
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
@@ -44,111 +45,12 @@ struct Fixture {
   }
 };
 
-// Bare-API reference: one flat scene (static triangles + drone spheres), 4x4 (or 4x2) tiles.
-struct RawScene {
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  int packet = 16;
-  // curves: trunks as native round linear curves instead of the engine's triangles.
-  // with_drones false: the static obstacles only (what blocks lines of sight in eq. 1).
-  explicit RawScene(const Fixture& f, bool curves = false, bool with_drones = true) {
-    const std::string isa = engine::render_isa(*f.m.render);
-    packet = engine::render_packet_width(*f.m.render);
-    const std::string cfg = "isa=" + isa + ",frequency_level=" +
-                            (isa == "avx512" ? "simd512" : isa == "avx2" ? "simd256" : "simd128") +
-                            ",threads=1";
-    device = rtcNewDevice(cfg.c_str());
-    scene = rtcNewScene(device);
-    engine::Scene tri_scene = f.m.scene;
-    if (curves) tri_scene.cylinders.clear();
-    const engine::StaticMesh mesh = engine::tessellate_scene(tri_scene);
-    if (curves) {
-      const auto& cyl = f.m.scene.cylinders;
-      RTCGeometry c = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-      auto* cv = static_cast<float*>(rtcSetNewGeometryBuffer(c, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                                            16, 2 * cyl.size()));
-      auto* ci = static_cast<unsigned*>(rtcSetNewGeometryBuffer(c, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT,
-                                                               4, cyl.size()));
-      for (std::size_t k = 0; k < cyl.size(); ++k) {
-        const float r = static_cast<float>(cyl[k].radius);
-        const float x = static_cast<float>(cyl[k].x), y = static_cast<float>(cyl[k].y);
-        const float seg[8] = {x, y, 0.0f, r, x, y, static_cast<float>(cyl[k].height), r};
-        std::copy(seg, seg + 8, cv + 8 * k);
-        ci[k] = static_cast<unsigned>(2 * k);
-      }
-      rtcCommitGeometry(c);
-      rtcAttachGeometry(scene, c);
-      rtcReleaseGeometry(c);
-    }
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          12, mesh.vertices.size() / 3));
-    std::copy(mesh.vertices.begin(), mesh.vertices.end(), vb);
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                             12, mesh.triangles.size() / 3));
-    std::copy(mesh.triangles.begin(), mesh.triangles.end(), ib);
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
-    rtcReleaseGeometry(g);
-    if (!with_drones) {
-      rtcCommitScene(scene);
-      return;
-    }
-    RTCGeometry p = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* pb = static_cast<float*>(rtcSetNewGeometryBuffer(p, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                                          16, f.d.n));
-    for (int j = 0; j < f.d.n; ++j) {
-      pb[4 * j] = static_cast<float>(f.d.pos[j].x());
-      pb[4 * j + 1] = static_cast<float>(f.d.pos[j].y());
-      pb[4 * j + 2] = static_cast<float>(f.d.pos[j].z());
-      pb[4 * j + 3] = static_cast<float>(f.m.cfg.quad.r_body);
-    }
-    rtcCommitGeometry(p);
-    rtcAttachGeometry(scene, p);
-    rtcReleaseGeometry(p);
-    rtcCommitScene(scene);
-  }
-  ~RawScene() {
-    rtcReleaseScene(scene);
-    rtcReleaseDevice(device);
-  }
+using bench::raw_frame;
+// Bare-API reference (bench/raw_embree.hpp): one flat scene (static triangles + drone spheres).
+struct RawScene : bench::RawScene {
+  explicit RawScene(const Fixture& f, bool curves = false, bool with_drones = true)
+      : bench::RawScene(f.m, f.d, curves, with_drones) {}
 };
-
-template <int N, class RayHit, class Intersect>
-float raw_trace(RTCScene scene, const CameraRays& c, Intersect intersect) {
-  constexpr int tw = N == 4 ? 2 : 4, th = N / tw;
-  alignas(64) RayHit rh;
-  alignas(64) int valid[N];
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  float sum = 0;
-  for (int py0 = 0; py0 < c.height; py0 += th) {
-    for (int px0 = 0; px0 < c.width; px0 += tw) {
-      for (int l = 0; l < N; ++l) {
-        const int px = px0 + l % tw, py = py0 + l / tw;
-        valid[l] = (px < c.width && py < c.height) ? -1 : 0;
-        const float u = c.u(px), v = c.v(py);
-        rh.ray.org_x[l] = c.org[0], rh.ray.org_y[l] = c.org[1], rh.ray.org_z[l] = c.org[2];
-        rh.ray.dir_x[l] = c.fwd[0] + u * c.right[0] + v * c.up[0];
-        rh.ray.dir_y[l] = c.fwd[1] + u * c.right[1] + v * c.up[1];
-        rh.ray.dir_z[l] = c.fwd[2] + u * c.right[2] + v * c.up[2];
-        rh.ray.tnear[l] = c.tnear, rh.ray.tfar[l] = c.tfar, rh.ray.time[l] = 0;
-        rh.ray.mask[l] = ~0u, rh.ray.id[l] = l, rh.ray.flags[l] = 0;
-        rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
-      }
-      intersect(valid, scene, &ctx, &rh);
-      for (int l = 0; l < N; ++l) sum += rh.ray.tfar[l] < 1e30f ? rh.ray.tfar[l] : 0.0f;
-    }
-  }
-  return sum;
-}
-
-float raw_frame(const RawScene& raw, const CameraRays& c) {
-  if (raw.packet == 16) return raw_trace<16, RTCRayHit16>(raw.scene, c, rtcIntersect16);
-  if (raw.packet == 8) return raw_trace<8, RTCRayHit8>(raw.scene, c, rtcIntersect8);
-  return raw_trace<4, RTCRayHit4>(raw.scene, c, rtcIntersect4);
-}
 
 enum Kind { kDepth, kGray };
 

@@ -27,5 +27,6 @@ Experiment load(const ExperimentOptions& o);
 
 void add_run_commands(CLI::App& app);     // run, eval, digest
 void add_render_command(CLI::App& app);   // render
+void add_bench_command(CLI::App& app);    // bench (experiments/cmd_bench.cpp)
 
 }  // namespace swarmsim::experiments

@@ -1,1 +1,2 @@
 swarmsim_test(test_experiments SOURCES test_cli.cpp LIBS swarmsim_cli)
+swarmsim_test(test_throughput SOURCES test_throughput.cpp LIBS swarmsim_throughput)

@@ -1,0 +1,233 @@
+// Whole-step throughput (issue 8): lockstep ticks of the forest experiment — render gray +
+// depth for every agent, perception, policy, inner control + CVODE, contacts, metrics — with
+// the share of each stage, over policies, swarm sizes, parallel episodes, threads and frame
+// sizes; and, in the same binary, the raw references each stage reads against:
+//   Raw/rays     bare Embree packets over the same rays (render ceiling, bench/raw_embree.hpp)
+//   Raw/cvode    bare CVODE of the same quadrotor, hover input (dynamics ceiling, bench/bare_cvode.hpp)
+//   Raw/gemm     an Eigen float GEMM (network ceiling)
+// Every iteration resets to the same start (engine::reset, policy begin()) and times `steps`
+// ticks; the reset is not timed (manual time). See bench/README.md.
+//   bench_step --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "bench/bare_cvode.hpp"
+#include "bench/raw_embree.hpp"
+#include "engine/render.hpp"
+#include "engine/rollout.hpp"
+#include "experiments/experiment.hpp"
+#include "experiments/throughput.hpp"
+
+namespace {
+
+using namespace swarmsim;
+using experiments::StepBench;
+
+enum Frames { kPaper, kSmall };  // 720x540 gray + 224x224 depth, or 160x120 + 64x64
+
+struct Point {
+  std::string policy = "flocking";
+  int agents = 0;     // 0: the scene's five starts, else a synthetic grid
+  int episodes = 1;
+  int threads = 2;
+  Frames frames = kPaper;
+  int steps = 10;     // ticks per iteration
+  bool labels = false;  // expert labelling on top of the policy
+
+  std::string name() const {
+    return policy + (labels ? "+labels" : "") + "/n:" + std::to_string(agents ? agents : 5) +
+           (agents ? "grid" : "") + "/E:" + std::to_string(episodes) + "/T:" + std::to_string(threads) +
+           (frames == kPaper ? "/720x540+224" : "/160x120+64");
+  }
+};
+
+experiments::Experiment load(const Point& p) {
+  std::vector<std::string> set{"sensors.render=always", "sim.stop_on_crash=false"};
+  if (p.frames == kSmall)
+    set.insert(set.end(), {"sensors.gray.width=160", "sensors.gray.height=120",
+                           "sensors.depth.width=64", "sensors.depth.height=64"});
+  return experiments::load_experiment(std::string(SWARMSIM_SOURCE_DIR) + "/experiments/forest.yaml", set);
+}
+
+experiments::Workload workload(const Point& p) {
+  experiments::Workload w;
+  w.policy = p.policy;
+  w.expert_labels = p.labels;
+  w.agents = p.agents;
+  w.episodes = p.episodes;
+  w.steps = p.steps;
+  return w;
+}
+
+void set_label(benchmark::State& state, const StepBench& b) {
+  state.SetLabel(engine::render_isa(*b.model().render));
+}
+
+// Full step through StepBench's timed tick: agent-steps/s, real-time factor, stage shares
+// and microseconds per agent-step of each stage.
+void BM_Step(benchmark::State& state, Point p) {
+  omp_set_num_threads(p.threads);
+  StepBench b(load(p), workload(p));
+  b.run();  // warm-up: first-touch of frames, solver workers, caches
+  experiments::Figures all;
+  for (auto _ : state) {
+    const experiments::Figures f = b.run();
+    state.SetIterationTime(f.wall_s);
+    all.agent_steps += f.agent_steps, all.sim_s += f.sim_s, all.times += f.times, all.crashes = f.crashes;
+  }
+  state.SetItemsProcessed(all.agent_steps);
+  state.counters["rtf"] = benchmark::Counter(all.sim_s, benchmark::Counter::kIsRate);
+  const double total = all.times.total();
+  for (int s = 0; s < experiments::kStageCount; ++s) {
+    const std::string stage = experiments::kStageNames[s];
+    state.counters[stage + "%"] = 100 * all.times.seconds[s] / total;
+    state.counters[stage + "_us"] = 1e6 * all.times.seconds[s] / static_cast<double>(all.agent_steps);
+  }
+  if (b.student_macs() > 0)  // achieved network speed, against Raw/gemm
+    state.counters["policy_GMAC/s"] =
+        b.student_macs() * static_cast<double>(all.agent_steps) / all.times.seconds[experiments::kPolicy] * 1e-9;
+  state.counters["crashed"] = all.crashes;
+  set_label(state, b);
+}
+
+// The same workload through engine::tick() itself, no clocks inside: StepBench's overhead check.
+void BM_EngineTick(benchmark::State& state, Point p) {
+  omp_set_num_threads(p.threads);
+  StepBench b(load(p), workload(p));
+  const auto act = [&](std::span<engine::Data* const> live) { b.policy().act(b.model(), live); };
+  std::vector<engine::Data*> live;
+  for (auto& d : b.episodes()) live.push_back(&d);
+  long agent_steps = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    b.reset();
+    state.ResumeTiming();
+    for (int k = 0; k < p.steps; ++k) engine::tick(b.model(), live, act);
+    agent_steps += static_cast<long>(live.size()) * b.model().n_agents * p.steps;
+  }
+  state.SetItemsProcessed(agent_steps);
+  state.counters["rtf"] = benchmark::Counter(
+      static_cast<double>(agent_steps) / b.model().n_agents * b.model().cfg.sim.dt_control,
+      benchmark::Counter::kIsRate);
+  set_label(state, b);
+}
+
+// Render ceiling: the gray + depth rays of every agent of the workload at its start, traced by
+// bare Embree packets with the same OpenMP pattern over (episode, agent) pairs.
+void BM_RawRays(benchmark::State& state, Point p) {
+  omp_set_num_threads(p.threads);
+  p.policy = "goal";
+  StepBench b(load(p), workload(p));
+  b.reset();
+  const engine::Model& m = b.model();
+  std::vector<std::unique_ptr<bench::RawScene>> scenes;
+  std::vector<std::pair<engine::CameraRays, int>> cams;  // camera, scene index
+  for (const auto& d : b.episodes()) {
+    scenes.push_back(std::make_unique<bench::RawScene>(m, d));
+    for (int i = 0; i < d.n; ++i) {
+      cams.emplace_back(engine::gray_camera(m, d, i), static_cast<int>(scenes.size()) - 1);
+      cams.emplace_back(engine::depth_camera(m, d, i), static_cast<int>(scenes.size()) - 1);
+    }
+  }
+  const int n_cams = static_cast<int>(cams.size());
+  for (auto _ : state) {
+    float sum = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : sum)
+    for (int k = 0; k < n_cams; ++k) sum += bench::raw_frame(*scenes[cams[k].second], cams[k].first);
+    benchmark::DoNotOptimize(sum);
+  }
+  const double agents = n_cams / 2;
+  state.SetItemsProcessed(static_cast<long>(state.iterations() * agents));
+  state.counters["rtf"] = benchmark::Counter(p.episodes * m.cfg.sim.dt_control, benchmark::Counter::kIsIterationInvariantRate);
+  const auto& s = m.cfg.sensors;
+  const double rays = agents * (double(s.gray.width) * s.gray.height + double(s.depth.width) * s.depth.height);
+  state.counters["Mrays/s"] = benchmark::Counter(rays * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["render_us"] = benchmark::Counter(agents * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
+                                                                      benchmark::Counter::kInvert);
+  set_label(state, b);
+}
+
+// Dynamics ceiling: the same quadrotor (config and inner step of the experiment) under a
+// hover input, one agent-step = inner_steps re-initialised CVODE integrations.
+void BM_RawCvode(benchmark::State& state, int agents, int threads) {
+  omp_set_num_threads(threads);
+  const experiments::Experiment e = load(Point{});
+  const double dt = e.engine.sim.dt_control / e.engine.sim.inner_steps;
+  auto swarm = bench::make_swarm(e.engine.quad, agents);
+  const engine::QuadInput hover = bench::hover_input(e.engine.quad);
+  for (auto _ : state) {
+#pragma omp parallel for schedule(dynamic, 1) if (agents >= 16)
+    for (int i = 0; i < agents; ++i) bench::bare_cvode_step(swarm[i], hover, dt, e.engine.sim.inner_steps);
+  }
+  state.SetItemsProcessed(state.iterations() * agents);
+  state.counters["dynamics_us"] = benchmark::Counter(agents * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
+                                                                        benchmark::Counter::kInvert);
+}
+
+// Network ceiling: single-threaded Eigen float GEMM (rows x inner) * (inner x columns).
+void BM_RawGemm(benchmark::State& state) {
+  const int rows = static_cast<int>(state.range(0)), inner = static_cast<int>(state.range(1)),
+            cols = static_cast<int>(state.range(2));
+  const Eigen::MatrixXf a = Eigen::MatrixXf::Constant(rows, inner, 0.01f);
+  const Eigen::MatrixXf b = Eigen::MatrixXf::Constant(inner, cols, 0.02f);
+  Eigen::MatrixXf c(rows, cols);
+  for (auto _ : state) {
+    c.noalias() = a * b;
+    benchmark::DoNotOptimize(c.data());
+  }
+  state.counters["GMAC/s"] = benchmark::Counter(double(rows) * inner * cols * 1e-9,
+                                                benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void step_point(const Point& p) {
+  benchmark::RegisterBenchmark(("Step/" + p.name()).c_str(), BM_Step, p)
+      ->UseManualTime()->Unit(benchmark::kMillisecond);
+}
+
+void raw_point(const Point& p) {
+  benchmark::RegisterBenchmark(("Raw/rays/" + p.name().substr(p.name().find('/') + 1)).c_str(), BM_RawRays, p)
+      ->UseRealTime()->Unit(benchmark::kMillisecond);
+}
+
+const bool registered = [] {
+  // 1. Policies at the paper's workload: forest, 5 drones, full frames, 2 threads.
+  for (const char* policy : {"goal", "flocking", "student", "expert"}) step_point({.policy = policy});
+  step_point({.policy = "student", .labels = true});
+  step_point({.policy = "student", .episodes = 8, .steps = 5});
+  step_point({.policy = "student", .threads = 1});
+  benchmark::RegisterBenchmark("Tick/student/n:5/E:1/T:2/720x540+224", BM_EngineTick, Point{.policy = "student"})
+      ->UseRealTime()->Unit(benchmark::kMillisecond);
+  // 2. Scaling: agents per episode (synthetic grid), both frame sizes.
+  for (Frames f : {kPaper, kSmall})
+    for (int n : {1, 5, 20, 100}) step_point({.agents = n, .frames = f, .steps = n >= 100 ? 3 : 10});
+  //    parallel episodes
+  for (int e : {1, 8, 64}) step_point({.episodes = e, .frames = kSmall, .steps = e >= 64 ? 3 : 10});
+  step_point({.episodes = 8, .steps = 3});
+  //    threads, on render-bound points
+  for (int t : {1, 2}) {
+    step_point({.episodes = 8, .threads = t, .steps = 3});
+    step_point({.agents = 100, .threads = t, .steps = 2});
+    step_point({.episodes = 8, .threads = t, .frames = kSmall});
+  }
+  // 3. Raw references.
+  for (int t : {1, 2}) {
+    raw_point({.threads = t});
+    raw_point({.episodes = 8, .threads = t});
+    raw_point({.agents = 100, .threads = t});
+    raw_point({.episodes = 8, .threads = t, .frames = kSmall});
+  }
+  for (int n : {5, 100})
+    for (int t : {1, 2})
+      benchmark::RegisterBenchmark(("Raw/cvode/n:" + std::to_string(n) + "/T:" + std::to_string(t)).c_str(),
+                                   BM_RawCvode, n, t)
+          ->UseRealTime()->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Raw/gemm", BM_RawGemm)
+      ->Args({128, 256, 5})->Args({128, 256, 40})->Args({256, 256, 256})->Unit(benchmark::kMicrosecond);
+  return true;
+}();
+
+}  // namespace

@@ -1,0 +1,51 @@
+// bench: step throughput of an experiment's own scene, one JSON line per run on stdout.
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "experiments/commands.hpp"
+#include "experiments/throughput.hpp"
+
+namespace swarmsim::experiments {
+
+namespace {
+
+struct BenchCommand {
+  ExperimentOptions exp;
+  Workload work;
+  int repeat = 3;
+  int warmup = 1;
+};
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto b = std::make_shared<BenchCommand>();
+  auto* cmd = app.add_subcommand(
+      "bench", "step throughput: one JSON line per run (agent-steps/s, real-time factor, stage shares)");
+  add_experiment_options(cmd, b->exp, /*with_policy=*/false);
+  cmd->add_option("--policy", b->work.policy,
+                  "goal | flocking | expert | student (random weights) | student:WEIGHTS")
+      ->capture_default_str();
+  cmd->add_option("--steps", b->work.steps, "ticks per run, each run from the same reset")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--agents", b->work.agents, "synthetic grid of N starts (0 = the scene's starts)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_flag("--expert-labels", b->work.expert_labels, "the expert also plans every agent (DAgger labelling)");
+  cmd->add_option("--repeat", b->repeat, "timed runs")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--warmup", b->warmup, "untimed runs first")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->callback([b] {
+    // --episodes is the lockstep batch here, not the experiment's episode count.
+    b->work.episodes = b->exp.episodes.value_or(1);
+    const Experiment e = load(b->exp);
+    StepBench bench(e, b->work);
+    for (int k = 0; k < b->warmup; ++k) bench.run();
+    for (int k = 0; k < b->repeat; ++k) {
+      nlohmann::json j = bench.report(bench.run());
+      j["run"] = k;
+      std::cout << j.dump() << std::endl;
+    }
+  });
+}
+
+}  // namespace swarmsim::experiments

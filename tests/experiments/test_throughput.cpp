@@ -1,0 +1,72 @@
+// StepBench's timed tick must be engine::tick() with clocks around it: same states, same frames.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "engine/rollout.hpp"
+#include "experiments/throughput.hpp"
+
+namespace {
+
+using namespace swarmsim;
+
+experiments::Experiment small_forest() {
+  return experiments::load_experiment(
+      std::string(SWARMSIM_SOURCE_DIR) + "/experiments/forest.yaml",
+      {"sensors.render=always", "sensors.gray.width=48", "sensors.gray.height=36", "sensors.depth.width=32",
+       "sensors.depth.height=32"});
+}
+
+TEST(Throughput, TimedTickMatchesEngineTick) {
+  experiments::Workload w;
+  w.policy = "flocking";
+  w.episodes = 2;
+  w.steps = 4;
+  experiments::StepBench timed(small_forest(), w), plain(small_forest(), w);
+  const experiments::Figures f = timed.run();
+  plain.reset();
+  std::vector<engine::Data*> live;
+  for (auto& d : plain.episodes()) live.push_back(&d);
+  const auto act = [&](std::span<engine::Data* const> l) { plain.policy().act(plain.model(), l); };
+  for (int k = 0; k < w.steps; ++k) engine::tick(plain.model(), live, act);
+  for (int e = 0; e < w.episodes; ++e) {
+    EXPECT_EQ(timed.episodes()[e].digest.hex(), plain.episodes()[e].digest.hex()) << "episode " << e;
+    EXPECT_EQ(timed.episodes()[e].gray, plain.episodes()[e].gray);
+    EXPECT_EQ(timed.episodes()[e].depth, plain.episodes()[e].depth);
+  }
+  EXPECT_EQ(f.agent_steps, 2L * 5 * 4);
+  EXPECT_NEAR(f.sim_s, 2 * 4 * 0.1, 1e-9);
+  EXPECT_GT(f.times.seconds[experiments::kRender], 0);
+  EXPECT_GT(f.times.seconds[experiments::kDynamics], 0);
+  EXPECT_NEAR(f.times.total(), f.wall_s, 0.05 * f.wall_s + 1e-4);  // stages cover the tick
+}
+
+TEST(Throughput, RunsRestartFromTheSameState) {
+  experiments::Workload w;
+  w.policy = "goal";
+  w.steps = 3;
+  experiments::StepBench b(small_forest(), w);
+  b.run();
+  const std::string first = b.episodes()[0].digest.hex();
+  b.run();
+  EXPECT_EQ(b.episodes()[0].digest.hex(), first);
+}
+
+TEST(Throughput, GridStartsAreSeparatedAndBehindTheSceneStarts) {
+  const experiments::Experiment e = small_forest();
+  const auto starts = experiments::grid_starts(e.scene, 100);
+  ASSERT_EQ(starts.size(), 100u);
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    EXPECT_LT(starts[i][1], 0.0) << "start " << i << " inside the forest (y >= 0)";
+    for (std::size_t j = i + 1; j < starts.size(); ++j)
+      EXPECT_GE(std::hypot(starts[i][0] - starts[j][0], starts[i][1] - starts[j][1]), 2.5 - 1e-9);
+  }
+  experiments::Workload w;
+  w.agents = 20;
+  w.steps = 1;
+  experiments::StepBench b(e, w);
+  EXPECT_EQ(b.model().n_agents, 20);
+  EXPECT_EQ(b.report(b.run()).at("agents"), 20);
+}
+
+}  // namespace
