@@ -1,0 +1,142 @@
+// The command line as a user meets it: exit codes, messages, files written (and not written).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/config_io.hpp"
+#include "experiments/experiment.hpp"
+
+namespace swarmsim::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSrc = SWARMSIM_SOURCE_DIR;
+const std::string kCli = std::string(SWARMSIM_BINARY_DIR) + "/experiments/swarmsim";
+
+struct Result {
+  int code;
+  std::string output;  // stdout + stderr
+};
+
+Result swarmsim(const std::string& args) {
+  const std::string cmd = kCli + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, pipe)) out.append(buf, n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("swarmsim_cli_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kShort = " --set sim.t_max=3 ";
+
+TEST(Cli, RunWritesConfigMetricsDigestAndTrajectories) {
+  const auto out = temp_dir("run");
+  const auto r = swarmsim("run " + kSrc + "/experiments/forest.yaml" + kShort + "--episodes 2 --seed 4 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("episode 2/2"), std::string::npos);  // progress lines
+  const auto metrics = nlohmann::json::parse(read(out / "metrics.json"));
+  ASSERT_EQ(metrics["episodes"].size(), 2u);
+  for (const char* key : {"seed", "d_min_obs", "d_min_uav", "d_g", "phi_order", "speed", "success",
+                          "crashes", "expert_failures", "sim_time_s", "wall_time_s"})
+    EXPECT_TRUE(metrics["episodes"][0].contains(key)) << key;
+  EXPECT_EQ(metrics["episodes"][1]["seed"], 5);
+  EXPECT_EQ(metrics["summary"]["episodes"], 2);
+  EXPECT_TRUE(fs::exists(out / "traj_4.csv"));
+  EXPECT_TRUE(fs::exists(out / "traj_5.csv"));
+  // The resolved config runs again and gives the same digest.
+  const auto again = temp_dir("run_again");
+  ASSERT_EQ(swarmsim("run " + (out / "config.yaml").string() + " --out " + again.string()).code, 0);
+  EXPECT_EQ(read(out / "digest.txt"), read(again / "digest.txt"));
+}
+
+TEST(Cli, DigestIsReproducibleAndSeedSensitive) {
+  const std::string base = "digest " + kSrc + "/experiments/street.yaml" + kShort;
+  const auto a = swarmsim(base + "--seed 1"), b = swarmsim(base + "--seed 1 --threads 1");
+  const auto c = swarmsim(base + "--seed 2");
+  ASSERT_EQ(a.code, 0) << a.output;
+  EXPECT_EQ(a.output.size(), 33u);  // 32 hex digits and a newline
+  EXPECT_EQ(a.output, b.output);
+  EXPECT_NE(a.output, c.output);
+}
+
+TEST(Cli, BadInputExitsTwoWithFileAndKeyAndKeepsEarlierResults) {
+  const auto out = temp_dir("bad");
+  ASSERT_EQ(swarmsim("run " + kSrc + "/experiments/street.yaml" + kShort + "--out " + out.string()).code, 0);
+  const std::string before = read(out / "metrics.json");
+
+  auto r = swarmsim("run " + kSrc + "/experiments/street.yaml --set limits.v_maks=3 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("street.yaml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("limits.v_maks"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+
+  r = swarmsim("run " + kSrc + "/experiments/street.yaml --set limits.v_max=-2 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("out of range"), std::string::npos) << r.output;
+
+  r = swarmsim("run " + kSrc + "/experiments/street.yaml --policy teleport --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("teleport"), std::string::npos) << r.output;
+
+  r = swarmsim("run /nonexistent.yaml --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("/nonexistent.yaml"), std::string::npos) << r.output;
+
+  const auto broken = out / "broken.yaml";
+  std::ofstream(broken) << "scene: ../nowhere.yaml\nseed: [1\n";
+  r = swarmsim("run " + broken.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("broken.yaml:"), std::string::npos) << r.output;
+
+  EXPECT_EQ(read(out / "metrics.json"), before);
+}
+
+TEST(Experiment, OverridesApplyInOrderAndFlagsWin) {
+  const auto e = load_experiment(kSrc + "/experiments/forest.yaml",
+                                 {"limits.v_max=4", "limits.v_max=5", "seed=3", "flocking.k_rep=1.25"});
+  EXPECT_EQ(e.engine.limits.v_max, 5);
+  EXPECT_EQ(e.seed, 3u);
+  EXPECT_EQ(e.flocking.k_rep, 1.25);
+  EXPECT_EQ(e.scene.cylinders.size(), 49u);
+  // The resolved YAML carries the scene inline and reloads to the same config.
+  const auto dir = temp_dir("resolved");
+  std::ofstream(dir / "config.yaml") << resolved_yaml(e);
+  const auto back = load_experiment((dir / "config.yaml").string());
+  EXPECT_EQ(resolved_yaml(back), resolved_yaml(e));
+}
+
+TEST(Experiment, InlineSceneAndMissingSceneFile) {
+  const auto dir = temp_dir("inline");
+  std::ofstream(dir / "a.yaml") << "scene: {starts: [[0, 0, 2]], waypoints: [[0, 9, 2]]}\npolicy: goal\n";
+  EXPECT_EQ(load_experiment((dir / "a.yaml").string()).scene.starts.size(), 1u);
+  std::ofstream(dir / "b.yaml") << "policy: goal\nscene: missing.yaml\n";
+  try {
+    load_experiment((dir / "b.yaml").string());
+    FAIL() << "expected a ConfigError";
+  } catch (const engine::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("b.yaml:2"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace swarmsim::experiments
