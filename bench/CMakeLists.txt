@@ -9,3 +9,5 @@ swarmsim_bench(bench_render SOURCES bench_render.cpp LIBS swarmsim_engine swarms
 swarmsim_bench(bench_dynamics SOURCES bench_dynamics.cpp LIBS swarmsim_engine)
 swarmsim_bench(bench_step SOURCES bench_step.cpp LIBS swarmsim_throughput embree OpenMP::OpenMP_CXX)
 swarmsim_bench(bench_student SOURCES bench_student.cpp LIBS swarmsim_student)
+swarmsim_bench(bench_expert SOURCES bench_expert.cpp LIBS swarmsim_expert swarmsim_scenes)
+swarmsim_bench(bench_dagger SOURCES bench_dagger.cpp LIBS swarmsim_dagger swarmsim_cli)

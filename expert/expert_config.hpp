@@ -13,10 +13,11 @@ using engine::Range;
 
 // Options handed to Ipopt verbatim (names follow Ipopt's option names).
 struct IpoptConfig {
-  double tol = 1e-4;                  // desired convergence tolerance (scaled NLP error)
+  double tol = 1e-3;                  // desired convergence tolerance (scaled NLP error)
   double acceptable_tol = 1e-2;       // a solve stuck at this level still counts as solved
   int acceptable_iter = 5;            // iterations at the acceptable level before accepting
   double constr_viol_tol = 1e-4;      // absolute constraint violation tolerance (m^2 rows)
+  double compl_inf_tol = 1e-3;        // absolute complementarity tolerance (1e-3: ~1 iteration less)
   int max_iter = 60;                  // iterations; hitting it is a failure (fallback)
   double max_cpu_time = 0.5;          // s per solve; hitting it is a failure (fallback)
   double mu_init = 1e-3;              // initial barrier parameter (small: warm starts)
@@ -31,6 +32,7 @@ struct IpoptConfig {
     v("acceptable_tol", acceptable_tol, Range{1e-12, 1e3});
     v("acceptable_iter", acceptable_iter, Range{0, 1000});
     v("constr_viol_tol", constr_viol_tol, Range{1e-12, 1});
+    v("compl_inf_tol", compl_inf_tol, Range{1e-12, 1});
     v("max_iter", max_iter, Range{0, 100000});
     v("max_cpu_time", max_cpu_time, Range{1e-3, 1e4});
     v("mu_init", mu_init, Range{1e-12, 1e3});

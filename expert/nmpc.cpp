@@ -383,6 +383,7 @@ NmpcSolver::NmpcSolver(const ExpertConfig& cfg,
   o.SetNumericValue("acceptable_tol", c.acceptable_tol);
   o.SetIntegerValue("acceptable_iter", c.acceptable_iter);
   o.SetNumericValue("constr_viol_tol", c.constr_viol_tol);
+  o.SetNumericValue("compl_inf_tol", c.compl_inf_tol);
   o.SetIntegerValue("max_iter", c.max_iter);
   o.SetNumericValue("max_cpu_time", c.max_cpu_time);
   o.SetNumericValue("mu_init", c.mu_init);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <malloc.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -63,6 +64,10 @@ bool recv_msg(int fd, std::vector<char>& body) {
   ::setenv("OMP_NUM_THREADS", "1", 1);
   ::setenv("OPENBLAS_NUM_THREADS", "1", 1);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the simulation
+  // MUMPS allocates and frees its workspace every factorization: keep it on the heap instead
+  // of fresh mmap pages (page faults were a quarter of a solve's time).
+  ::mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 512 << 20);
   int code = 0;
   try {
     NmpcSolver solver(cfg);
