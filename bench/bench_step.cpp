@@ -63,6 +63,13 @@ experiments::Workload workload(const Point& p) {
   return w;
 }
 
+// What the same work would deliver on an idle machine (see experiments::makespan): the
+// machine is shared, so wall-clock rates alone measure the neighbours too.
+void idle_estimate(benchmark::State& state, double agent_steps, double sim_s, double idle_s) {
+  state.counters["idle_items/s"] = agent_steps / idle_s;
+  if (sim_s > 0) state.counters["idle_rtf"] = sim_s / idle_s;
+}
+
 void set_label(benchmark::State& state, const StepBench& b) {
   state.SetLabel(engine::render_isa(*b.model().render));
 }
@@ -77,8 +84,10 @@ void BM_Step(benchmark::State& state, Point p) {
   for (auto _ : state) {
     const experiments::Figures f = b.run();
     state.SetIterationTime(f.wall_s);
-    all.agent_steps += f.agent_steps, all.sim_s += f.sim_s, all.times += f.times, all.crashes = f.crashes;
+    all.agent_steps += f.agent_steps, all.sim_s += f.sim_s, all.cpu_s += f.cpu_s, all.times += f.times;
+    all.crashes = f.crashes;
   }
+  idle_estimate(state, static_cast<double>(all.agent_steps), all.sim_s, all.times.idle_estimate);
   state.SetItemsProcessed(all.agent_steps);
   state.counters["rtf"] = benchmark::Counter(all.sim_s, benchmark::Counter::kIsRate);
   const double total = all.times.total();
@@ -109,10 +118,9 @@ void BM_EngineTick(benchmark::State& state, Point p) {
     for (int k = 0; k < p.steps; ++k) engine::tick(b.model(), live, act);
     agent_steps += static_cast<long>(live.size()) * b.model().n_agents * p.steps;
   }
+  const double sim_s = static_cast<double>(agent_steps) / b.model().n_agents * b.model().cfg.sim.dt_control;
   state.SetItemsProcessed(agent_steps);
-  state.counters["rtf"] = benchmark::Counter(
-      static_cast<double>(agent_steps) / b.model().n_agents * b.model().cfg.sim.dt_control,
-      benchmark::Counter::kIsRate);
+  state.counters["rtf"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
   set_label(state, b);
 }
 
@@ -134,13 +142,22 @@ void BM_RawRays(benchmark::State& state, Point p) {
     }
   }
   const int n_cams = static_cast<int>(cams.size());
+  std::vector<double> cpu(n_cams);
+  double idle_s = 0;
   for (auto _ : state) {
     float sum = 0;
 #pragma omp parallel for schedule(dynamic, 1) reduction(+ : sum)
-    for (int k = 0; k < n_cams; ++k) sum += bench::raw_frame(*scenes[cams[k].second], cams[k].first);
+    for (int k = 0; k < n_cams; ++k) {
+      const double c0 = experiments::thread_cpu_s();
+      sum += bench::raw_frame(*scenes[cams[k].second], cams[k].first);
+      cpu[k] = experiments::thread_cpu_s() - c0;
+    }
     benchmark::DoNotOptimize(sum);
+    idle_s += experiments::makespan(cpu, p.threads);
   }
   const double agents = n_cams / 2;
+  const double iterations = static_cast<double>(state.iterations());
+  idle_estimate(state, iterations * agents, iterations * p.episodes * m.cfg.sim.dt_control, idle_s);
   state.SetItemsProcessed(static_cast<long>(state.iterations() * agents));
   state.counters["rtf"] = benchmark::Counter(p.episodes * m.cfg.sim.dt_control, benchmark::Counter::kIsIterationInvariantRate);
   const auto& s = m.cfg.sensors;
@@ -159,11 +176,19 @@ void BM_RawCvode(benchmark::State& state, int agents, int threads) {
   const double dt = e.engine.sim.dt_control / e.engine.sim.inner_steps;
   auto swarm = bench::make_swarm(e.engine.quad, agents);
   const engine::QuadInput hover = bench::hover_input(e.engine.quad);
+  std::vector<double> cpu(agents);
+  double idle_s = 0;
   for (auto _ : state) {
 #pragma omp parallel for schedule(dynamic, 1) if (agents >= 16)
-    for (int i = 0; i < agents; ++i) bench::bare_cvode_step(swarm[i], hover, dt, e.engine.sim.inner_steps);
+    for (int i = 0; i < agents; ++i) {
+      const double c0 = experiments::thread_cpu_s();
+      bench::bare_cvode_step(swarm[i], hover, dt, e.engine.sim.inner_steps);
+      cpu[i] = experiments::thread_cpu_s() - c0;
+    }
+    idle_s += experiments::makespan(cpu, agents >= 16 ? threads : 1);
   }
   state.SetItemsProcessed(state.iterations() * agents);
+  idle_estimate(state, static_cast<double>(state.iterations()) * agents, 0, idle_s);
   state.counters["dynamics_us"] = benchmark::Counter(agents * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
                                                                         benchmark::Counter::kInvert);
 }

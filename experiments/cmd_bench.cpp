@@ -37,6 +37,8 @@ void add_bench_command(CLI::App& app) {
   cmd->callback([b] {
     // --episodes is the lockstep batch here, not the experiment's episode count.
     b->work.episodes = b->exp.episodes.value_or(1);
+    // The full step renders for every policy; --set sensors.render=auto measures without frames.
+    b->exp.overrides.insert(b->exp.overrides.begin(), "sensors.render=always");
     const Experiment e = load(b->exp);
     StepBench bench(e, b->work);
     for (int k = 0; k < b->warmup; ++k) bench.run();

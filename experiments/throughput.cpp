@@ -38,24 +38,31 @@ double timed(F&& f) {
   return since(t0);
 }
 
-// Runs f and books its wall and thread-CPU time on `stage` of the calling thread.
+// Runs f and books its wall and thread-CPU time on `stage` of the calling thread, and its CPU
+// time on work item k of the region.
 template <class F>
-void clocked(std::vector<ThreadTimes>& threads, Stage stage, F&& f) {
+void clocked(std::vector<ThreadTimes>& threads, std::vector<double>& items, int k, Stage stage, F&& f) {
   ThreadTimes& th = threads[omp_get_thread_num()];
   const double c0 = cpu_now(CLOCK_THREAD_CPUTIME_ID);
   th.wall[stage] += timed(f);
-  th.cpu[stage] += cpu_now(CLOCK_THREAD_CPUTIME_ID) - c0;
+  const double cpu = cpu_now(CLOCK_THREAD_CPUTIME_ID) - c0;
+  th.cpu[stage] += cpu;
+  items[k] += cpu;
 }
 
 // Books a region: its wall time split in proportion to the stages' thread-seconds, their CPU
-// time as measured; then clears the per-thread times for the next region.
-void book(double wall, std::vector<ThreadTimes>& threads, StageTimes& t) {
+// time as measured, and the idle-machine estimate (the region's items replayed on `lanes`
+// threads); then clears the per-thread and per-item times for the next region.
+void book(double wall, std::vector<ThreadTimes>& threads, std::vector<double>& items, int lanes,
+          StageTimes& t) {
   std::array<double, kStageCount> sum{};
   double all = 0;
   for (auto& th : threads) {
     for (int s = 0; s < kStageCount; ++s) sum[s] += th.wall[s], all += th.wall[s], t.cpu[s] += th.cpu[s];
     th = ThreadTimes{};
   }
+  t.idle_estimate += makespan(items, lanes);
+  std::fill(items.begin(), items.end(), 0.0);
   if (all <= 0) {
     t.seconds[kBookkeeping] += wall;
     return;
@@ -63,12 +70,16 @@ void book(double wall, std::vector<ThreadTimes>& threads, StageTimes& t) {
   for (int s = 0; s < kStageCount; ++s) t.seconds[s] += wall * sum[s] / all;
 }
 
-// A serial region of one stage, on the calling thread.
+// A serial region of one stage, on the calling thread. The expert's solves run in worker
+// processes, so its idle-machine estimate is the wall time, every other stage's is its CPU time.
 template <class F>
 void serial(Stage stage, StageTimes& t, F&& f) {
   const double c0 = cpu_now(CLOCK_THREAD_CPUTIME_ID);
-  t.seconds[stage] += timed(f);
-  t.cpu[stage] += cpu_now(CLOCK_THREAD_CPUTIME_ID) - c0;
+  const double wall = timed(f);
+  const double cpu = cpu_now(CLOCK_THREAD_CPUTIME_ID) - c0;
+  t.seconds[stage] += wall;
+  t.cpu[stage] += cpu;
+  t.idle_estimate += stage == kExpert ? wall : cpu;
 }
 
 // The student with He-normal weights of the experiment's architecture: the same work per tick
@@ -93,6 +104,14 @@ double load_average() {
 
 }  // namespace
 
+double thread_cpu_s() { return cpu_now(CLOCK_THREAD_CPUTIME_ID); }
+
+double makespan(std::span<const double> items, int threads) {
+  std::vector<double> free_at(std::max(threads, 1), 0.0);
+  for (double c : items) *std::min_element(free_at.begin(), free_at.end()) += c;
+  return *std::max_element(free_at.begin(), free_at.end());
+}
+
 double StageTimes::total() const {
   double sum = 0;
   for (double s : seconds) sum += s;
@@ -107,6 +126,7 @@ double StageTimes::cpu_total() const {
 
 StageTimes& StageTimes::operator+=(const StageTimes& o) {
   for (int s = 0; s < kStageCount; ++s) seconds[s] += o.seconds[s], cpu[s] += o.cpu[s];
+  idle_estimate += o.idle_estimate;
   return *this;
 }
 
@@ -176,34 +196,36 @@ void StepBench::tick(StageTimes& t) {
     for (int e = 0; e < static_cast<int>(live_.size()); ++e)
       for (int i = 0; i < live_[e]->n; ++i) pairs_.emplace_back(e, i);
     threads_.resize(omp_get_max_threads());
+    items_.assign(std::max(live_.size(), pairs_.size()), 0.0);
   });
   const int n_live = static_cast<int>(live_.size());
   const int n_pairs = static_cast<int>(pairs_.size());
   constexpr int kMinPairs = 16;  // as engine::tick: no fork-join for a few agents without frames
   const bool wide = m_.render_frames || n_pairs >= kMinPairs;
+  const int lanes = wide ? omp_get_max_threads() : 1;
 
   auto t0 = Clock::now();
 #pragma omp parallel for schedule(dynamic, 1) if (wide)
   for (int e = 0; e < n_live; ++e) {
     engine::Data& d = *live_[e];
-    clocked(threads_, kPerception, [&] { engine::neighbour_set(m_, d); });
-    clocked(threads_, kBookkeeping, [&] { engine::accumulate_metrics(m_, d); });
-    if (m_.render_frames) clocked(threads_, kRender, [&] { engine::move_drones(m_, d); });
+    clocked(threads_, items_, e, kPerception, [&] { engine::neighbour_set(m_, d); });
+    clocked(threads_, items_, e, kBookkeeping, [&] { engine::accumulate_metrics(m_, d); });
+    if (m_.render_frames) clocked(threads_, items_, e, kRender, [&] { engine::move_drones(m_, d); });
   }
-  book(since(t0), threads_, t);
+  book(since(t0), threads_, items_, lanes, t);
 
   t0 = Clock::now();
 #pragma omp parallel for schedule(dynamic, 1) if (wide)
   for (int k = 0; k < n_pairs; ++k) {
     engine::Data& d = *live_[pairs_[k].first];
     const int i = pairs_[k].second;
-    clocked(threads_, kPerception, [&] { engine::imu_sample(m_, d, i); });
+    clocked(threads_, items_, k, kPerception, [&] { engine::imu_sample(m_, d, i); });
     if (m_.render_frames) {
-      clocked(threads_, kRender, [&] { engine::render_agent(m_, d, i); });
-      clocked(threads_, kPerception, [&] { engine::detect_agent(m_, d, i); });
+      clocked(threads_, items_, k, kRender, [&] { engine::render_agent(m_, d, i); });
+      clocked(threads_, items_, k, kPerception, [&] { engine::detect_agent(m_, d, i); });
     }
   }
-  book(since(t0), threads_, t);
+  book(since(t0), threads_, items_, lanes, t);
 
   serial(policy_is_expert_ ? kExpert : kPolicy, t, [&] { policy_->act(m_, live_); });
   if (labeller_) serial(kExpert, t, [&] { labeller_->plan(m_, live_); });
@@ -211,13 +233,13 @@ void StepBench::tick(StageTimes& t) {
   t0 = Clock::now();
 #pragma omp parallel for schedule(dynamic, 1) if (wide)
   for (int k = 0; k < n_pairs; ++k)
-    clocked(threads_, kDynamics, [&] { engine::advance_agent(m_, *live_[pairs_[k].first], pairs_[k].second); });
-  book(since(t0), threads_, t);
+    clocked(threads_, items_, k, kDynamics, [&] { engine::advance_agent(m_, *live_[pairs_[k].first], pairs_[k].second); });
+  book(since(t0), threads_, items_, lanes, t);
 
   t0 = Clock::now();
 #pragma omp parallel for schedule(dynamic, 1) if (wide)
-  for (int e = 0; e < n_live; ++e) clocked(threads_, kBookkeeping, [&] { engine::end_advance(m_, *live_[e]); });
-  book(since(t0), threads_, t);
+  for (int e = 0; e < n_live; ++e) clocked(threads_, items_, e, kBookkeeping, [&] { engine::end_advance(m_, *live_[e]); });
+  book(since(t0), threads_, items_, lanes, t);
 }
 
 Figures StepBench::run() {
@@ -266,10 +288,10 @@ nlohmann::json StepBench::report(const Figures& f) const {
       {"shares", shares},
       {"cpu_s", f.cpu_s},
       {"cpu_shares", cpu_shares},
-      // What the threads would deliver if nothing else ran: agent-steps per CPU second times
-      // the thread count (an estimate for a shared machine; idle spinning counts as work).
-      {"idle_estimate_agent_steps_per_s", f.agent_steps * threads / f.cpu_s},
-      {"idle_estimate_real_time_factor", f.sim_s * threads / f.cpu_s},
+      // The same ticks on an idle machine: each region's measured per-item CPU times replayed
+      // on the threads (the machine is shared, so wall-clock rates also measure the neighbours).
+      {"idle_estimate_agent_steps_per_s", f.agent_steps / f.times.idle_estimate},
+      {"idle_estimate_real_time_factor", f.sim_s / f.times.idle_estimate},
       {"load1", load_average()},
       {"crashes", f.crashes},
   };

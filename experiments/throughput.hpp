@@ -31,10 +31,16 @@ inline constexpr std::array<const char*, kStageCount> kStageNames{
 struct StageTimes {
   std::array<double, kStageCount> seconds{};  // s, wall
   std::array<double, kStageCount> cpu{};      // s, thread CPU
+  double idle_estimate = 0;                   // s, the same work on an idle machine (makespan)
   double total() const;                       // s, wall
   double cpu_total() const;                   // s, thread CPU
   StageTimes& operator+=(const StageTimes& o);
 };
+
+// Wall time of `items` (CPU seconds each) handed out in order to the first free of `threads`
+// threads, as OpenMP's schedule(dynamic, 1) does on an otherwise idle machine.
+double makespan(std::span<const double> items, int threads);
+double thread_cpu_s();  // s, CPU time of the calling thread
 
 // Seconds per stage of one thread in one parallel region (own cache line each).
 struct alignas(64) ThreadTimes {
@@ -95,6 +101,7 @@ class StepBench {
   std::vector<engine::Data*> live_;
   std::vector<std::pair<int, int>> pairs_;
   std::vector<ThreadTimes> threads_;    // per-thread stage clocks of one parallel region
+  std::vector<double> items_;           // s, CPU time per work item of one parallel region
 };
 
 }  // namespace swarmsim::experiments

@@ -70,3 +70,17 @@ TEST(Throughput, GridStartsAreSeparatedAndBehindTheSceneStarts) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Throughput, MakespanReplaysDynamicScheduleInOrder) {
+  using swarmsim::experiments::makespan;
+  const std::vector<double> five{1, 1, 1, 1, 1};
+  EXPECT_DOUBLE_EQ(makespan(five, 1), 5);
+  EXPECT_DOUBLE_EQ(makespan(five, 2), 3);  // 5 agents on 2 threads: 3 + 2
+  EXPECT_DOUBLE_EQ(makespan(std::vector<double>{3, 1, 1, 1}, 2), 3);
+  EXPECT_DOUBLE_EQ(makespan(std::vector<double>{1, 1, 3}, 2), 4);  // the last big item lands late
+  EXPECT_DOUBLE_EQ(makespan(std::vector<double>{}, 2), 0);
+}
+
+}  // namespace
