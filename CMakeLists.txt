@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(swarmsim VERSION 0.1.0 LANGUAGES C CXX)
 
-option(SWARMSIM_WITH_MPI "Build the MPI sharding backend for sweeps" OFF)
+option(SWARMSIM_WITH_MPI "Build the MPI sharding backend for sweeps (Open MPI; ON so the default build runs under mpirun)" ON)
 option(SWARMSIM_SANITIZE "Build with AddressSanitizer and UBSan (use with Debug)" OFF)
 option(SWARMSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SWARMSIM_BUILD_BENCH "Build the Google Benchmark suites" ON)

@@ -17,3 +17,12 @@ target_link_libraries(swarmsim_throughput PUBLIC swarmsim_cli swarmsim_student)
 
 add_executable(swarmsim main.cpp)
 target_link_libraries(swarmsim PRIVATE swarmsim_cli swarmsim_throughput)
+
+# Sweeps, sharding over Slurm arrays and MPI ranks, collect and verify (issue 7).
+add_library(swarmsim_sweep sweep.cpp shard.cpp slurm.cpp collect.cpp cmd_sweep.cpp cmd_collect.cpp cmd_verify.cpp)
+target_link_libraries(swarmsim_sweep PUBLIC swarmsim_cli)
+if(SWARMSIM_WITH_MPI)
+  target_link_libraries(swarmsim_sweep PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(swarmsim_sweep PRIVATE SWARMSIM_WITH_MPI)
+endif()
+target_link_libraries(swarmsim PRIVATE swarmsim_sweep)

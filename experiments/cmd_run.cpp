@@ -40,24 +40,6 @@ struct RunCommand {
   std::string out;
 };
 
-// Runs and writes config.yaml, metrics.json, digest.txt and trajectories into `out`.
-std::vector<EpisodeResult> run_into(const Experiment& e, const std::string& out, bool trajectories,
-                                    const std::string& label) {
-  auto policy = make_policy(e, e.policy);  // fails on bad input before anything is written
-  fs::create_directories(out);
-  write_file_atomic((fs::path(out) / "config.yaml").string(), resolved_yaml(e));
-  RunOptions opt;
-  opt.trajectories = trajectories;
-  opt.label = label;
-  const RunOutput r = run_episodes(e, *policy, opt);
-  for (std::size_t k = 0; k < r.trajectories.size(); ++k)
-    write_file_atomic((fs::path(out) / ("traj_" + std::to_string(r.episodes[k].seed) + ".csv")).string(),
-                      r.trajectories[k]);
-  write_file_atomic((fs::path(out) / "metrics.json").string(), metrics_json(r.episodes).dump(2) + "\n");
-  write_file_atomic((fs::path(out) / "digest.txt").string(), r.digest + "\n");
-  return r.episodes;
-}
-
 }  // namespace
 
 void add_run_commands(CLI::App& app) {

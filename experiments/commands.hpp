@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,5 +29,14 @@ Experiment load(const ExperimentOptions& o);
 void add_run_commands(CLI::App& app);     // run, eval, digest
 void add_render_command(CLI::App& app);   // render
 void add_bench_command(CLI::App& app);    // bench (experiments/cmd_bench.cpp)
+void add_sweep_command(CLI::App& app);    // sweep
+void add_collect_command(CLI::App& app);  // collect
+void add_verify_command(CLI::App& app);   // verify
+
+// A command that ran to the end but failed (cells failed, digests differ): main exits with `code`.
+struct CommandFailed : std::runtime_error {
+  CommandFailed(const std::string& what, int code) : std::runtime_error(what), code(code) {}
+  int code;  // process exit code
+};
 
 }  // namespace swarmsim::experiments

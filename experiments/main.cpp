@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   experiments::add_run_commands(app);
   experiments::add_render_command(app);
   experiments::add_bench_command(app);
+  experiments::add_sweep_command(app);
+  experiments::add_collect_command(app);
+  experiments::add_verify_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,6 +25,9 @@ int main(int argc, char** argv) {
   } catch (const engine::ConfigError& e) {
     std::fprintf(stderr, "swarmsim: error: %s\n", e.what());
     return 2;
+  } catch (const experiments::CommandFailed& e) {
+    std::fprintf(stderr, "swarmsim: %s\n", e.what());
+    return e.code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmsim: internal error: %s\n", e.what());
     return 1;

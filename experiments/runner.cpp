@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 #include "engine/render.hpp"
 #include "engine/rollout.hpp"
+#include "experiments/policy_factory.hpp"
 
 namespace swarmsim::experiments {
 
@@ -61,6 +63,24 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
   out.digest = engine::combine_digests(digests);
   if (m.render) out.isa = engine::render_isa(*m.render);
   return out;
+}
+
+std::vector<EpisodeResult> run_into(const Experiment& e, const std::string& out, bool trajectories,
+                                    const std::string& label) {
+  namespace fs = std::filesystem;
+  auto policy = make_policy(e, e.policy);
+  fs::create_directories(out);
+  write_file_atomic((fs::path(out) / "config.yaml").string(), resolved_yaml(e));
+  RunOptions opt;
+  opt.trajectories = trajectories;
+  opt.label = label;
+  const RunOutput r = run_episodes(e, *policy, opt);
+  for (std::size_t k = 0; k < r.trajectories.size(); ++k)
+    write_file_atomic((fs::path(out) / ("traj_" + std::to_string(r.episodes[k].seed) + ".csv")).string(),
+                      r.trajectories[k]);
+  write_file_atomic((fs::path(out) / "metrics.json").string(), metrics_json(r.episodes).dump(2) + "\n");
+  write_file_atomic((fs::path(out) / "digest.txt").string(), r.digest + "\n");
+  return r.episodes;
 }
 
 }  // namespace swarmsim::experiments

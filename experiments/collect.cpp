@@ -1,0 +1,141 @@
+#include "experiments/collect.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/config_io.hpp"
+#include "engine/digest.hpp"
+
+namespace swarmsim::experiments {
+
+namespace fs = std::filesystem;
+using engine::ConfigError;
+using nlohmann::json;
+
+namespace {
+
+CollectedCell read_cell(const fs::path& dir) {
+  CollectedCell c;
+  c.dir = dir.string();
+  c.name = dir.filename().string();
+  const fs::path config = dir / "config.yaml";
+  if (!fs::exists(config)) throw ConfigError(c.dir + ": metrics.json without config.yaml");
+  const YAML::Node cfg = engine::load_yaml_file(config.string());
+  c.scene = cfg["scene"] && cfg["scene"]["name"] ? cfg["scene"]["name"].as<std::string>() : "?";
+  c.policy = cfg["policy"] ? cfg["policy"].as<std::string>() : "?";
+  const fs::path cell = dir / "cell.json";
+  if (fs::exists(cell)) {
+    std::ifstream in(cell);
+    try {
+      const json j = json::parse(in);
+      c.index = j.at("index").get<int>();
+      c.name = j.at("name").get<std::string>();
+      for (const auto& kv : j.at("keys")) c.keys.emplace_back(kv.at(0).get<std::string>(), kv.at(1).get<std::string>());
+    } catch (const json::exception& e) {
+      throw ConfigError(cell.string() + ": malformed cell file: " + e.what());
+    }
+  }
+  c.episodes = read_metrics_json((dir / "metrics.json").string());
+  return c;
+}
+
+bool fixed_column(const std::string& key) { return key == "scene" || key == "policy" || key == "seed"; }
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<CollectedCell> collect_cells(const std::vector<std::string>& dirs) {
+  std::vector<CollectedCell> out;
+  for (const auto& d : dirs) {
+    if (!fs::is_directory(d)) throw ConfigError("collect: '" + d + "' is not a folder");
+    std::vector<fs::path> found;
+    if (fs::exists(fs::path(d) / "metrics.json")) found.push_back(d);
+    for (const auto& entry : fs::recursive_directory_iterator(d))
+      if (entry.is_regular_file() && entry.path().filename() == "metrics.json" && entry.path().parent_path() != fs::path(d))
+        found.push_back(entry.path().parent_path());
+    std::vector<CollectedCell> cells;
+    for (const auto& f : found) cells.push_back(read_cell(f));
+    std::sort(cells.begin(), cells.end(), [](const CollectedCell& a, const CollectedCell& b) {
+      return a.index != b.index ? a.index < b.index : a.dir < b.dir;
+    });
+    out.insert(out.end(), cells.begin(), cells.end());
+  }
+  return out;
+}
+
+std::string results_csv(const std::vector<CollectedCell>& cells) {
+  std::vector<std::string> keys;
+  for (const auto& c : cells)
+    for (const auto& [k, v] : c.keys)
+      if (!fixed_column(k) && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  std::string s = "cell,scene,policy,seed";
+  for (const auto& k : keys) s += "," + csv_field(k);
+  s += ",d_min_obs,d_min_uav,d_g,phi_order,speed,success,crashes,expert_failures,sim_time_s,wall_time_s,digest\n";
+  for (const auto& c : cells) {
+    std::map<std::string, std::string> values(c.keys.begin(), c.keys.end());
+    for (const auto& e : c.episodes) {
+      const auto& m = e.metrics;
+      s += csv_field(c.name) + "," + csv_field(c.scene) + "," + csv_field(c.policy) + "," + std::to_string(e.seed);
+      for (const auto& k : keys) s += "," + csv_field(values.count(k) ? values[k] : "");
+      s += "," + (m.d_min_obs ? number(*m.d_min_obs) : "") + "," + number(m.d_min_uav) + "," + number(m.d_g) + "," +
+           number(m.phi_order) + "," + number(m.speed) + "," + (m.success ? "1" : "0") + "," +
+           std::to_string(m.crashes) + "," + std::to_string(m.policy_failures) + "," + number(m.sim_time_s) + "," +
+           number(e.wall_time_s) + "," + e.digest + "\n";
+    }
+  }
+  return s;
+}
+
+std::string results_markdown(const std::vector<CollectedCell>& cells) {
+  struct Group {
+    std::string scene, method;
+    std::vector<EpisodeResult> episodes;
+  };
+  std::vector<Group> groups;
+  std::vector<std::string> digests;
+  std::size_t episodes = 0;
+  for (const auto& c : cells) {
+    std::string extra;
+    for (const auto& [k, v] : c.keys)
+      if (!fixed_column(k)) extra += (extra.empty() ? "" : ", ") + k + "=" + v;
+    const std::string method = extra.empty() ? c.policy : c.policy + " (" + extra + ")";
+    auto g = std::find_if(groups.begin(), groups.end(),
+                          [&](const Group& x) { return x.scene == c.scene && x.method == method; });
+    if (g == groups.end()) g = groups.insert(groups.end(), Group{c.scene, method, {}});
+    g->episodes.insert(g->episodes.end(), c.episodes.begin(), c.episodes.end());
+    for (const auto& e : c.episodes) digests.push_back(e.digest);
+    episodes += c.episodes.size();
+  }
+  std::string s = table_header();
+  for (const auto& g : groups) s += table_row(g.scene, g.method, g.episodes);
+  s += "\n" + std::to_string(episodes) + " episodes in " + std::to_string(cells.size()) +
+       " result folders; digest of all episodes in order: " + engine::combine_digests(digests) + "\n";
+  return s;
+}
+
+void write_cell_json(const std::string& dir, const std::string& sweep_file, int index, const std::string& name,
+                     const std::vector<std::pair<std::string, std::string>>& keys) {
+  json k = json::array();
+  for (const auto& [key, value] : keys) k.push_back({key, value});
+  const json j = {{"sweep", sweep_file}, {"index", index}, {"name", name}, {"keys", k}};
+  write_file_atomic((fs::path(dir) / "cell.json").string(), j.dump(2) + "\n");
+}
+
+}  // namespace swarmsim::experiments
