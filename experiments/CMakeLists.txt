@@ -26,3 +26,8 @@ if(SWARMSIM_WITH_MPI)
   target_compile_definitions(swarmsim_sweep PRIVATE SWARMSIM_WITH_MPI)
 endif()
 target_link_libraries(swarmsim PRIVATE swarmsim_sweep)
+
+# DAgger training (issue 6): `swarmsim train`.
+add_library(swarmsim_train cmd_train.cpp)
+target_link_libraries(swarmsim_train PUBLIC swarmsim_cli swarmsim_dagger)
+target_link_libraries(swarmsim PRIVATE swarmsim_train)

@@ -28,6 +28,7 @@ Experiment load(const ExperimentOptions& o);
 
 void add_run_commands(CLI::App& app);     // run, eval, digest
 void add_render_command(CLI::App& app);   // render
+void add_train_command(CLI::App& app);    // train (experiments/cmd_train.cpp, DAgger)
 void add_bench_command(CLI::App& app);    // bench (experiments/cmd_bench.cpp)
 void add_sweep_command(CLI::App& app);    // sweep
 void add_collect_command(CLI::App& app);  // collect

@@ -1,0 +1,199 @@
+#include "dagger/training_loop.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "dagger/dataset.hpp"
+#include "engine/digest.hpp"
+#include "expert/expert_policy.hpp"
+#include "policies/student.hpp"
+
+namespace swarmsim::dagger {
+
+namespace fs = std::filesystem;
+using engine::ConfigError;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Temporary file + rename: a reader sees the old file or the new one, never half of one.
+void write_atomic(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw ConfigError(tmp.string() + ": cannot write");
+  }
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) throw ConfigError(p.string() + ": cannot rename into place: " + ec.message());
+}
+
+fs::path weights_file(const std::string& out, int round) {
+  return fs::path(out) / "checkpoints" / ("round_" + std::to_string(round) + ".weights");
+}
+
+struct Checkpoint {
+  int rounds_done = 0;       // rounds 0 .. rounds_done - 1 are complete
+  std::string weights;       // latest weights file ("" before the first training round)
+  std::string digest;        // its weights_digest
+};
+
+void write_checkpoint(const std::string& out, const Checkpoint& c) {
+  YAML::Emitter e;
+  e << YAML::BeginMap << YAML::Key << "rounds_done" << YAML::Value << c.rounds_done
+    << YAML::Key << "weights" << YAML::Value << c.weights << YAML::Key << "weights_digest"
+    << YAML::Value << c.digest << YAML::EndMap;
+  write_atomic(fs::path(out) / "checkpoint.yaml", std::string(e.c_str()) + "\n");
+}
+
+Checkpoint read_checkpoint(const std::string& file) {
+  const YAML::Node n = engine::load_yaml_file(file);
+  Checkpoint c;
+  try {
+    c.rounds_done = n["rounds_done"].as<int>();
+    c.weights = n["weights"].as<std::string>();
+    c.digest = n["weights_digest"].as<std::string>();
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file + ": not a checkpoint written by swarmsim train (" + e.what() + ")");
+  }
+  return c;
+}
+
+policies::Trainer make_trainer(const TrainSetup& s, const std::optional<policies::Weights>& last) {
+  policies::StudentConfig cfg = s.student;
+  cfg.train.epochs = s.dagger.epochs;
+  if (s.dagger.warm_start && last) {
+    policies::Weights w = *last;
+    w.config.train = cfg.train;
+    return policies::Trainer(std::move(w));
+  }
+  return policies::Trainer(cfg, s.model->cfg.limits.v_max);
+}
+
+}  // namespace
+
+std::string weights_digest(const policies::Weights& w) {
+  engine::Digest d;
+  d.update(w.params);
+  d.update(&w.stats, sizeof w.stats);
+  return d.hex();
+}
+
+policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool resume,
+                               const ProgressFn& progress) {
+  const DaggerConfig& dc = s.dagger;
+  const int rounds = dc.iterations + 2;
+  const fs::path dir(out);
+  const fs::path ckpt_file = dir / "checkpoint.yaml";
+  fs::create_directories(dir / "checkpoints");
+
+  Checkpoint ckpt;
+  if (fs::exists(ckpt_file)) {
+    if (!resume)
+      throw ConfigError(out + ": already holds a training run (checkpoint.yaml); pass --resume or use another --out");
+    ckpt = read_checkpoint(ckpt_file.string());
+    for (const auto& [name, text] : {std::pair{"config.yaml", s.experiment_yaml}, {"dagger.yaml", s.dagger_yaml}})
+      if (read_text(dir / name) != text)
+        throw ConfigError((dir / name).string() + ": the run was started with another configuration; "
+                          "resume with the same files and --set options");
+    if (ckpt.rounds_done < 0 || ckpt.rounds_done > rounds)
+      throw ConfigError(ckpt_file.string() + ": rounds_done out of range");
+  } else {
+    write_atomic(dir / "config.yaml", s.experiment_yaml);
+    write_atomic(dir / "dagger.yaml", s.dagger_yaml);
+  }
+
+  // State after the completed rounds: the aggregate D and the latest weights.
+  std::vector<policies::Sequence> aggregate;
+  std::optional<policies::Weights> weights;
+  long long samples = 0;
+  if (ckpt.rounds_done > 0) {
+    aggregate = load_sequences(out, std::min(ckpt.rounds_done - 1, dc.iterations));
+    for (const auto& q : aggregate) samples += q.ticks;
+  }
+  if (!ckpt.weights.empty()) {
+    weights = policies::load_weights((dir / ckpt.weights).string());
+    if (weights_digest(*weights) != ckpt.digest)
+      throw ConfigError((dir / ckpt.weights).string() + ": digest differs from checkpoint.yaml");
+  }
+
+  std::optional<expert::ExpertPolicy> expert;
+  const std::string config_text = "# experiment\n" + s.experiment_yaml + "---\n# dagger\n" + s.dagger_yaml;
+  for (int r = ckpt.rounds_done; r < rounds; ++r) {
+    RoundReport rep;
+    rep.round = r;
+    rep.rounds = rounds;
+    if (r >= 1) {
+      const auto t0 = Clock::now();
+      policies::Trainer trainer = make_trainer(s, weights);
+      rep.train = trainer.fit(aggregate, s.threads);
+      rep.trained = true;
+      weights = trainer.weights();
+      rep.train_s = since(t0);
+      const auto t1 = Clock::now();
+      const fs::path wf = weights_file(out, r);
+      policies::save_weights(wf.string(), *weights);
+      ckpt.weights = fs::relative(wf, dir).string();
+      ckpt.digest = weights_digest(*weights);
+      rep.io_s += since(t1);
+    }
+    if (r <= dc.iterations) {
+      const auto t0 = Clock::now();
+      if (!expert) expert.emplace(s.expert);
+      ExpertLabeller labeller(*expert);
+      std::optional<policies::StudentPolicy> student;
+      if (r >= 1) student.emplace(*weights);
+      const int episodes = r == 0 ? dc.initial_episodes : dc.episodes;
+      std::vector<std::uint64_t> seeds(episodes);
+      for (int k = 0; k < episodes; ++k) seeds[k] = episode_seed(dc, r, k);
+      CollectRequest req;
+      req.seeds = seeds;
+      req.parallel_episodes = dc.parallel_episodes;
+      req.iteration = r;
+      req.beta = beta_of(dc.mix, r);
+      req.mix = dc.mix;
+      Collected got = collect(*s.model, s.student, labeller, student ? &*student : nullptr, req);
+      rep.collected = true;
+      rep.collect = got.stats;
+      rep.collect_s = since(t0);
+      const auto t1 = Clock::now();
+      IterationData data;
+      data.iteration = r;
+      data.seed = seeds.front();
+      data.config = config_text;
+      data.depth_height = s.student.depth_height;
+      data.depth_width = s.student.depth_width;
+      data.demos = std::move(got.demos);
+      write_iteration(out, data);
+      for (auto& demo : data.demos) {
+        samples += demo.seq.ticks;
+        aggregate.push_back(std::move(demo.seq));
+      }
+      rep.io_s += since(t1);
+    }
+    rep.aggregate = samples;
+    ckpt.rounds_done = r + 1;
+    write_checkpoint(out, ckpt);
+    if (progress) progress(rep);
+  }
+  if (!weights) throw ConfigError(out + ": the run has no trained weights");
+  policies::save_weights((dir / "student.weights").string(), *weights);
+  return *weights;
+}
+
+}  // namespace swarmsim::dagger

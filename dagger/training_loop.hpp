@@ -1,0 +1,56 @@
+// `swarmsim train`: the DAgger rounds of paper Algorithm 1 with checkpoints.
+//   round 0            collect iteration 0 with the expert (D = D_expert)
+//   round r = 1..N     train on D = iter_0 .. iter_{r-1}, then collect iteration r with that student
+//   round N + 1        train on everything: the final student (DIR/student.weights)
+// After every round DIR/checkpoint.yaml (written atomically) names the rounds done and the
+// weights file; --resume continues after the last complete round. Nothing else needs saving:
+// every random draw is keyed by (seed, iteration, episode, agent, tick), and the Trainer restarts
+// Adam at every fit() (its moments are not part of a checkpoint by design), so a resumed run
+// repeats exactly what an uninterrupted one would have done.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "dagger/collector.hpp"
+#include "dagger/dagger_config.hpp"
+#include "engine/model.hpp"
+#include "expert/expert_config.hpp"
+#include "policies/nn/trainer.hpp"
+#include "policies/student_config.hpp"
+#include "policies/weights.hpp"
+
+namespace swarmsim::dagger {
+
+struct TrainSetup {
+  const engine::Model* model = nullptr;  // compiled with policy_reads_frames = true
+  expert::ExpertConfig expert;
+  policies::StudentConfig student;
+  DaggerConfig dagger;
+  std::string experiment_yaml;  // resolved experiment (DIR/config.yaml)
+  std::string dagger_yaml;      // resolved DAgger file (DIR/dagger.yaml)
+  int threads = 1;              // training threads (the result does not depend on it)
+};
+
+struct RoundReport {
+  int round = 0;                   // 0 .. iterations + 1
+  int rounds = 0;                  // iterations + 2
+  bool trained = false;
+  policies::TrainReport train;     // when trained
+  bool collected = false;
+  CollectStats collect;            // when collected
+  long long aggregate = 0;         // agent-steps in D after the round
+  double train_s = 0, collect_s = 0, io_s = 0;  // wall time of the round's parts
+};
+using ProgressFn = std::function<void(const RoundReport&)>;
+
+// Runs the rounds into `out` (or continues them with `resume`); returns the final weights.
+// Throws engine::ConfigError when `out` already holds a run and resume is false, when a resumed
+// run's configuration differs, or when a dataset or checkpoint file is unreadable.
+policies::Weights train_dagger(const TrainSetup& setup, const std::string& out, bool resume,
+                               const ProgressFn& progress = {});
+
+// XXH3-128 of the parameters and normalisation, 32 hex digits (the reproducibility check).
+std::string weights_digest(const policies::Weights& w);
+
+}  // namespace swarmsim::dagger

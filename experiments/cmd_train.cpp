@@ -1,0 +1,99 @@
+// swarmsim train DAGGER.yaml --out DIR [--resume]: DAgger (paper Algorithm 1, dagger/).
+#include <omp.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "dagger/training_loop.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/runner.hpp"
+
+namespace swarmsim::experiments {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TrainCommand {
+  std::string file;                      // DAGGER.yaml
+  std::vector<std::string> overrides;    // --set: experiment keys, after the file's `set` list
+  std::vector<std::string> params;       // --param: keys of the DAgger file itself
+  std::string out;
+  bool resume = false;
+  int threads = 0;
+};
+
+std::string progress_line(const dagger::RoundReport& r) {
+  char buf[512];
+  int n = std::snprintf(buf, sizeof buf, "[train] round %d/%d:", r.round, r.rounds - 1);
+  if (r.trained) {
+    const auto& t = r.train;
+    n += std::snprintf(buf + n, sizeof buf - n, " trained %d epochs on %lld samples, loss %.4f (val %.4f, best epoch %d) %.0f s;",
+                       t.epochs, r.aggregate - (r.collected ? r.collect.agent_steps : 0),
+                       t.train_loss.empty() ? 0.0 : t.train_loss[t.best_epoch < 0 ? 0 : t.best_epoch],
+                       t.val_loss.empty() ? 0.0 : t.val_loss[t.best_epoch < 0 ? 0 : t.best_epoch],
+                       t.best_epoch, r.train_s);
+  }
+  if (r.collected) {
+    const auto& c = r.collect;
+    n += std::snprintf(buf + n, sizeof buf - n,
+                       " collected %d episodes, %lld samples, student executed %.1f%%, success %d/%d, "
+                       "expert failures %lld, %.0f s (render %.0f, expert %.0f, student %.0f, dynamics %.0f, io %.1f);",
+                       c.episodes, c.agent_steps, 100.0 * double(c.student_steps) / double(std::max(1LL, c.agent_steps)),
+                       c.successes, c.episodes, c.expert_failures, r.collect_s, c.observe_s, c.expert_s,
+                       c.student_s, c.advance_s, r.io_s);
+  }
+  std::snprintf(buf + n, sizeof buf - n, " aggregate %lld samples", r.aggregate);
+  return buf;
+}
+
+void run_train(const TrainCommand& c) {
+  YAML::Node root = engine::load_yaml_file(c.file);
+  for (const auto& p : c.params) engine::apply_override(root, p);
+  auto dc = engine::read_config<dagger::DaggerConfig>(root, c.file);
+  if (dc.experiment.empty()) throw engine::ConfigError(c.file + ": key 'experiment': missing");
+  fs::path exp_file = dc.experiment;
+  if (exp_file.is_relative()) exp_file = fs::path(c.file).parent_path() / exp_file;
+  dc.set.insert(dc.set.end(), c.overrides.begin(), c.overrides.end());
+  if (c.threads > 0) omp_set_num_threads(c.threads);
+  const Experiment e = load_experiment(exp_file.string(), dc.set);
+  const engine::Model m = compile_model(e, /*policy_reads_frames=*/true);
+
+  dagger::TrainSetup setup;
+  setup.model = &m;
+  setup.expert = e.expert;
+  setup.student = e.student;
+  setup.dagger = dc;
+  setup.experiment_yaml = resolved_yaml(e);
+  setup.dagger_yaml = engine::write_config(dc);
+  setup.threads = omp_get_max_threads();
+  std::ofstream log;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto w = dagger::train_dagger(setup, c.out, c.resume, [&](const dagger::RoundReport& r) {
+    const std::string line = progress_line(r);
+    std::fprintf(stderr, "%s\n", line.c_str());
+    if (!log.is_open()) log.open(fs::path(c.out) / "progress.txt", std::ios::app);
+    log << line << "\n" << std::flush;
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "student: " << (fs::path(c.out) / "student.weights").string()
+            << "\nweights digest: " << dagger::weights_digest(w) << "\nwall time: " << wall << " s\n";
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app) {
+  auto c = std::make_shared<TrainCommand>();
+  auto* cmd = app.add_subcommand("train", "train a student with DAgger (expert rollouts, then rounds of train / collect)");
+  cmd->add_option("dagger", c->file, "DAgger YAML file")->required();
+  cmd->add_option("--out", c->out, "output folder (datasets, checkpoints, student.weights)")->required();
+  cmd->add_option("--set", c->overrides, "override an experiment key: dotted.key=value (repeatable)");
+  cmd->add_option("--param", c->params, "override a key of the DAgger file: key=value (repeatable)");
+  cmd->add_flag("--resume", c->resume, "continue the run in --out after its last complete round");
+  cmd->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->callback([c] { run_train(*c); });
+}
+
+}  // namespace swarmsim::experiments

@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "dagger/dataset.hpp"
+#include "dagger/training_loop.hpp"
+#include "experiments/experiment.hpp"
+#include "experiments/runner.hpp"
+
+namespace swarmsim::dagger {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The forest, scaled down: 2 s episodes, 180x135 gray frames, 32x32 depth, a narrow network.
+struct Small {
+  experiments::Experiment e;
+  engine::Model m;
+  TrainSetup setup;
+  Small()
+      : e(experiments::load_experiment(
+            SWARMSIM_SOURCE_DIR "/experiments/forest.yaml",
+            {"sim.t_max=2", "sensors.gray.width=180", "sensors.gray.height=135",
+             "sensors.depth.width=32", "sensors.depth.height=32", "student.det_layers=[8, 8]",
+             "student.det_fc=16", "student.depth_stem=4", "student.depth_blocks=[8]",
+             "student.depth_conv1d=[16, 16]", "student.depth_fc=16", "student.imu_layers=[16, 16]",
+             "student.imu_fc=16", "student.tcn_channels=16", "student.head_layers=[16]",
+             "student.train.batch_chunks=4", "student.train.chunk_ticks=10",
+             "student.train.val_fraction=0.2", "student.train.patience=100",
+             "student.train.lr=3e-3"})),
+        m(experiments::compile_model(e, true)) {
+    setup.model = &m;
+    setup.expert = e.expert;
+    setup.student = e.student;
+    setup.dagger.iterations = 1;
+    setup.dagger.initial_episodes = 2;
+    setup.dagger.episodes = 1;
+    setup.dagger.parallel_episodes = 2;
+    setup.dagger.epochs = 8;
+    setup.dagger.mix.xi = 1.0;
+    setup.experiment_yaml = experiments::resolved_yaml(e);
+    setup.dagger_yaml = engine::write_config(setup.dagger);
+  }
+};
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = fs::path(SWARMSIM_BINARY_DIR) / "test_out" / name;
+  fs::remove_all(p);
+  return p;
+}
+
+struct Stop {};
+
+TEST(Train, EndToEndLossDecreasesResumeAndThreadsGiveTheSameWeights) {
+  Small s;
+  omp_set_num_threads(2);
+  s.setup.threads = 2;
+  std::vector<RoundReport> reports;
+  const fs::path full = fresh_dir("train_full");
+  const policies::Weights w = train_dagger(s.setup, full.string(), false,
+                                           [&](const RoundReport& r) { reports.push_back(r); });
+  ASSERT_EQ(reports.size(), 3u);  // expert rollouts, one DAgger iteration, the final training
+  EXPECT_TRUE(reports[0].collected && !reports[0].trained);
+  EXPECT_EQ(reports[0].collect.student_steps, 0);
+  EXPECT_EQ(reports[0].collect.agent_steps, 2 * 5 * 20);
+  EXPECT_TRUE(reports[1].collected && reports[1].trained);
+  EXPECT_EQ(reports[1].aggregate, 3 * 5 * 20);
+  EXPECT_TRUE(reports[2].trained && !reports[2].collected);
+  for (int r : {1, 2}) {
+    const auto& loss = reports[r].train.train_loss;
+    ASSERT_GE(loss.size(), 2u);
+    EXPECT_LT(loss.back(), 0.8 * loss.front()) << "round " << r;
+  }
+  EXPECT_TRUE(fs::exists(full / "student.weights"));
+  EXPECT_TRUE(fs::exists(full / "config.yaml"));
+  EXPECT_EQ(load_sequences(full.string(), 1).size(), 15u);
+  const std::string digest = weights_digest(w);
+  EXPECT_EQ(digest, weights_digest(policies::load_weights((full / "student.weights").string())));
+
+  // A second start into the same folder must not clobber it.
+  EXPECT_THROW(train_dagger(s.setup, full.string(), false), engine::ConfigError);
+
+  // Interrupted after the DAgger iteration (plus a stale temporary file), then resumed.
+  const fs::path cut = fresh_dir("train_resumed");
+  EXPECT_THROW(train_dagger(s.setup, cut.string(), false,
+                            [](const RoundReport& r) { if (r.round == 1) throw Stop{}; }),
+               Stop);
+  std::ofstream(cut / "data" / "iter_1.h5.tmp") << "half a file";
+  int resumed_rounds = 0;
+  const policies::Weights w_resumed =
+      train_dagger(s.setup, cut.string(), true, [&](const RoundReport&) { ++resumed_rounds; });
+  EXPECT_EQ(resumed_rounds, 1);
+  EXPECT_EQ(weights_digest(w_resumed), digest);
+
+  // One thread: the same weights.
+  omp_set_num_threads(1);
+  s.setup.threads = 1;
+  const fs::path one = fresh_dir("train_one_thread");
+  EXPECT_EQ(weights_digest(train_dagger(s.setup, one.string(), false)), digest);
+  omp_set_num_threads(2);
+
+  // Resuming with another configuration is refused.
+  s.setup.dagger.epochs = 3;
+  s.setup.dagger_yaml = engine::write_config(s.setup.dagger);
+  EXPECT_THROW(train_dagger(s.setup, cut.string(), true), engine::ConfigError);
+}
+
+}  // namespace
+}  // namespace swarmsim::dagger
