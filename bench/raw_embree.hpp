@@ -14,11 +14,13 @@
 
 namespace swarmsim::bench {
 
-// One flat scene: the static triangles plus a sphere at every drone of d.
+// One flat scene: the static triangles plus a sphere at every drone of d; the ground plane
+// z = 0 clips each ray's tfar before tracing, as in the engine.
 struct RawScene {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  int packet = 16;  // lanes, as the engine's renderer
+  int packet = 16;      // lanes, as the engine's renderer
+  bool ground = false;  // the scene has the plane z = 0
   // curves: trunks as native round linear curves instead of the engine's triangles.
   // with_drones false: the static obstacles only (what blocks lines of sight in eq. 1).
   RawScene(const engine::Model& m, const engine::Data& d, bool curves = false, bool with_drones = true) {
@@ -29,6 +31,7 @@ struct RawScene {
                             ",threads=1";
     device = rtcNewDevice(cfg.c_str());
     scene = rtcNewScene(device);
+    ground = m.scene.ground;
     engine::Scene tri_scene = m.scene;
     if (curves) tri_scene.cylinders.clear();
     const engine::StaticMesh mesh = engine::tessellate_scene(tri_scene);
@@ -89,7 +92,7 @@ struct RawScene {
 // One camera's rays in 4x4 (or 4x2) pixel tiles; returns the sum of hit distances so the
 // work cannot be optimised away.
 template <int N, class RayHit, class Intersect>
-float raw_trace(RTCScene scene, const engine::CameraRays& c, Intersect intersect) {
+float raw_trace(RTCScene scene, bool ground, const engine::CameraRays& c, Intersect intersect) {
   constexpr int tw = N == 4 ? 2 : 4, th = N / tw;
   alignas(64) RayHit rh;
   alignas(64) int valid[N];
@@ -107,7 +110,9 @@ float raw_trace(RTCScene scene, const engine::CameraRays& c, Intersect intersect
         rh.ray.dir_x[l] = c.fwd[0] + u * c.right[0] + v * c.up[0];
         rh.ray.dir_y[l] = c.fwd[1] + u * c.right[1] + v * c.up[1];
         rh.ray.dir_z[l] = c.fwd[2] + u * c.right[2] + v * c.up[2];
-        rh.ray.tnear[l] = c.tnear, rh.ray.tfar[l] = c.tfar, rh.ray.time[l] = 0;
+        const float tg = -c.org[2] / rh.ray.dir_z[l];
+        rh.ray.tnear[l] = c.tnear, rh.ray.time[l] = 0;
+        rh.ray.tfar[l] = ground && tg > c.tnear && tg < c.tfar ? tg : c.tfar;
         rh.ray.mask[l] = ~0u, rh.ray.id[l] = l, rh.ray.flags[l] = 0;
         rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
       }
@@ -119,9 +124,9 @@ float raw_trace(RTCScene scene, const engine::CameraRays& c, Intersect intersect
 }
 
 inline float raw_frame(const RawScene& raw, const engine::CameraRays& c) {
-  if (raw.packet == 16) return raw_trace<16, RTCRayHit16>(raw.scene, c, rtcIntersect16);
-  if (raw.packet == 8) return raw_trace<8, RTCRayHit8>(raw.scene, c, rtcIntersect8);
-  return raw_trace<4, RTCRayHit4>(raw.scene, c, rtcIntersect4);
+  if (raw.packet == 16) return raw_trace<16, RTCRayHit16>(raw.scene, raw.ground, c, rtcIntersect16);
+  if (raw.packet == 8) return raw_trace<8, RTCRayHit8>(raw.scene, raw.ground, c, rtcIntersect8);
+  return raw_trace<4, RTCRayHit4>(raw.scene, raw.ground, c, rtcIntersect4);
 }
 
 }  // namespace swarmsim::bench

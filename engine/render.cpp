@@ -14,10 +14,12 @@ namespace swarmsim::engine {
 
 struct RenderWorld {
   RTCDevice device = nullptr;
-  RTCScene statics = nullptr;           // ground, cylinders, boxes: one triangle mesh
+  RTCScene statics = nullptr;           // cylinders and boxes: one triangle mesh
   std::string isa;                      // what the device was pinned to
   int packet = 16;                      // lanes per rtcIntersectN
   std::vector<std::uint8_t> tri_gray;   // (triangles) shaded gray of each static triangle
+  bool ground = false;                  // the plane z = 0, intersected per ray outside the BVH
+  std::uint8_t ground_gray = 0;
   std::uint8_t sky_gray = 0;
   std::uint8_t drone_gray = 0;
   RenderWorld() = default;
@@ -157,16 +159,6 @@ void add_box(MeshBuilder& b, const Box& box) {
   }
 }
 
-// Ground square far beyond anything the cameras resolve (a 20 km square, exact because z = 0).
-void add_ground(MeshBuilder& b, const Scene& scene) {
-  constexpr double kHalf = 1e4;
-  double cx = 0, cy = 0;
-  for (const auto& s : scene.starts) cx += s[0], cy += s[1];
-  if (!scene.starts.empty()) cx /= scene.starts.size(), cy /= scene.starts.size();
-  b.quad({cx - kHalf, cy - kHalf, 0}, {cx + kHalf, cy - kHalf, 0}, {cx + kHalf, cy + kHalf, 0},
-         {cx - kHalf, cy + kHalf, 0}, Vec3::UnitZ(), 0);
-}
-
 template <int N>
 struct Packet;
 template <>
@@ -194,39 +186,52 @@ struct Packet<4> {
   }
 };
 
-// Traces every pixel of `cam` in coherent tiles; on_tile(rayhit, px0, py0) sees each packet,
-// lane l covering pixel (px0 + l % tw, py0 + l / tw) when that lies inside the image.
+// What a lane's ray hit besides the BVH triangles, known before tracing: the ground plane or nothing.
+enum LaneHit : int { kSky = -1, kGround = -2, kStatic = -3 };
+
+// Traces every pixel of `cam` in coherent tiles; on_tile(rayhit, hit, px0, py0) sees each
+// packet, lane l covering pixel (px0 + l % tw, py0 + l / tw) when that lies inside the image,
+// hit[l] one of LaneHit (kStatic: the triangle rayhit.hit.primID, or a drone when instID is invalid).
 template <int N, class OnTile>
-void trace_tiles(RTCScene scene, const CameraRays& cam, OnTile&& on_tile) {
+void trace_tiles(const RenderWorld& w, RTCScene scene, const CameraRays& cam, OnTile&& on_tile) {
   using P = Packet<N>;
   alignas(64) typename P::RayHit rh;
   alignas(64) int valid[N];
+  alignas(64) int hit[N];
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  // The ground is the plane z = 0: clipping tfar there spares the BVH every node behind it.
+  const float ground = w.ground ? 1.0f : 0.0f;
   for (int py0 = 0; py0 < cam.height; py0 += P::th) {
     for (int px0 = 0; px0 < cam.width; px0 += P::tw) {
       for (int l = 0; l < N; ++l) {
         const int px = px0 + l % P::tw, py = py0 + l / P::tw;
         valid[l] = (px < cam.width && py < cam.height) ? -1 : 0;
         const float u = cam.u(px), v = cam.v(py);
+        const float dz = cam.fwd[2] + u * cam.right[2] + v * cam.up[2];
+        const float tg = -cam.org[2] / dz;  // NaN or inf when parallel: never taken
+        const bool on_ground = ground > 0 && tg > cam.tnear && tg < cam.tfar;
         rh.ray.org_x[l] = cam.org[0];
         rh.ray.org_y[l] = cam.org[1];
         rh.ray.org_z[l] = cam.org[2];
         rh.ray.dir_x[l] = cam.fwd[0] + u * cam.right[0] + v * cam.up[0];
         rh.ray.dir_y[l] = cam.fwd[1] + u * cam.right[1] + v * cam.up[1];
-        rh.ray.dir_z[l] = cam.fwd[2] + u * cam.right[2] + v * cam.up[2];
+        rh.ray.dir_z[l] = dz;
         rh.ray.tnear[l] = cam.tnear;
-        rh.ray.tfar[l] = cam.tfar;
+        rh.ray.tfar[l] = on_ground ? tg : cam.tfar;
         rh.ray.time[l] = 0.0f;
         rh.ray.mask[l] = 0xffffffffu;
         rh.ray.id[l] = static_cast<unsigned>(l);
         rh.ray.flags[l] = 0;
         rh.hit.geomID[l] = kInvalid;
         rh.hit.instID[0][l] = kInvalid;
+        hit[l] = on_ground ? kGround : kSky;
       }
       P::intersect(valid, scene, &ctx, &rh);
-      on_tile(rh, px0, py0);
+      for (int l = 0; l < N; ++l)
+        if (rh.hit.geomID[l] != kInvalid) hit[l] = kStatic;
+      on_tile(rh, hit, px0, py0);
     }
   }
 }
@@ -276,7 +281,6 @@ const RenderWorld& world(const Model& m) {
 
 StaticMesh tessellate_scene(const Scene& scene) {
   MeshBuilder b;
-  if (scene.ground) add_ground(b, scene);
   for (const auto& c : scene.cylinders) add_cylinder(b, c);
   for (const auto& box : scene.boxes) add_box(b, box);
   return std::move(b.mesh);
@@ -305,37 +309,43 @@ std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, c
   if (w->sky_gray == w->drone_gray)
     throw ConfigError("sensors.sky: equals the drone albedo; the detector could not tell them apart");
 
+  auto shaded = [&](int mat, const Vec3& n) {
+    if (mat < 0 || mat >= static_cast<int>(albedo.size()))
+      throw ConfigError("scene '" + scene.name + "': material " + std::to_string(mat) +
+                        " has no albedo entry");
+    const std::uint8_t g = quantise(albedo[mat] * (s.ambient + (1.0 - s.ambient) * std::max(0.0, n.dot(l))));
+    if (g == w->drone_gray)
+      throw ConfigError("scene '" + scene.name + "': material " + std::to_string(mat) +
+                        " shades to the drone's gray value; choose a distinct drone albedo");
+    return g;
+  };
+  w->ground = scene.ground;
+  if (w->ground) w->ground_gray = shaded(kGroundMaterial, Vec3::UnitZ());
+
   const StaticMesh mesh = tessellate_scene(scene);
   const std::size_t nt = mesh.material.size();
   w->tri_gray.resize(nt);
   for (std::size_t t = 0; t < nt; ++t) {
-    const int mat = mesh.material[t];
-    if (mat < 0 || mat >= static_cast<int>(albedo.size()))
-      throw ConfigError("scene '" + scene.name + "': material " + std::to_string(mat) +
-                        " has no albedo entry");
     auto vtx = [&](int k) {
       const unsigned v = mesh.triangles[3 * t + k];
       return Vec3(mesh.vertices[3 * v], mesh.vertices[3 * v + 1], mesh.vertices[3 * v + 2]);
     };
-    const Vec3 n = (vtx(1) - vtx(0)).cross(vtx(2) - vtx(0)).normalized();
-    const double shade = s.ambient + (1.0 - s.ambient) * std::max(0.0, n.dot(l));
-    w->tri_gray[t] = quantise(albedo[mat] * shade);
-    if (w->tri_gray[t] == w->drone_gray)
-      throw ConfigError("scene '" + scene.name + "': material " + std::to_string(mat) +
-                        " shades to the drone's gray value; choose a distinct drone albedo");
+    w->tri_gray[t] = shaded(mesh.material[t], (vtx(1) - vtx(0)).cross(vtx(2) - vtx(0)).normalized());
   }
 
   w->statics = rtcNewScene(w->device);
-  RTCGeometry g = rtcNewGeometry(w->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-      g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size() / 3));
-  std::copy(mesh.vertices.begin(), mesh.vertices.end(), vb);
-  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
-  std::copy(mesh.triangles.begin(), mesh.triangles.end(), ib);
-  rtcCommitGeometry(g);
-  rtcAttachGeometryByID(w->statics, g, 0);
-  rtcReleaseGeometry(g);
+  if (nt > 0) {  // a scene of ground only has no triangles
+    RTCGeometry g = rtcNewGeometry(w->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size() / 3));
+    std::copy(mesh.vertices.begin(), mesh.vertices.end(), vb);
+    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
+    std::copy(mesh.triangles.begin(), mesh.triangles.end(), ib);
+    rtcCommitGeometry(g);
+    rtcAttachGeometryByID(w->statics, g, 0);
+    rtcReleaseGeometry(g);
+  }
   rtcSetSceneBuildQuality(w->statics, RTC_BUILD_QUALITY_MEDIUM);
   rtcCommitScene(w->statics);
   check(w->device, "static scene build");
@@ -416,12 +426,12 @@ void render_gray(const Model& m, Data& d, int i) {
   const std::uint8_t* tri_gray = w.tri_gray.data();
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(scene, gc, [&](const typename P::RayHit& rh, int px0, int py0) {
+    trace_tiles<N>(w, scene, gc, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
       for (int l = 0; l < N; ++l) {
         const int px = px0 + l % P::tw, py = py0 + l / P::tw;
         if (px >= gc.width || py >= gc.height) continue;
-        const unsigned geom = rh.hit.geomID[l];
-        gray[py * gc.width + px] = geom == kInvalid ? w.sky_gray
+        gray[py * gc.width + px] = hit[l] == kSky ? w.sky_gray
+                                   : hit[l] == kGround ? w.ground_gray
                                    : rh.hit.instID[0][l] == kInvalid ? w.drone_gray
                                                                     : tri_gray[rh.hit.primID[l]];
       }
@@ -438,8 +448,8 @@ void render_depth(const Model& m, Data& d, int i) {
   float* depth = d.depth.data() + static_cast<std::size_t>(i) * npx;
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(scene, dc, [&](const typename P::RayHit& rh, int px0, int py0) {
-      for (int l = 0; l < N; ++l) {  // a miss leaves tfar = max_range
+    trace_tiles<N>(w, scene, dc, [&](const typename P::RayHit& rh, const int*, int px0, int py0) {
+      for (int l = 0; l < N; ++l) {  // a miss leaves tfar at the ground or max_range
         const int px = px0 + l % P::tw, py = py0 + l / P::tw;
         if (px < dc.width && py < dc.height) depth[py * dc.width + px] = rh.ray.tfar[l];
       }
@@ -462,11 +472,11 @@ void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& id
   ids.assign(static_cast<std::size_t>(gc.width) * gc.height, -1);
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(d.render->scene, gc, [&](const typename P::RayHit& rh, int px0, int py0) {
+    trace_tiles<N>(w, d.render->scene, gc, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
       for (int l = 0; l < N; ++l) {
         const int px = px0 + l % P::tw, py = py0 + l / P::tw;
         if (px >= gc.width || py >= gc.height) continue;
-        if (rh.hit.geomID[l] == kDroneGeometry && rh.hit.instID[0][l] == kInvalid)
+        if (hit[l] == kStatic && rh.hit.geomID[l] == kDroneGeometry && rh.hit.instID[0][l] == kInvalid)
           ids[py * gc.width + px] = static_cast<int>(rh.hit.primID[l]);
       }
     });

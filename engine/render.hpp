@@ -17,6 +17,7 @@ std::string render_isa(const RenderWorld& world);
 // Scene::albedo index of the drones. Drones are lit uniformly (their markers glow), so their
 // gray value is their albedo and no shaded obstacle may share it: the detector relies on that.
 inline constexpr int kDroneMaterial = 3;
+inline constexpr int kGroundMaterial = 0;  // Scene::albedo index of the ground plane z = 0
 
 // Lanes per ray packet the renderer traces (16 with avx512, else 8 or 4).
 int render_packet_width(const RenderWorld& world);
@@ -55,7 +56,8 @@ CameraRays gray_camera(const Model& m, const Data& d, int i);
 CameraRays depth_camera(const Model& m, const Data& d, int i);
 
 // The static obstacles as the triangles the renderer traces (cylinders tessellated so the
-// surface is within `kCylinderTolerance` of the true one).
+// surface is within `kCylinderTolerance` of the true one). The ground is not among them: rays
+// meet the plane z = 0 analytically.
 inline constexpr double kCylinderTolerance = 0.004;  // m, radial
 struct StaticMesh {
   std::vector<float> vertices;        // (nv * 3) m, world frame
