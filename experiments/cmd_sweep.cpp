@@ -106,8 +106,9 @@ void run_sweep(const SweepCommand& c) {
   std::ostringstream list;
   list << "sweep " << s.file << ": " << s.cells.size() << " cells";
   if (cells.size() != s.cells.size()) list << ", " << cells.size() << " match --cells";
-  list << "; shard " << shard.index << "/" << shard.count << " has " << mine.size() << ", base " << s.base
-       << ", out " << c.out << "\n";
+  list << "; shard " << shard.index << "/" << shard.count << " has " << mine.size();
+  if (!s.base.empty()) list << ", base " << s.base;
+  list << ", out " << c.out << "\n";
   std::vector<std::string> status(cells.size());
   for (const int i : mine) {
     status[i] = cell_status(fs::path(c.out) / cells[i]->name, experiments[i]);

@@ -19,7 +19,8 @@ namespace {
 struct AxisValue {
   std::string key;       // dotted key
   std::string display;   // the value as written (scalars unquoted)
-  std::string override;  // key=value for load_experiment
+  std::string override;  // key=value for load_experiment ("" for `base`)
+  std::string base;      // the experiment file, for the `base` key
 };
 using Axis = std::vector<std::vector<AxisValue>>;  // points, each setting one or more keys
 
@@ -33,14 +34,22 @@ std::string flow_yaml(const YAML::Node& n) {
   return e.c_str();
 }
 
-// Scene files in a sweep are relative to the sweep file (the base resolves its own).
-AxisValue axis_value(const std::string& key, const YAML::Node& n, const fs::path& dir) {
+std::string base_file(const std::string& file, const YAML::Node& n, const std::string& key, const fs::path& dir) {
+  if (!n.IsScalar()) throw ConfigError(where(file, n, key) + ": expected an experiment file name");
+  const std::string path = (dir / n.Scalar()).lexically_normal().string();
+  if (!fs::exists(path)) throw ConfigError(where(file, n, key) + ": file '" + path + "' does not exist");
+  return path;
+}
+
+// Scene and base files in a sweep are relative to the sweep file (the base resolves its own).
+AxisValue axis_value(const std::string& file, const std::string& key, const YAML::Node& n, const fs::path& dir) {
   const std::string display = n.IsScalar() ? n.Scalar() : flow_yaml(n);
+  if (key == "base") return {key, display, "", base_file(file, n, key, dir)};
   if (key == "scene" && n.IsScalar() && fs::path(n.Scalar()).is_relative()) {
     const std::string path = fs::absolute(dir / n.Scalar()).lexically_normal().string();
-    return {key, display, key + "=" + flow_yaml(YAML::Node(path))};
+    return {key, display, key + "=" + flow_yaml(YAML::Node(path)), ""};
   }
-  return {key, display, key + "=" + flow_yaml(n)};
+  return {key, display, key + "=" + flow_yaml(n), ""};
 }
 
 // The values of a grid or zip entry: a non-empty list or range(a,b).
@@ -110,18 +119,14 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
   s.file = file;
   s.name = root["name"] ? root["name"].as<std::string>() : fs::path(file).stem().string();
 
-  const YAML::Node base = root["base"];
-  if (!base || !base.IsScalar())
-    throw ConfigError(file + ": key 'base': missing (the experiment file the cells start from)");
-  s.base = (dir / base.Scalar()).lexically_normal().string();
-  if (!fs::exists(s.base))
-    throw ConfigError(where(file, base, "base") + ": file '" + s.base + "' does not exist");
+  if (const YAML::Node base = root["base"]) s.base = base_file(file, base, "base", dir);
 
   // The axes: grid keys in file order, then zip groups.
   std::vector<Axis> axes;
   std::map<std::string, YAML::Node> axis_nodes;
   auto claim = [&](const std::string& key, const YAML::Node& n) {
-    if (axis_nodes.count(key)) throw ConfigError(where(file, n, key) + ": varies in two places");
+    if (axis_nodes.count(key) || (key == "base" && !s.base.empty()))
+      throw ConfigError(where(file, n, key) + ": varies in two places");
     axis_nodes[key] = n;
     s.axes.push_back(key);
   };
@@ -131,7 +136,7 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
       const auto key = kv.first.as<std::string>();
       claim(key, kv.first);
       Axis axis;
-      for (const auto& v : axis_values(file, "grid." + key, kv.second)) axis.push_back({axis_value(key, v, dir)});
+      for (const auto& v : axis_values(file, "grid." + key, kv.second)) axis.push_back({axis_value(file, key, v, dir)});
       axes.push_back(std::move(axis));
     }
   }
@@ -157,7 +162,7 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
           throw ConfigError(where(file, kv.first, label + "." + key) + ": has " + std::to_string(values.size()) +
                             " values but '" + first_key + "' has " + std::to_string(axis.size()) +
                             " (zipped lists must be equally long)");
-        for (std::size_t i = 0; i < values.size(); ++i) axis[i].push_back(axis_value(key, values[i], dir));
+        for (std::size_t i = 0; i < values.size(); ++i) axis[i].push_back(axis_value(file, key, values[i], dir));
       }
       axes.push_back(std::move(axis));
     }
@@ -171,7 +176,8 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
       const auto key = kv.first.as<std::string>();
       if (axis_nodes.count(key))
         throw ConfigError(where(file, kv.first, "set." + key) + ": also varies in the grid or zip");
-      fixed.push_back(axis_value(key, kv.second, dir).override);
+      if (key == "base") throw ConfigError(where(file, kv.first, "set.base") + ": base is a top-level key");
+      fixed.push_back(axis_value(file, key, kv.second, dir).override);
     }
   }
   std::vector<std::string> command_line;
@@ -182,6 +188,9 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
     command_line.push_back(key == "scene" ? key + "=" + fs::absolute(o.substr(o.find('=') + 1)).string() : o);
   }
 
+  if (s.base.empty() && !axis_nodes.count("base"))
+    throw ConfigError(file + ": key 'base': missing (the experiment file the cells start from)");
+
   // Cartesian product, last axis fastest.
   std::size_t total = 1;
   for (const auto& a : axes) total *= a.size();
@@ -190,14 +199,18 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
     SweepCell c;
     c.index = static_cast<int>(i);
     c.overrides = fixed;
+    c.base = s.base;
     std::size_t rest = i;
     std::vector<const std::vector<AxisValue>*> points(axes.size());
     for (std::size_t a = axes.size(); a-- > 0;) points[a] = &axes[a][rest % axes[a].size()], rest /= axes[a].size();
     for (const auto* p : points)
       for (const auto& v : *p) {
         c.keys.emplace_back(v.key, v.display);
-        c.overrides.push_back(v.override);
-        c.name += (c.name.empty() ? "" : "__") + name_piece(v.key) + "-" + name_piece(v.display);
+        if (v.key == "base") c.base = v.base;
+        else c.overrides.push_back(v.override);
+        const bool file = v.key == "base" || v.key == "scene";  // named by the file's stem
+        c.name += (c.name.empty() ? "" : "__") + name_piece(v.key) + "-" +
+                  name_piece(file ? fs::path(v.display).stem().string() : v.display);
       }
     if (c.name.empty()) c.name = "base";
     c.overrides.insert(c.overrides.end(), command_line.begin(), command_line.end());
@@ -211,7 +224,7 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
 
 Experiment load_cell(const Sweep& s, const SweepCell& c) {
   try {
-    return load_experiment(s.base, c.overrides);
+    return load_experiment(c.base, c.overrides);
   } catch (const ConfigError& e) {
     throw ConfigError(s.file + ": cell '" + c.name + "': " + e.what());
   }

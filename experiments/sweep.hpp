@@ -3,6 +3,7 @@
 //   set:  {sim.t_max: 30, episodes: 1}     # applied to every cell
 //   grid: {policy: [goal, flocking], seed: range(0,20)}   # Cartesian product, last key fastest
 //   zip:  [{scene: [a.yaml, b.yaml], swarm.count: [5, 10]}]  # each group is one axis
+// `base` itself may be an axis (a list of experiment files), e.g. zipped with `policy`.
 // Each cell is one experiment run into DIR/<cell name>/.
 #pragma once
 
@@ -20,12 +21,13 @@ struct SweepCell {
   std::string name;                                       // folder name, from the axis values
   std::vector<std::pair<std::string, std::string>> keys;  // axis key -> value as written in the sweep
   std::vector<std::string> overrides;                     // key=value: set:, the axes, then --set
+  std::string base;                                       // the experiment file the cell starts from
 };
 
 struct Sweep {
   std::string file;               // the sweep file as given
   std::string name;               // `name:` or the file's stem (Slurm job name)
-  std::string base;               // base experiment path, resolved against the sweep file
+  std::string base;               // `base:` resolved against the sweep file ("" when it is an axis)
   std::vector<std::string> axes;  // the dotted keys that vary, in order
   std::vector<SweepCell> cells;   // in expansion order
 };

@@ -1,3 +1,17 @@
 swarmsim_test(test_experiments SOURCES test_cli.cpp LIBS swarmsim_cli)
 swarmsim_test(test_throughput SOURCES test_throughput.cpp LIBS swarmsim_throughput)
 swarmsim_test(test_sweep SOURCES test_sweep.cpp test_shard.cpp test_collect.cpp LIBS swarmsim_sweep)
+# Sweep scripts (issue 7): a real single-node Slurm array, a 2-rank mpirun sweep, plot.py's PNGs.
+add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:swarmsim>
+         ${SWARMSIM_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/slurm_sweep)
+set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+if(SWARMSIM_WITH_MPI)
+  add_test(NAME mpi_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:swarmsim>
+           ${SWARMSIM_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep)
+  set_tests_properties(mpi_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+if(Python3_EXECUTABLE)
+  add_test(NAME plot_py COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh $<TARGET_FILE:swarmsim>
+           ${SWARMSIM_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/plot_py ${Python3_EXECUTABLE})
+  set_tests_properties(plot_py PROPERTIES TIMEOUT 300)
+endif()

@@ -1,6 +1,7 @@
 // Temporary folders and tiny experiment/sweep files for the sweep, shard and collect tests.
 #pragma once
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -44,6 +45,7 @@ inline fs::path tiny_experiment(const fs::path& dir) {
 
 // Runs `swarmsim ARGS...` in-process through the real command registration.
 inline void swarmsim(const std::vector<std::string>& args) {
+  unsetenv("SLURM_ARRAY_TASK_ID");  // ctest inside an array job must still run every cell
   CLI::App app;
   app.require_subcommand(1);
   add_sweep_command(app);

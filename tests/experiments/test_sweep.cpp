@@ -110,6 +110,23 @@ TEST(Sweep, SceneValuesAreRelativeToTheSweepFile) {
   EXPECT_EQ(load_cell(s, s.cells[0]).scene.name, "forest");
 }
 
+TEST(Sweep, BaseCanBeAnAxis) {
+  const auto dir = test_dir();
+  tiny_experiment(dir);
+  write(dir / "long.yaml", "scene: " + (fs::path(SWARMSIM_SOURCE_DIR) / "scenes/street.yaml").string() +
+                               "\npolicy: flocking\nsim: {t_max: 8}\n");
+  write(dir / "s.yaml", "set: {episodes: 3}\nzip:\n  base: [tiny.yaml, long.yaml, long.yaml]\n  policy: [goal, goal, flocking]\n");
+  const Sweep s = load_sweep((dir / "s.yaml").string());
+  ASSERT_EQ(s.cells.size(), 3u);
+  EXPECT_EQ(s.cells[1].name, "base-long__policy-goal");
+  const Experiment e = load_cell(s, s.cells[1]);
+  EXPECT_EQ(e.scene.name, "street");
+  EXPECT_EQ(e.policy, "goal");
+  EXPECT_DOUBLE_EQ(e.engine.sim.t_max, 8.0);
+  EXPECT_EQ(e.episodes, 3);
+  EXPECT_DOUBLE_EQ(load_cell(s, s.cells[0]).engine.sim.t_max, 3.0);
+}
+
 TEST(Sweep, NoAxesIsOneCellNamedBase) {
   const auto dir = test_dir();
   tiny_experiment(dir);
@@ -152,6 +169,8 @@ TEST(Sweep, BadFilesGiveClearErrors) {
                {"bad.yaml:3", "policy", "has 2 values", "'seed' has 3", "equally long"});
   expect_error("base: tiny.yaml\ngrid:\n  seed: [1]\nzip:\n  - {seed: [1]}\n", {"seed", "varies in two places"});
   expect_error("base: tiny.yaml\nset:\n  seed: 1\ngrid:\n  seed: [1]\n", {"set.seed", "also varies"});
+  expect_error("base: tiny.yaml\ngrid:\n  base: [tiny.yaml]\n", {"base", "varies in two places"});
+  expect_error("grid:\n  base: [tiny.yaml, gone.yaml]\n", {"bad.yaml:2", "gone.yaml", "does not exist"});
   // Keys the experiment does not know are caught when the cell is loaded, naming the sweep and the cell.
   expect_error("base: tiny.yaml\ngrid:\n  sim.tmax: [1, 2]\n", {"bad.yaml", "cell 'sim.tmax-1'", "tmax"});
   expect_error("base: tiny.yaml\ngrid:\n  policy: [goal, dance]\n", {"cell 'policy-dance'", "dance"});

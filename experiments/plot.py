@@ -1,0 +1,197 @@
+#!/usr/bin/python3
+"""Draws the paper's figures from swarmsim outputs, as PNG.
+
+usage: /usr/bin/python3 experiments/plot.py DIR... [--out FIGDIR] [--all] [--seed N]
+
+DIR is a `swarmsim run/eval --out` folder or a `swarmsim sweep --out` folder. For every run folder
+with trajectories (one per scene and policy unless --all) it writes
+  <name>_trajectories.png     top view with obstacles and migration points (Figures 7 and 10)
+  <name>_distances.png        inter-agent distance, mean and range over time (Figures 8 and 11)
+  <name>_obstacles_speed.png  distance to the nearest obstacle and speed over time (Figure 11)
+and, where `swarmsim collect` wrote results.csv, table1.png: Table 1 as bars (Figure 12).
+"""
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+METRICS = [("d_min_obs", "d_min_obs (m)"), ("d_min_uav", "d_min_uav (m)"), ("d_g", "d_g (m)"),
+           ("phi_order", "phi_order"), ("speed", "V (m/s)"), ("success", "success rate")]
+
+
+def run_folders(root):
+    """Folders holding config.yaml and at least one traj_<seed>.csv, in sweep order."""
+    found = [p.parent for p in sorted(root.rglob("config.yaml")) if any(p.parent.glob("traj_*.csv"))]
+
+    def order(folder):
+        cell = folder / "cell.json"
+        return (json.loads(cell.read_text())["index"] if cell.exists() else -1, str(folder))
+
+    return sorted(found, key=order)
+
+
+def load_run(folder, seed):
+    config = yaml.safe_load((folder / "config.yaml").read_text())
+    seeds = sorted(int(p.stem.split("_")[1]) for p in folder.glob("traj_*.csv"))
+    chosen = seed if seed is not None else seeds[0]
+    path = folder / f"traj_{chosen}.csv"
+    if not path.exists():
+        sys.exit(f"plot.py: {folder} has no trajectory for seed {chosen} (has {seeds})")
+    return config, chosen, pd.read_csv(path)
+
+
+def plot_trajectories(config, traj, title, out):
+    scene = config["scene"]
+    fig, ax = plt.subplots(figsize=(7, 7))
+    for c in scene.get("cylinders") or []:
+        ax.add_patch(plt.Circle((c["x"], c["y"]), c["radius"], color="0.55", zorder=1))
+    for b in scene.get("boxes") or []:
+        (x0, y0, _), (x1, y1, _) = b["min"], b["max"]
+        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color="0.75", zorder=1))
+    for agent, a in traj.groupby("agent"):
+        line, = ax.plot(a["x"], a["y"], lw=1.2, zorder=3, label=f"drone {agent}")
+        ax.plot(a["x"].iloc[0], a["y"].iloc[0], "o", color=line.get_color(), ms=4, zorder=4)
+        crashed = a[a["crashed"] == 1]
+        if len(crashed):
+            ax.plot(crashed["x"].iloc[0], crashed["y"].iloc[0], "x", color="red", ms=9, mew=2, zorder=5)
+    r_acc = scene.get("acceptance_radius", 3.0)
+    for i, (x, y, _) in enumerate(scene.get("waypoints") or []):
+        ax.add_patch(plt.Circle((x, y), r_acc, fill=False, ls="--", color="tab:red", zorder=2))
+        ax.plot(x, y, "*", color="tab:red", ms=12, zorder=4)
+        ax.annotate(f"P{i + 1}", (x, y), textcoords="offset points", xytext=(6, 6), color="tab:red")
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"{title}: top view")
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def pairwise_distances(traj):
+    """Per tick: mean, min and max distance over all pairs of drones still flying."""
+    rows = []
+    for t, tick in traj.groupby("t"):
+        p = tick[tick["crashed"] == 0][["x", "y", "z"]].to_numpy()
+        if len(p) < 2:
+            continue
+        d = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=-1)[np.triu_indices(len(p), 1)]
+        rows.append((t, d.mean(), d.min(), d.max()))
+    return pd.DataFrame(rows, columns=["t", "mean", "min", "max"])
+
+
+def plot_distances(traj, title, out):
+    d = pairwise_distances(traj)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.fill_between(d["t"], d["min"], d["max"], alpha=0.3, label="range (min–max)")
+    ax.plot(d["t"], d["mean"], lw=1.5, label="mean")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("inter-agent distance (m)")
+    ax.set_title(f"{title}: inter-agent distance")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def plot_obstacles_speed(traj, title, out):
+    traj = traj.assign(speed=np.sqrt(traj["vx"] ** 2 + traj["vy"] ** 2 + traj["vz"] ** 2))
+    per_t = traj.groupby("t")
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    obs = per_t["d_obs"].agg(["min", "mean", "max"])
+    if obs["mean"].notna().any():
+        top.fill_between(obs.index, obs["min"], obs["max"], alpha=0.3, label="range over drones")
+        top.plot(obs.index, obs["mean"], lw=1.5, label="mean")
+        top.legend()
+    else:
+        top.text(0.5, 0.5, "no obstacles in this scene", ha="center", va="center", transform=top.transAxes)
+    top.set_ylabel("obstacle distance (m)")
+    top.set_title(f"{title}: obstacle distance and speed")
+    top.grid(alpha=0.3)
+    speed = per_t["speed"].agg(["min", "mean", "max"])
+    bottom.fill_between(speed.index, speed["min"], speed["max"], alpha=0.3, label="range over drones")
+    bottom.plot(speed.index, speed["mean"], lw=1.5, label="mean")
+    bottom.set_xlabel("t (s)")
+    bottom.set_ylabel("speed (m/s)")
+    bottom.legend()
+    bottom.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def plot_table(csv, out):
+    df = pd.read_csv(csv)
+    scenes = list(dict.fromkeys(df["scene"]))
+    methods = list(dict.fromkeys(df["policy"]))
+    fig, axes = plt.subplots(1, len(METRICS), figsize=(3.2 * len(METRICS), 3.8))
+    width = 0.8 / len(methods)
+    for ax, (key, label) in zip(axes, METRICS):
+        for j, method in enumerate(methods):
+            # Population std, as in results.md (engine::mean_std).
+            values = [df[(df["scene"] == s) & (df["policy"] == method)][key].dropna().astype(float) for s in scenes]
+            means = [v.mean() if len(v) else np.nan for v in values]
+            stds = [v.std(ddof=0) if len(v) else 0.0 for v in values]
+            x = np.arange(len(scenes)) + (j - (len(methods) - 1) / 2) * width
+            ax.bar(x, means, width, yerr=stds, capsize=3, label=method)
+        ax.set_xticks(np.arange(len(scenes)), scenes)
+        ax.set_title(label)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("Table 1: mean ± std over episodes")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("dirs", nargs="+", type=Path)
+    parser.add_argument("--out", type=Path, help="folder for the PNGs (default: DIR/figures)")
+    parser.add_argument("--all", action="store_true", help="every run folder, not one per scene and policy")
+    parser.add_argument("--seed", type=int, help="the episode to draw (default: each folder's first)")
+    args = parser.parse_args()
+    written = []
+    for root in args.dirs:
+        if not root.is_dir():
+            sys.exit(f"plot.py: {root} is not a folder")
+        out = args.out or root / "figures"
+        out.mkdir(parents=True, exist_ok=True)
+        shown = set()
+        for folder in run_folders(root):
+            config, seed, traj = load_run(folder, args.seed)
+            group = (config["scene"]["name"], config["policy"])
+            if group in shown and not args.all:
+                continue
+            shown.add(group)
+            name = folder.name if folder != root else "run"
+            title = f"{group[0]} / {group[1]} (seed {seed})"
+            for suffix, draw in (("trajectories", lambda o: plot_trajectories(config, traj, title, o)),
+                                 ("distances", lambda o: plot_distances(traj, title, o)),
+                                 ("obstacles_speed", lambda o: plot_obstacles_speed(traj, title, o))):
+                path = out / f"{name}_{suffix}.png"
+                draw(path)
+                written.append(path)
+        if (root / "results.csv").exists():
+            path = out / "table1.png"
+            plot_table(root / "results.csv", path)
+            written.append(path)
+    if not written:
+        sys.exit("plot.py: nothing to draw (no traj_*.csv and no results.csv under the given folders)")
+    for path in written:
+        print(path)
+
+
+if __name__ == "__main__":
+    main()

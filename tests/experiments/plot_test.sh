@@ -1,0 +1,20 @@
+#!/bin/bash
+# plot.py draws every figure from a tiny sweep's outputs as non-empty PNGs.
+# usage: plot_test.sh SWARMSIM SOURCE_DIR WORK_DIR PYTHON
+set -euo pipefail
+swarmsim=$1 src=$2 work=$3 python=$4
+rm -rf "$work" && mkdir -p "$work"
+"$swarmsim" sweep "$src/tests/experiments/tiny_sweep.yaml" --out "$work/sweep" --cells 'seed-0' >"$work/sweep.log" 2>&1
+"$swarmsim" collect "$work/sweep" >/dev/null
+"$python" "$src/experiments/plot.py" "$work/sweep" --out "$work/figures"
+expected="table1.png"
+for cell in policy-goal__seed-0__episodes-1 policy-flocking__seed-0__episodes-1; do
+  expected+=" ${cell}_trajectories.png ${cell}_distances.png ${cell}_obstacles_speed.png"
+done
+for f in $expected; do
+  png=$work/figures/$f
+  [ -s "$png" ] || { echo "FAIL: $png missing or empty"; exit 1; }
+  [ "$(head -c 8 "$png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "FAIL: $png is not a PNG"; exit 1; }
+  [ "$(stat -c %s "$png")" -gt 10000 ] || { echo "FAIL: $png is suspiciously small"; exit 1; }
+done
+echo "OK: $(echo $expected | wc -w) PNGs in $work/figures"
