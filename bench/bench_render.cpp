@@ -1,6 +1,7 @@
 // Render throughput on the forest: the engine's render stage against a raw-Embree packet
 // reference that traces the same rays (same cameras, same triangles and spheres) with the bare
-// API and nothing around it. Ratio = engine rays/s over raw rays/s.
+// API and nothing around it. Ratio = engine rays/s over raw rays/s; Raw/*Static traces the
+// static triangles only (no drones): the ray ceiling. mean_depth shows both saw the same world.
 //   bench_render --benchmark_filter='Depth|Gray'
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
@@ -46,21 +47,24 @@ struct Fixture {
 };
 
 using bench::raw_frame;
-// Bare-API reference (bench/raw_embree.hpp): one flat scene (static triangles + drone spheres).
+using bench::RawDrones;
+// Bare-API reference (bench/raw_embree.hpp): the static triangles, and the drone spheres unless kNone.
 struct RawScene : bench::RawScene {
-  explicit RawScene(const Fixture& f, bool curves = false, bool with_drones = true)
-      : bench::RawScene(f.m, f.d, curves, with_drones) {}
+  explicit RawScene(const Fixture& f, RawDrones drones = RawDrones::kFlat, bool curves = false)
+      : bench::RawScene(f.m, f.d, drones, curves) {}
 };
 
 enum Kind { kDepth, kGray };
 
-void report(benchmark::State& state, const Fixture& f, Kind kind, int packet) {
+// depth_sum: the frames' summed depth (m), equal for engine and reference when both see the same world.
+void report(benchmark::State& state, const Fixture& f, Kind kind, int packet, double depth_sum = 0) {
   const auto& cam = kind == kDepth ? f.m.cfg.sensors.depth : f.m.cfg.sensors.gray;
   const double rays = double(cam.width) * cam.height * f.d.n;
   state.counters["frames/s"] = benchmark::Counter(f.d.n, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["Mrays/s"] = benchmark::Counter(rays * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["s/agent"] = benchmark::Counter(f.d.n, benchmark::Counter::kIsIterationInvariantRate |
                                                           benchmark::Counter::kInvert);
+  if (kind == kDepth) state.counters["mean_depth"] = depth_sum / rays;
   state.SetLabel(engine::render_isa(*f.m.render) + " x" + std::to_string(packet));
 }
 
@@ -74,23 +78,27 @@ void BM_Engine(benchmark::State& state, Kind kind, std::string isa) {
     benchmark::DoNotOptimize(f.d.depth.data());
     benchmark::DoNotOptimize(f.d.gray.data());
   }
-  report(state, f, kind, engine::render_packet_width(*f.m.render));
+  double depth_sum = 0;
+  for (float z : f.d.depth) depth_sum += z;
+  report(state, f, kind, engine::render_packet_width(*f.m.render), depth_sum);
 }
 
 // packet: 0 = the engine's width for the ISA, else force 16 / 8 / 4 lanes.
-void BM_Raw(benchmark::State& state, Kind kind, std::string isa, bool curves = false, int packet = 0) {
+void BM_Raw(benchmark::State& state, Kind kind, std::string isa, RawDrones drones = RawDrones::kFlat,
+            bool curves = false, int packet = 0) {
   Fixture f(static_cast<int>(state.range(0)), isa);
-  RawScene raw(f, curves);
+  RawScene raw(f, drones, curves);
   if (packet) raw.packet = packet;
   std::vector<CameraRays> cams;
   for (int i = 0; i < f.d.n; ++i)
     cams.push_back(kind == kDepth ? engine::depth_camera(f.m, f.d, i) : engine::gray_camera(f.m, f.d, i));
+  double sum = 0;
   for (auto _ : state) {
-    float sum = 0;
+    sum = 0;
     for (const auto& c : cams) sum += raw_frame(raw, c);
     benchmark::DoNotOptimize(sum);
   }
-  report(state, f, kind, raw.packet);
+  report(state, f, kind, raw.packet, sum);
 }
 
 // Episode-level cost per tick: update the drone spheres and rebuild their BVH.
@@ -144,7 +152,7 @@ void BM_NeighbourAnalytic(benchmark::State& state) {
 
 void BM_NeighbourEmbree(benchmark::State& state) {
   Fixture f(static_cast<int>(state.range(0)), "auto");
-  RawScene raw(f, false, false);
+  RawScene raw(f, RawDrones::kNone);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   std::size_t links = 0;
@@ -180,8 +188,11 @@ BENCHMARK_CAPTURE(BM_Engine, Gray, kGray, "auto")->Arg(5)->Arg(100)->Unit(benchm
 BENCHMARK_CAPTURE(BM_Raw, Gray, kGray, "auto")->Arg(5)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Engine, DepthAvx2, kDepth, "avx2")->Arg(5)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Raw, DepthAvx2, kDepth, "avx2")->Arg(5)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Raw, DepthAvx2x16, kDepth, "avx2", false, 16)->Arg(5)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Raw, DepthCurves, kDepth, "auto", true)->Arg(5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Raw, DepthAvx2x16, kDepth, "avx2", RawDrones::kFlat, false, 16)->Arg(5)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Raw, DepthCurves, kDepth, "auto", RawDrones::kFlat, true)->Arg(5)->Unit(benchmark::kMillisecond);
+// The ray ceiling: the same rays against the static triangles alone (no drones to hit).
+BENCHMARK_CAPTURE(BM_Raw, DepthStatic, kDepth, "auto", RawDrones::kNone)->Arg(5)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Raw, GrayStatic, kGray, "auto", RawDrones::kNone)->Arg(5)->Arg(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MoveDrones)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Detect)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
 

@@ -14,16 +14,25 @@
 
 namespace swarmsim::bench {
 
-// One flat scene: the static triangles plus a sphere at every drone of d; the ground plane
-// z = 0 clips each ray's tfar before tracing, as in the engine.
+// Whether the reference holds the drones' spheres. Measured on the forest (5 drones, depth):
+// spheres in the static scene run at ~1/4 of the static triangles alone, spheres in a second
+// scene traced before it at ~1/5 (Embree's packet path for points is slow), so kNone is the
+// ray ceiling and kFlat the fastest bare-API way to trace the drones too.
+enum class RawDrones {
+  kNone,  // the static obstacles only (also what blocks lines of sight in eq. 1)
+  kFlat,  // the spheres in the static scene itself
+};
+
+// The static triangles and a sphere at every drone of d; the ground plane z = 0 clips each
+// ray's tfar before tracing, as in the engine.
 struct RawScene {
   RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  int packet = 16;      // lanes, as the engine's renderer
-  bool ground = false;  // the scene has the plane z = 0
+  RTCScene scene = nullptr;   // static obstacles (and the spheres with kFlat)
+  int packet = 16;            // lanes, as the engine's renderer
+  bool ground = false;        // the scene has the plane z = 0
   // curves: trunks as native round linear curves instead of the engine's triangles.
-  // with_drones false: the static obstacles only (what blocks lines of sight in eq. 1).
-  RawScene(const engine::Model& m, const engine::Data& d, bool curves = false, bool with_drones = true) {
+  RawScene(const engine::Model& m, const engine::Data& d, RawDrones mode = RawDrones::kFlat,
+           bool curves = false) {
     const std::string isa = engine::render_isa(*m.render);
     packet = engine::render_packet_width(*m.render);
     const std::string cfg = "isa=" + isa + ",frequency_level=" +
@@ -53,32 +62,32 @@ struct RawScene {
       rtcAttachGeometry(scene, c);
       rtcReleaseGeometry(c);
     }
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                          12, mesh.vertices.size() / 3));
-    std::copy(mesh.vertices.begin(), mesh.vertices.end(), vb);
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                             12, mesh.triangles.size() / 3));
-    std::copy(mesh.triangles.begin(), mesh.triangles.end(), ib);
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(scene, g);
-    rtcReleaseGeometry(g);
-    if (!with_drones) {
-      rtcCommitScene(scene);
-      return;
+    if (!mesh.triangles.empty()) {
+      RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+      auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                            12, mesh.vertices.size() / 3));
+      std::copy(mesh.vertices.begin(), mesh.vertices.end(), vb);
+      auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                               12, mesh.triangles.size() / 3));
+      std::copy(mesh.triangles.begin(), mesh.triangles.end(), ib);
+      rtcCommitGeometry(g);
+      rtcAttachGeometry(scene, g);
+      rtcReleaseGeometry(g);
     }
-    RTCGeometry p = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    auto* pb = static_cast<float*>(rtcSetNewGeometryBuffer(p, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                                          16, d.n));
-    for (int j = 0; j < d.n; ++j) {
-      pb[4 * j] = static_cast<float>(d.pos[j].x());
-      pb[4 * j + 1] = static_cast<float>(d.pos[j].y());
-      pb[4 * j + 2] = static_cast<float>(d.pos[j].z());
-      pb[4 * j + 3] = static_cast<float>(m.cfg.quad.r_body);
+    if (mode == RawDrones::kFlat && d.n > 0) {
+      RTCGeometry p = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+      auto* pb = static_cast<float*>(rtcSetNewGeometryBuffer(p, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                            16, d.n));
+      for (int j = 0; j < d.n; ++j) {
+        pb[4 * j] = static_cast<float>(d.pos[j].x());
+        pb[4 * j + 1] = static_cast<float>(d.pos[j].y());
+        pb[4 * j + 2] = static_cast<float>(d.pos[j].z());
+        pb[4 * j + 3] = static_cast<float>(m.cfg.quad.r_body);
+      }
+      rtcCommitGeometry(p);
+      rtcAttachGeometry(scene, p);
+      rtcReleaseGeometry(p);
     }
-    rtcCommitGeometry(p);
-    rtcAttachGeometry(scene, p);
-    rtcReleaseGeometry(p);
     rtcCommitScene(scene);
   }
   RawScene(const RawScene&) = delete;
@@ -89,17 +98,17 @@ struct RawScene {
   }
 };
 
-// One camera's rays in 4x4 (or 4x2) pixel tiles; returns the sum of hit distances so the
-// work cannot be optimised away.
+// One camera's rays in 4x4 (or 4x2) pixel tiles; returns the sum of the finite hit distances
+// (the depth frame's sum for depth cameras) so the work cannot be optimised away.
 template <int N, class RayHit, class Intersect>
-float raw_trace(RTCScene scene, bool ground, const engine::CameraRays& c, Intersect intersect) {
+double raw_trace(const RawScene& raw, const engine::CameraRays& c, Intersect intersect) {
   constexpr int tw = N == 4 ? 2 : 4, th = N / tw;
   alignas(64) RayHit rh;
   alignas(64) int valid[N];
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  float sum = 0;
+  double sum = 0;
   for (int py0 = 0; py0 < c.height; py0 += th) {
     for (int px0 = 0; px0 < c.width; px0 += tw) {
       for (int l = 0; l < N; ++l) {
@@ -112,21 +121,21 @@ float raw_trace(RTCScene scene, bool ground, const engine::CameraRays& c, Inters
         rh.ray.dir_z[l] = c.fwd[2] + u * c.right[2] + v * c.up[2];
         const float tg = -c.org[2] / rh.ray.dir_z[l];
         rh.ray.tnear[l] = c.tnear, rh.ray.time[l] = 0;
-        rh.ray.tfar[l] = ground && tg > c.tnear && tg < c.tfar ? tg : c.tfar;
+        rh.ray.tfar[l] = raw.ground && tg > c.tnear && tg < c.tfar ? tg : c.tfar;
         rh.ray.mask[l] = ~0u, rh.ray.id[l] = l, rh.ray.flags[l] = 0;
         rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
       }
-      intersect(valid, scene, &ctx, &rh);
-      for (int l = 0; l < N; ++l) sum += rh.ray.tfar[l] < 1e30f ? rh.ray.tfar[l] : 0.0f;
+      intersect(valid, raw.scene, &ctx, &rh);
+      for (int l = 0; l < N; ++l) sum += valid[l] && rh.ray.tfar[l] < 1e30f ? rh.ray.tfar[l] : 0.0f;
     }
   }
   return sum;
 }
 
-inline float raw_frame(const RawScene& raw, const engine::CameraRays& c) {
-  if (raw.packet == 16) return raw_trace<16, RTCRayHit16>(raw.scene, raw.ground, c, rtcIntersect16);
-  if (raw.packet == 8) return raw_trace<8, RTCRayHit8>(raw.scene, raw.ground, c, rtcIntersect8);
-  return raw_trace<4, RTCRayHit4>(raw.scene, raw.ground, c, rtcIntersect4);
+inline double raw_frame(const RawScene& raw, const engine::CameraRays& c) {
+  if (raw.packet == 16) return raw_trace<16, RTCRayHit16>(raw, c, rtcIntersect16);
+  if (raw.packet == 8) return raw_trace<8, RTCRayHit8>(raw, c, rtcIntersect8);
+  return raw_trace<4, RTCRayHit4>(raw, c, rtcIntersect4);
 }
 
 }  // namespace swarmsim::bench

@@ -22,6 +22,7 @@ struct RenderWorld {
   std::uint8_t ground_gray = 0;
   std::uint8_t sky_gray = 0;
   std::uint8_t drone_gray = 0;
+  float drone_radius = 0;               // m, every drone's sphere
   RenderWorld() = default;
   RenderWorld(const RenderWorld&) = delete;
   RenderWorld& operator=(const RenderWorld&) = delete;
@@ -31,22 +32,17 @@ struct RenderWorld {
   }
 };
 
+// The drones are spheres intersected per ray beside the static BVH (a handful per camera after
+// culling), so an episode needs no Embree scene of its own and nothing is rebuilt per tick.
 struct RenderState {
-  RTCScene scene = nullptr;   // instance of the static world (geometry 0) + drones (geometry 1)
-  RTCGeometry drones = nullptr;
-  float* spheres = nullptr;   // (n * 4) x, y, z, radius: the drones' vertex buffer inside Embree
-  int n = 0;
+  std::vector<float> centres;  // (n * 3) m, drone positions at the last move_drones()
 };
 
-void RenderStateDeleter::operator()(RenderState* r) const {
-  if (r->scene) rtcReleaseScene(r->scene);
-  delete r;
-}
+void RenderStateDeleter::operator()(RenderState* r) const { delete r; }
 
 namespace {
 
 constexpr unsigned kInvalid = RTC_INVALID_GEOMETRY_ID;
-constexpr unsigned kDroneGeometry = 1;
 
 std::uint8_t quantise(double v) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
@@ -186,14 +182,68 @@ struct Packet<4> {
   }
 };
 
-// What a lane's ray hit besides the BVH triangles, known before tracing: the ground plane or nothing.
+// What a lane's ray hit, when not a drone (drones are their index j >= 0).
 enum LaneHit : int { kSky = -1, kGround = -2, kStatic = -3 };
 
-// Traces every pixel of `cam` in coherent tiles; on_tile(rayhit, hit, px0, py0) sees each
-// packet, lane l covering pixel (px0 + l % tw, py0 + l / tw) when that lies inside the image,
-// hit[l] one of LaneHit (kStatic: the triangle rayhit.hit.primID, or a drone when instID is invalid).
+// A drone sphere seen by one camera and a pixel rectangle that holds its whole image.
+struct DroneInView {
+  double c[3];         // m, centre
+  int x0, x1, y0, y1;  // px, inclusive
+  int j;               // drone index
+};
+
+// Drones other than `self` that can cover a pixel of `cam` at a depth within (tnear, tfar).
+// A box around the sphere entirely in front of the camera projects into the hull of its
+// corners; a sphere reaching the image plane gets the whole frame.
+void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays& cam, int self,
+                    std::vector<DroneInView>& out) {
+  out.clear();
+  const double rad = w.drone_radius;
+  const int n = static_cast<int>(r.centres.size() / 3);
+  for (int j = 0; j < n; ++j) {
+    if (j == self) continue;
+    const float* c = &r.centres[3 * j];
+    double rel[3], x = 0, y = 0, z = 0;
+    for (int k = 0; k < 3; ++k) rel[k] = double(c[k]) - cam.org[k];
+    for (int k = 0; k < 3; ++k) x += rel[k] * cam.right[k], y += rel[k] * cam.up[k], z += rel[k] * cam.fwd[k];
+    if (z + rad <= cam.tnear || z - rad >= cam.tfar) continue;
+    DroneInView v{{c[0], c[1], c[2]}, 0, cam.width - 1, 0, cam.height - 1, j};
+    if (z - rad > 1e-6) {
+      const double zn = z - rad, zf = z + rad;
+      const double u0 = std::min((x - rad) / zn, (x - rad) / zf), u1 = std::max((x + rad) / zn, (x + rad) / zf);
+      const double v0 = std::min((y - rad) / zn, (y - rad) / zf), v1 = std::max((y + rad) / zn, (y + rad) / zf);
+      // Pixel centres: u(px) = (px + 0.5) du - tan_x, v(py) = tan_y - (py + 0.5) dv.
+      auto px = [](double p, int size) { return static_cast<int>(std::clamp(p - 0.5, -1.0, double(size))); };
+      v.x0 = std::max(v.x0, px(std::floor((u0 + cam.tan_x) / cam.du), cam.width));
+      v.x1 = std::min(v.x1, px(std::ceil((u1 + cam.tan_x) / cam.du), cam.width));
+      v.y0 = std::max(v.y0, px(std::floor((cam.tan_y - v1) / cam.dv), cam.height));
+      v.y1 = std::min(v.y1, px(std::ceil((cam.tan_y - v0) / cam.dv), cam.height));
+      if (v.x0 > v.x1 || v.y0 > v.y1) continue;
+    }
+    out.push_back(v);
+  }
+}
+
+// Ray parameter of the first crossing of the sphere beyond tnear, or infinity.
+double ray_sphere(const double o[3], const double d[3], const double c[3], double r2, double tnear) {
+  const double oc[3] = {o[0] - c[0], o[1] - c[1], o[2] - c[2]};
+  const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  const double b = oc[0] * d[0] + oc[1] * d[1] + oc[2] * d[2];
+  const double k = oc[0] * oc[0] + oc[1] * oc[1] + oc[2] * oc[2] - r2;
+  const double disc = b * b - a * k;
+  if (disc < 0) return std::numeric_limits<double>::infinity();
+  const double q = std::sqrt(disc);
+  if ((-b - q) / a > tnear) return (-b - q) / a;
+  if ((-b + q) / a > tnear) return (-b + q) / a;
+  return std::numeric_limits<double>::infinity();
+}
+
+// Traces every pixel of agent `self`'s camera `cam` in coherent tiles; on_tile(rayhit, hit,
+// px0, py0) sees each packet, lane l covering pixel (px0 + l % tw, py0 + l / tw) when that lies
+// inside the image, hit[l] a LaneHit or a drone index, rayhit.ray.tfar the depth along the axis.
 template <int N, class OnTile>
-void trace_tiles(const RenderWorld& w, RTCScene scene, const CameraRays& cam, OnTile&& on_tile) {
+void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& cam, int self,
+                 OnTile&& on_tile) {
   using P = Packet<N>;
   alignas(64) typename P::RayHit rh;
   alignas(64) int valid[N];
@@ -201,9 +251,17 @@ void trace_tiles(const RenderWorld& w, RTCScene scene, const CameraRays& cam, On
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  std::vector<DroneInView> seen;
+  drones_in_view(w, r, cam, self, seen);
+  std::vector<const DroneInView*> band;  // drones overlapping the current row of tiles
+  const double org[3] = {cam.org[0], cam.org[1], cam.org[2]};
+  const double r2 = double(w.drone_radius) * w.drone_radius;
   // The ground is the plane z = 0: clipping tfar there spares the BVH every node behind it.
   const float ground = w.ground ? 1.0f : 0.0f;
   for (int py0 = 0; py0 < cam.height; py0 += P::th) {
+    band.clear();
+    for (const auto& v : seen)
+      if (v.y1 >= py0 && v.y0 < py0 + P::th) band.push_back(&v);
     for (int px0 = 0; px0 < cam.width; px0 += P::tw) {
       for (int l = 0; l < N; ++l) {
         const int px = px0 + l % P::tw, py = py0 + l / P::tw;
@@ -228,7 +286,15 @@ void trace_tiles(const RenderWorld& w, RTCScene scene, const CameraRays& cam, On
         rh.hit.instID[0][l] = kInvalid;
         hit[l] = on_ground ? kGround : kSky;
       }
-      P::intersect(valid, scene, &ctx, &rh);
+      for (const DroneInView* v : band) {
+        if (v->x1 < px0 || v->x0 >= px0 + P::tw) continue;
+        for (int l = 0; l < N; ++l) {
+          const double dir[3] = {rh.ray.dir_x[l], rh.ray.dir_y[l], rh.ray.dir_z[l]};
+          const double t = ray_sphere(org, dir, v->c, r2, cam.tnear);
+          if (t < rh.ray.tfar[l]) rh.ray.tfar[l] = static_cast<float>(t), hit[l] = v->j;
+        }
+      }
+      P::intersect(valid, w.statics, &ctx, &rh);
       for (int l = 0; l < N; ++l)
         if (rh.hit.geomID[l] != kInvalid) hit[l] = kStatic;
       on_tile(rh, hit, px0, py0);
@@ -306,6 +372,7 @@ std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, c
   if (!w->device) throw std::runtime_error("embree: rtcNewDevice(\"" + config + "\") failed");
   w->sky_gray = quantise(s.sky);
   w->drone_gray = quantise(albedo[kDroneMaterial]);
+  w->drone_radius = static_cast<float>(cfg.quad.r_body);
   if (w->sky_gray == w->drone_gray)
     throw ConfigError("sensors.sky: equals the drone albedo; the detector could not tell them apart");
 
@@ -356,53 +423,17 @@ std::string render_isa(const RenderWorld& world) { return world.isa; }
 int render_packet_width(const RenderWorld& world) { return world.packet; }
 
 std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& m, int n_agents) {
-  const RenderWorld& w = world(m);
+  world(m);
   std::unique_ptr<RenderState, RenderStateDeleter> r(new RenderState);
-  r->n = n_agents;
-  r->scene = rtcNewScene(w.device);
-  // Dynamic scene: only the drones' BVH is rebuilt each tick (Morton, never the SAH-HQ builder).
-  rtcSetSceneFlags(r->scene, RTC_SCENE_FLAG_DYNAMIC);
-  rtcSetSceneBuildQuality(r->scene, RTC_BUILD_QUALITY_LOW);
-
-  RTCGeometry inst = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_INSTANCE);
-  rtcSetGeometryInstancedScene(inst, w.statics);
-  const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-  rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
-  rtcCommitGeometry(inst);
-  rtcAttachGeometryByID(r->scene, inst, 0);
-  rtcReleaseGeometry(inst);
-
-  r->drones = rtcNewGeometry(w.device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-  r->spheres = static_cast<float*>(rtcSetNewGeometryBuffer(
-      r->drones, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float),
-      static_cast<std::size_t>(std::max(n_agents, 1))));
-  const float radius = static_cast<float>(m.cfg.quad.r_body);
-  for (int j = 0; j < std::max(n_agents, 1); ++j) {  // parked far below ground until moved
-    const float parked[4] = {0.0f, 0.0f, -1e6f, radius};
-    std::copy(parked, parked + 4, r->spheres + 4 * j);
-  }
-  rtcSetGeometryBuildQuality(r->drones, RTC_BUILD_QUALITY_LOW);
-  rtcCommitGeometry(r->drones);
-  rtcAttachGeometryByID(r->scene, r->drones, kDroneGeometry);
-  rtcReleaseGeometry(r->drones);
-  rtcCommitScene(r->scene);
-  check(w.device, "episode scene build");
+  r->centres.assign(3 * static_cast<std::size_t>(n_agents), 0.0f);
+  for (int j = 0; j < n_agents; ++j) r->centres[3 * j + 2] = -1e6f;  // parked far below ground until moved
   return r;
 }
 
 void move_drones(const Model& m, Data& d) {
-  RenderState& r = *d.render;
-  const float radius = static_cast<float>(m.cfg.quad.r_body);
-  for (int j = 0; j < r.n; ++j) {
-    float* s = r.spheres + 4 * j;
-    s[0] = static_cast<float>(d.pos[j].x());
-    s[1] = static_cast<float>(d.pos[j].y());
-    s[2] = static_cast<float>(d.pos[j].z());
-    s[3] = radius;
-  }
-  rtcUpdateGeometryBuffer(r.drones, RTC_BUFFER_TYPE_VERTEX, 0);
-  rtcCommitGeometry(r.drones);
-  rtcCommitScene(r.scene);
+  std::vector<float>& c = d.render->centres;
+  for (std::size_t j = 0; j < c.size() / 3; ++j)
+    for (int k = 0; k < 3; ++k) c[3 * j + k] = static_cast<float>(d.pos[j][k]);
 }
 
 CameraRays gray_camera(const Model& m, const Data& d, int i) {
@@ -420,20 +451,19 @@ void render_agent(const Model& m, Data& d, int i) {
 
 void render_gray(const Model& m, Data& d, int i) {
   const RenderWorld& w = world(m);
-  RTCScene scene = d.render->scene;
   const CameraRays gc = gray_camera(m, d, i);
   std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(i) * gc.width * gc.height;
   const std::uint8_t* tri_gray = w.tri_gray.data();
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(w, scene, gc, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
+    trace_tiles<N>(w, *d.render, gc, i, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
       for (int l = 0; l < N; ++l) {
         const int px = px0 + l % P::tw, py = py0 + l / P::tw;
         if (px >= gc.width || py >= gc.height) continue;
-        gray[py * gc.width + px] = hit[l] == kSky ? w.sky_gray
+        gray[py * gc.width + px] = hit[l] >= 0 ? w.drone_gray
+                                   : hit[l] == kStatic ? tri_gray[rh.hit.primID[l]]
                                    : hit[l] == kGround ? w.ground_gray
-                                   : rh.hit.instID[0][l] == kInvalid ? w.drone_gray
-                                                                    : tri_gray[rh.hit.primID[l]];
+                                                       : w.sky_gray;
       }
     });
   });
@@ -442,13 +472,12 @@ void render_gray(const Model& m, Data& d, int i) {
 void render_depth(const Model& m, Data& d, int i) {
   const RenderWorld& w = world(m);
   const auto& s = m.cfg.sensors;
-  RTCScene scene = d.render->scene;
   const CameraRays dc = depth_camera(m, d, i);
   const std::size_t npx = static_cast<std::size_t>(dc.width) * dc.height;
   float* depth = d.depth.data() + static_cast<std::size_t>(i) * npx;
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(w, scene, dc, [&](const typename P::RayHit& rh, const int*, int px0, int py0) {
+    trace_tiles<N>(w, *d.render, dc, i, [&](const typename P::RayHit& rh, const int*, int px0, int py0) {
       for (int l = 0; l < N; ++l) {  // a miss leaves tfar at the ground or max_range
         const int px = px0 + l % P::tw, py = py0 + l / P::tw;
         if (px < dc.width && py < dc.height) depth[py * dc.width + px] = rh.ray.tfar[l];
@@ -472,12 +501,11 @@ void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& id
   ids.assign(static_cast<std::size_t>(gc.width) * gc.height, -1);
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(w, d.render->scene, gc, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
+    trace_tiles<N>(w, *d.render, gc, i, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
       for (int l = 0; l < N; ++l) {
         const int px = px0 + l % P::tw, py = py0 + l / P::tw;
         if (px >= gc.width || py >= gc.height) continue;
-        if (hit[l] == kStatic && rh.hit.geomID[l] == kDroneGeometry && rh.hit.instID[0][l] == kInvalid)
-          ids[py * gc.width + px] = static_cast<int>(rh.hit.primID[l]);
+        if (hit[l] >= 0) ids[py * gc.width + px] = hit[l];
       }
     });
   });

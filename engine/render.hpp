@@ -22,7 +22,8 @@ inline constexpr int kGroundMaterial = 0;  // Scene::albedo index of the ground 
 // Lanes per ray packet the renderer traces (16 with avx512, else 8 or 4).
 int render_packet_width(const RenderWorld& world);
 
-// Per-episode scene: the static world plus one moving body per drone.
+// Per-episode state: one sphere per drone, intersected per ray beside the shared static BVH
+// (each camera tests only the drones whose image rectangle covers the tile).
 std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& m, int n_agents);
 void move_drones(const Model& m, Data& d);        // episode-level, once per tick before rendering
 void render_agent(const Model& m, Data& d, int i); // fills d.gray, d.depth for agent i
