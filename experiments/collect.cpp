@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -108,13 +109,19 @@ std::string results_markdown(const std::vector<CollectedCell>& cells) {
     std::string scene, method;
     std::vector<EpisodeResult> episodes;
   };
+  // A base that only picks the scene (as in table1.yaml) says nothing the Scene column does not.
+  std::map<std::string, std::set<std::string>> bases;
+  for (const auto& c : cells)
+    for (const auto& [k, v] : c.keys)
+      if (k == "base") bases[c.scene].insert(v);
+  const bool base_is_scene = std::all_of(bases.begin(), bases.end(), [](const auto& b) { return b.second.size() == 1; });
   std::vector<Group> groups;
   std::vector<std::string> digests;
   std::size_t episodes = 0;
   for (const auto& c : cells) {
     std::string extra;
     for (const auto& [k, v] : c.keys)
-      if (!fixed_column(k)) extra += (extra.empty() ? "" : ", ") + k + "=" + v;
+      if (!fixed_column(k) && !(k == "base" && base_is_scene)) extra += (extra.empty() ? "" : ", ") + k + "=" + v;
     const std::string method = extra.empty() ? c.policy : c.policy + " (" + extra + ")";
     auto g = std::find_if(groups.begin(), groups.end(),
                           [&](const Group& x) { return x.scene == c.scene && x.method == method; });

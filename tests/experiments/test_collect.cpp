@@ -77,6 +77,16 @@ TEST(Collect, MarkdownGroupsSeedsIntoTableRows) {
             std::string::npos);
 }
 
+TEST(Collect, BaseThatOnlyPicksTheSceneIsNotPartOfTheMethod) {
+  auto cells = two_policies_two_seeds();
+  for (auto& c : cells) c.keys.insert(c.keys.begin(), {"base", "forest.yaml"});
+  EXPECT_NE(results_markdown(cells).find("| forest | goal (swarm.gain=0.5) |"), std::string::npos);
+  cells[1].keys[0].second = "forest_fast.yaml";  // two bases for one scene: they must stay apart
+  const std::string md = results_markdown(cells);
+  EXPECT_NE(md.find("| forest | goal (base=forest.yaml, swarm.gain=0.5) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| forest | goal (base=forest_fast.yaml, swarm.gain=0.5) |"), std::string::npos) << md;
+}
+
 TEST(Collect, CommandWritesTablesFromSweepAndRunFolders) {
   const auto dir = test_dir();
   tiny_experiment(dir);
