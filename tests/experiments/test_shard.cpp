@@ -129,6 +129,48 @@ TEST(Shard, ShardedSweepMatchesOneProcessAndResumes) {
             without_wall_time(results_csv(three)));
 }
 
+TEST(Shard, ChangedConfigReruns) {
+  const auto dir = test_dir();
+  tiny_experiment(dir);
+  write(dir / "s.yaml", "base: tiny.yaml\ngrid:\n  seed: [0, 1]\n");
+  const std::string sweep = (dir / "s.yaml").string(), out = (dir / "out").string();
+  swarmsim({"sweep", sweep, "--out", out});
+  const auto before = collect_cells({out});
+  swarmsim({"sweep", sweep, "--out", out, "--set", "sim.t_max=2"});  // same cell names, other config
+  const auto after = collect_cells({out});
+  ASSERT_EQ(after.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(before[i].episodes[0].metrics.sim_time_s, 3.0);
+    EXPECT_DOUBLE_EQ(after[i].episodes[0].metrics.sim_time_s, 2.0);
+  }
+}
+
+TEST(Shard, FailingCellDoesNotStopTheOthers) {
+  const auto dir = test_dir();
+  tiny_experiment(dir);
+  write(dir / "s.yaml", "base: tiny.yaml\ngrid:\n  policy: ['student:nothere.weights', goal]\n");
+  try {
+    swarmsim({"sweep", (dir / "s.yaml").string(), "--out", (dir / "out").string()});
+    FAIL() << "a failed cell must fail the command";
+  } catch (const CommandFailed& e) {
+    EXPECT_EQ(e.code, 1);
+    EXPECT_NE(std::string(e.what()).find("policy-student-nothere.weights"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists(dir / "out/policy-goal/metrics.json"));
+  EXPECT_FALSE(fs::exists(dir / "out/policy-student-nothere.weights/metrics.json"));
+  EXPECT_NE(read(dir / "out/policy-student-nothere.weights/error.txt").find("nothere.weights"), std::string::npos);
+}
+
+TEST(Shard, VerifyFindsIdenticalDigests) {
+  const auto dir = test_dir();
+  const auto exp = tiny_experiment(dir);
+  ::testing::internal::CaptureStdout();
+  swarmsim({"verify", exp.string(), "--episodes", "3", "--policy", "flocking"});
+  const std::string report = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(report.find("verify: OK, 3 episode(s), identical digests in 3 runs"), std::string::npos) << report;
+  EXPECT_NE(report.find("verify: 2 shards"), std::string::npos) << report;
+}
+
 TEST(Shard, DryRunWritesNothing) {
   const auto dir = test_dir();
   tiny_experiment(dir);
