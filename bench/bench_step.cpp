@@ -85,6 +85,7 @@ void BM_Step(benchmark::State& state, Point p) {
     const experiments::Figures f = b.run();
     state.SetIterationTime(f.wall_s);
     all.agent_steps += f.agent_steps, all.sim_s += f.sim_s, all.cpu_s += f.cpu_s, all.times += f.times;
+    all.worker_cpu_s += f.worker_cpu_s;
     all.crashes = f.crashes;
   }
   idle_estimate(state, static_cast<double>(all.agent_steps), all.sim_s, all.times.idle_estimate);
@@ -95,10 +96,13 @@ void BM_Step(benchmark::State& state, Point p) {
     const std::string stage = experiments::kStageNames[s];
     state.counters[stage + "%"] = 100 * all.times.seconds[s] / total;
     state.counters[stage + "_us"] = 1e6 * all.times.seconds[s] / static_cast<double>(all.agent_steps);
+    state.counters[stage + "_cpu_us"] = 1e6 * all.times.cpu[s] / static_cast<double>(all.agent_steps);
   }
   if (b.student_macs() > 0)  // achieved network speed, against Raw/gemm
     state.counters["policy_GMAC/s"] =
         b.student_macs() * static_cast<double>(all.agent_steps) / all.times.seconds[experiments::kPolicy] * 1e-9;
+  if (all.worker_cpu_s > 0)  // the expert's solves, in its worker processes
+    state.counters["expert_worker_cpu_us"] = 1e6 * all.worker_cpu_s / static_cast<double>(all.agent_steps);
   state.counters["crashed"] = all.crashes;
   set_label(state, b);
 }

@@ -1,5 +1,8 @@
 #include "engine/rollout.hpp"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <utility>
 #include <vector>
 
@@ -25,14 +28,19 @@ void tick(const Model& m, std::span<Data* const> live, const ActFn& act) {
   // A fork-join costs more than a few agents' work when nothing is rendered.
   constexpr int kMinPairs = 16;
   const bool wide = m.render_frames || n_pairs >= kMinPairs;
-#pragma omp parallel for schedule(dynamic, 1) if (wide)
+  // No more threads than items: a thread without work still holds up the join, for a whole
+  // time slice when the machine is busy (one episode's begin_observe ran 20 ms instead of 0.1).
+  const int threads = omp_get_max_threads();
+  const int ep_threads = std::max(1, std::min(threads, n_live));
+  const int pair_threads = std::max(1, std::min(threads, n_pairs));
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(ep_threads)
   for (int e = 0; e < n_live; ++e) begin_observe(m, *live[e]);
-#pragma omp parallel for schedule(dynamic, 1) if (wide)
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(pair_threads)
   for (int k = 0; k < n_pairs; ++k) observe_agent(m, *live[pairs[k].first], pairs[k].second);
   act(live);
-#pragma omp parallel for schedule(dynamic, 1) if (wide)
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(pair_threads)
   for (int k = 0; k < n_pairs; ++k) advance_agent(m, *live[pairs[k].first], pairs[k].second);
-#pragma omp parallel for schedule(dynamic, 1) if (wide)
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(ep_threads)
   for (int e = 0; e < n_live; ++e) end_advance(m, *live[e]);
 }
 

@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <unistd.h>
+
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "engine/metrics.hpp"
 #include "engine/perception.hpp"
@@ -70,16 +74,40 @@ void book(double wall, std::vector<ThreadTimes>& threads, std::vector<double>& i
   for (int s = 0; s < kStageCount; ++s) t.seconds[s] += wall * sum[s] / all;
 }
 
-// A serial region of one stage, on the calling thread. The expert's solves run in worker
-// processes, so its idle-machine estimate is the wall time, every other stage's is its CPU time.
+// A serial region of one stage, on the calling thread; `own_work` false when the work runs in
+// other processes (the expert's solver workers), whose CPU time run() books instead.
 template <class F>
-void serial(Stage stage, StageTimes& t, F&& f) {
+void serial(Stage stage, StageTimes& t, bool own_work, F&& f) {
   const double c0 = cpu_now(CLOCK_THREAD_CPUTIME_ID);
   const double wall = timed(f);
   const double cpu = cpu_now(CLOCK_THREAD_CPUTIME_ID) - c0;
   t.seconds[stage] += wall;
   t.cpu[stage] += cpu;
-  t.idle_estimate += stage == kExpert ? wall : cpu;
+  if (own_work) t.idle_estimate += cpu;
+}
+
+// CPU seconds used so far by this process's live child processes (the expert's solver
+// workers), from /proc; clock-tick resolution (10 ms), so read it once per run.
+double children_cpu_s() {
+  double ticks = 0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream children(task.path() / "children");
+    long pid = 0;
+    while (children >> pid) {
+      std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+      std::string line;
+      std::getline(stat, line);
+      const auto close = line.rfind(')');  // the command name may hold spaces
+      if (close == std::string::npos) continue;
+      std::istringstream rest(line.substr(close + 1));
+      std::string field;
+      for (int f = 3; f <= 13; ++f) rest >> field;  // state .. cmajflt
+      double utime = 0, stime = 0;
+      rest >> utime >> stime;
+      ticks += utime + stime;
+    }
+  }
+  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 // The student with He-normal weights of the experiment's architecture: the same work per tick
@@ -188,7 +216,7 @@ void StepBench::reset() {
 // The body of engine::tick() (engine/rollout.cpp), its calls split one level further
 // (begin_observe, observe_agent) so that each stage gets its own clock.
 void StepBench::tick(StageTimes& t) {
-  serial(kBookkeeping, t, [&] {
+  serial(kBookkeeping, t, true, [&] {
     live_.clear();
     pairs_.clear();
     for (auto& d : episodes_)
@@ -202,20 +230,22 @@ void StepBench::tick(StageTimes& t) {
   const int n_pairs = static_cast<int>(pairs_.size());
   constexpr int kMinPairs = 16;  // as engine::tick: no fork-join for a few agents without frames
   const bool wide = m_.render_frames || n_pairs >= kMinPairs;
-  const int lanes = wide ? omp_get_max_threads() : 1;
+  const int threads = omp_get_max_threads();  // as engine::tick: no more threads than items
+  const int ep_threads = std::max(1, std::min(threads, n_live));
+  const int pair_threads = std::max(1, std::min(threads, n_pairs));
 
   auto t0 = Clock::now();
-#pragma omp parallel for schedule(dynamic, 1) if (wide)
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(ep_threads)
   for (int e = 0; e < n_live; ++e) {
     engine::Data& d = *live_[e];
     clocked(threads_, items_, e, kPerception, [&] { engine::neighbour_set(m_, d); });
     clocked(threads_, items_, e, kBookkeeping, [&] { engine::accumulate_metrics(m_, d); });
     if (m_.render_frames) clocked(threads_, items_, e, kRender, [&] { engine::move_drones(m_, d); });
   }
-  book(since(t0), threads_, items_, lanes, t);
+  book(since(t0), threads_, items_, wide ? ep_threads : 1, t);
 
   t0 = Clock::now();
-#pragma omp parallel for schedule(dynamic, 1) if (wide)
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(pair_threads)
   for (int k = 0; k < n_pairs; ++k) {
     engine::Data& d = *live_[pairs_[k].first];
     const int i = pairs_[k].second;
@@ -225,26 +255,29 @@ void StepBench::tick(StageTimes& t) {
       clocked(threads_, items_, k, kPerception, [&] { engine::detect_agent(m_, d, i); });
     }
   }
-  book(since(t0), threads_, items_, lanes, t);
+  book(since(t0), threads_, items_, wide ? pair_threads : 1, t);
 
-  serial(policy_is_expert_ ? kExpert : kPolicy, t, [&] { policy_->act(m_, live_); });
-  if (labeller_) serial(kExpert, t, [&] { labeller_->plan(m_, live_); });
+  const bool expert_in_process = e_.expert.workers == 0;
+  serial(policy_is_expert_ ? kExpert : kPolicy, t, !policy_is_expert_ || expert_in_process,
+         [&] { policy_->act(m_, live_); });
+  if (labeller_) serial(kExpert, t, expert_in_process, [&] { labeller_->plan(m_, live_); });
 
   t0 = Clock::now();
-#pragma omp parallel for schedule(dynamic, 1) if (wide)
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(pair_threads)
   for (int k = 0; k < n_pairs; ++k)
     clocked(threads_, items_, k, kDynamics, [&] { engine::advance_agent(m_, *live_[pairs_[k].first], pairs_[k].second); });
-  book(since(t0), threads_, items_, lanes, t);
+  book(since(t0), threads_, items_, wide ? pair_threads : 1, t);
 
   t0 = Clock::now();
-#pragma omp parallel for schedule(dynamic, 1) if (wide)
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(ep_threads)
   for (int e = 0; e < n_live; ++e) clocked(threads_, items_, e, kBookkeeping, [&] { engine::end_advance(m_, *live_[e]); });
-  book(since(t0), threads_, items_, lanes, t);
+  book(since(t0), threads_, items_, wide ? ep_threads : 1, t);
 }
 
 Figures StepBench::run() {
   reset();
   Figures f;
+  const double workers0 = children_cpu_s();
   for (int k = 0; k < w_.steps; ++k) {
     for (const auto& d : episodes_)
       if (!d.done) f.agent_steps += d.n, f.sim_s += m_.cfg.sim.dt_control;
@@ -252,6 +285,10 @@ Figures StepBench::run() {
     f.wall_s += timed([&] { tick(f.times); });
     f.cpu_s += cpu_now(CLOCK_PROCESS_CPUTIME_ID) - c0;
   }
+  f.worker_cpu_s = children_cpu_s() - workers0;
+  // The solves of a tick spread over the workers (assumes they balance).
+  if ((policy_is_expert_ || labeller_) && e_.expert.workers > 0)
+    f.times.idle_estimate += f.worker_cpu_s / std::min(e_.expert.workers, m_.n_agents * w_.episodes);
   for (const auto& d : episodes_)
     for (int i = 0; i < d.n; ++i) f.crashes += d.crashed[i];
   return f;
@@ -288,6 +325,7 @@ nlohmann::json StepBench::report(const Figures& f) const {
       {"shares", shares},
       {"cpu_s", f.cpu_s},
       {"cpu_shares", cpu_shares},
+      {"expert_worker_cpu_s", f.worker_cpu_s},
       // The same ticks on an idle machine: each region's measured per-item CPU times replayed
       // on the threads (the machine is shared, so wall-clock rates also measure the neighbours).
       {"idle_estimate_agent_steps_per_s", f.agent_steps / f.times.idle_estimate},

@@ -64,6 +64,7 @@ std::vector<engine::Triple> grid_starts(const engine::Scene& scene, int n);
 struct Figures {
   double wall_s = 0;       // s, the timed ticks only
   double cpu_s = 0;        // s, CPU time of this process (all threads) over the timed ticks
+  double worker_cpu_s = 0; // s, CPU time of the expert's solver processes over the run
   long agent_steps = 0;    // agent-ticks of live episodes
   double sim_s = 0;        // s, simulated seconds summed over episodes
   StageTimes times;
