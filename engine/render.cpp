@@ -256,34 +256,46 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
   std::vector<const DroneInView*> band;  // drones overlapping the current row of tiles
   const double org[3] = {cam.org[0], cam.org[1], cam.org[2]};
   const double r2 = double(w.drone_radius) * w.drone_radius;
+  // Embree writes only tfar and the hit: the other fields are set once per frame.
+  for (int l = 0; l < N; ++l) {
+    rh.ray.org_x[l] = cam.org[0];
+    rh.ray.org_y[l] = cam.org[1];
+    rh.ray.org_z[l] = cam.org[2];
+    rh.ray.tnear[l] = cam.tnear;
+    rh.ray.time[l] = 0.0f;
+    rh.ray.mask[l] = 0xffffffffu;
+    rh.ray.id[l] = static_cast<unsigned>(l);
+    rh.ray.flags[l] = 0;
+  }
+  // dir = (fwd + u right) + v up, its two terms tabulated per column and per row (padded to
+  // whole tiles; lanes outside the image are traced invalid).
+  const int nx = cam.width + P::tw, ny = cam.height + P::th;
+  std::vector<float> col(3 * static_cast<std::size_t>(nx)), row(3 * static_cast<std::size_t>(ny));
+  for (int px = 0; px < nx; ++px)
+    for (int k = 0; k < 3; ++k) col[k * nx + px] = cam.fwd[k] + cam.u(px) * cam.right[k];
+  for (int py = 0; py < ny; ++py)
+    for (int k = 0; k < 3; ++k) row[k * ny + py] = cam.v(py) * cam.up[k];
   // The ground is the plane z = 0: clipping tfar there spares the BVH every node behind it.
   const float ground = w.ground ? 1.0f : 0.0f;
   for (int py0 = 0; py0 < cam.height; py0 += P::th) {
     band.clear();
     for (const auto& v : seen)
       if (v.y1 >= py0 && v.y0 < py0 + P::th) band.push_back(&v);
+    const float *rx = &row[py0], *ry = &row[ny + py0], *rz = &row[2 * ny + py0];
     for (int px0 = 0; px0 < cam.width; px0 += P::tw) {
+      const float *cx = &col[px0], *cy = &col[nx + px0], *cz = &col[2 * nx + px0];
+      const bool whole = px0 + P::tw <= cam.width && py0 + P::th <= cam.height;
       for (int l = 0; l < N; ++l) {
-        const int px = px0 + l % P::tw, py = py0 + l / P::tw;
-        valid[l] = (px < cam.width && py < cam.height) ? -1 : 0;
-        const float u = cam.u(px), v = cam.v(py);
-        const float dz = cam.fwd[2] + u * cam.right[2] + v * cam.up[2];
+        const int x = l % P::tw, y = l / P::tw;
+        valid[l] = whole || (px0 + x < cam.width && py0 + y < cam.height) ? -1 : 0;
+        const float dz = cz[x] + rz[y];
         const float tg = -cam.org[2] / dz;  // NaN or inf when parallel: never taken
         const bool on_ground = ground > 0 && tg > cam.tnear && tg < cam.tfar;
-        rh.ray.org_x[l] = cam.org[0];
-        rh.ray.org_y[l] = cam.org[1];
-        rh.ray.org_z[l] = cam.org[2];
-        rh.ray.dir_x[l] = cam.fwd[0] + u * cam.right[0] + v * cam.up[0];
-        rh.ray.dir_y[l] = cam.fwd[1] + u * cam.right[1] + v * cam.up[1];
+        rh.ray.dir_x[l] = cx[x] + rx[y];
+        rh.ray.dir_y[l] = cy[x] + ry[y];
         rh.ray.dir_z[l] = dz;
-        rh.ray.tnear[l] = cam.tnear;
         rh.ray.tfar[l] = on_ground ? tg : cam.tfar;
-        rh.ray.time[l] = 0.0f;
-        rh.ray.mask[l] = 0xffffffffu;
-        rh.ray.id[l] = static_cast<unsigned>(l);
-        rh.ray.flags[l] = 0;
         rh.hit.geomID[l] = kInvalid;
-        rh.hit.instID[0][l] = kInvalid;
         hit[l] = on_ground ? kGround : kSky;
       }
       for (const DroneInView* v : band) {
@@ -300,6 +312,15 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
       on_tile(rh, hit, px0, py0);
     }
   }
+}
+
+// Calls f(lane, pixel index) for the lanes of the tile at (px0, py0) that lie inside the image.
+template <int N, class F>
+void for_pixels(const CameraRays& cam, int px0, int py0, F&& f) {
+  using P = Packet<N>;
+  const int xe = std::min(P::tw, cam.width - px0), ye = std::min(P::th, cam.height - py0);
+  for (int y = 0; y < ye; ++y)
+    for (int x = 0; x < xe; ++x) f(y * P::tw + x, (py0 + y) * cam.width + px0 + x);
 }
 
 // Runs f.template operator()<N>() with the world's packet width.
@@ -457,14 +478,12 @@ void render_gray(const Model& m, Data& d, int i) {
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
     trace_tiles<N>(w, *d.render, gc, i, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
-      for (int l = 0; l < N; ++l) {
-        const int px = px0 + l % P::tw, py = py0 + l / P::tw;
-        if (px >= gc.width || py >= gc.height) continue;
-        gray[py * gc.width + px] = hit[l] >= 0 ? w.drone_gray
-                                   : hit[l] == kStatic ? tri_gray[rh.hit.primID[l]]
-                                   : hit[l] == kGround ? w.ground_gray
-                                                       : w.sky_gray;
-      }
+      for_pixels<N>(gc, px0, py0, [&](int l, int p) {
+        gray[p] = hit[l] >= 0 ? w.drone_gray
+                  : hit[l] == kStatic ? tri_gray[rh.hit.primID[l]]
+                  : hit[l] == kGround ? w.ground_gray
+                                      : w.sky_gray;
+      });
     });
   });
 }
@@ -478,10 +497,8 @@ void render_depth(const Model& m, Data& d, int i) {
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
     trace_tiles<N>(w, *d.render, dc, i, [&](const typename P::RayHit& rh, const int*, int px0, int py0) {
-      for (int l = 0; l < N; ++l) {  // a miss leaves tfar at the ground or max_range
-        const int px = px0 + l % P::tw, py = py0 + l / P::tw;
-        if (px < dc.width && py < dc.height) depth[py * dc.width + px] = rh.ray.tfar[l];
-      }
+      // A miss leaves tfar at the ground or max_range.
+      for_pixels<N>(dc, px0, py0, [&](int l, int p) { depth[p] = rh.ray.tfar[l]; });
     });
   });
   if (s.depth_noise > 0) {
@@ -501,12 +518,10 @@ void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& id
   ids.assign(static_cast<std::size_t>(gc.width) * gc.height, -1);
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(w, *d.render, gc, i, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
-      for (int l = 0; l < N; ++l) {
-        const int px = px0 + l % P::tw, py = py0 + l / P::tw;
-        if (px >= gc.width || py >= gc.height) continue;
-        if (hit[l] >= 0) ids[py * gc.width + px] = hit[l];
-      }
+    trace_tiles<N>(w, *d.render, gc, i, [&](const typename P::RayHit&, const int* hit, int px0, int py0) {
+      for_pixels<N>(gc, px0, py0, [&](int l, int p) {
+        if (hit[l] >= 0) ids[p] = hit[l];
+      });
     });
   });
 }
