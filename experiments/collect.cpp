@@ -86,19 +86,33 @@ std::string results_csv(const std::vector<CollectedCell>& cells) {
   for (const auto& c : cells)
     for (const auto& [k, v] : c.keys)
       if (!fixed_column(k) && std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
-  std::string s = "cell,scene,policy,seed";
-  for (const auto& k : keys) s += "," + csv_field(k);
-  s += ",d_min_obs,d_min_uav,d_g,phi_order,speed,success,crashes,expert_failures,sim_time_s,wall_time_s,digest\n";
+  auto line = [](const std::vector<std::string>& fields) {
+    std::string out;
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      if (i) out += ',';
+      out += csv_field(fields[i]);
+    }
+    out += '\n';
+    return out;
+  };
+  std::vector<std::string> header{"cell", "scene", "policy", "seed"};
+  header.insert(header.end(), keys.begin(), keys.end());
+  for (const char* m : {"d_min_obs", "d_min_uav", "d_g", "phi_order", "speed", "success", "crashes",
+                        "expert_failures", "sim_time_s", "wall_time_s", "digest"})
+    header.emplace_back(m);
+  std::string s = line(header);
   for (const auto& c : cells) {
     std::map<std::string, std::string> values(c.keys.begin(), c.keys.end());
     for (const auto& e : c.episodes) {
       const auto& m = e.metrics;
-      s += csv_field(c.name) + "," + csv_field(c.scene) + "," + csv_field(c.policy) + "," + std::to_string(e.seed);
-      for (const auto& k : keys) s += "," + csv_field(values.count(k) ? values[k] : "");
-      s += "," + (m.d_min_obs ? number(*m.d_min_obs) : "") + "," + number(m.d_min_uav) + "," + number(m.d_g) + "," +
-           number(m.phi_order) + "," + number(m.speed) + "," + (m.success ? "1" : "0") + "," +
-           std::to_string(m.crashes) + "," + std::to_string(m.policy_failures) + "," + number(m.sim_time_s) + "," +
-           number(e.wall_time_s) + "," + e.digest + "\n";
+      std::vector<std::string> row{c.name, c.scene, c.policy, std::to_string(e.seed)};
+      for (const auto& k : keys) row.push_back(values.count(k) ? values[k] : "");
+      for (const std::string& x :
+           {m.d_min_obs ? number(*m.d_min_obs) : std::string(), number(m.d_min_uav), number(m.d_g),
+            number(m.phi_order), number(m.speed), std::string(m.success ? "1" : "0"), std::to_string(m.crashes),
+            std::to_string(m.policy_failures), number(m.sim_time_s), number(e.wall_time_s), e.digest})
+        row.push_back(x);
+      s += line(row);
     }
   }
   return s;
@@ -132,7 +146,8 @@ std::string results_markdown(const std::vector<CollectedCell>& cells) {
   }
   std::string s = table_header();
   for (const auto& g : groups) s += table_row(g.scene, g.method, g.episodes);
-  s += "\n" + std::to_string(episodes) + " episodes in " + std::to_string(cells.size()) +
+  s += '\n';
+  s += std::to_string(episodes) + " episodes in " + std::to_string(cells.size()) +
        " result folders; digest of all episodes in order: " + engine::combine_digests(digests) + "\n";
   return s;
 }

@@ -24,7 +24,10 @@ std::string slurm_script(const SlurmOptions& o) {
   s += "cd " + shell_quote(o.workdir) + "\n";
   s += "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-" + std::to_string(o.cpus_per_task) + "}\"\n";
   s += "exec";
-  for (const auto& a : o.command) s += " " + shell_quote(a);
+  for (const auto& a : o.command) {
+    s += ' ';
+    s += shell_quote(a);
+  }
   s += "\n";
   s += "# When the array has finished: swarmsim collect " + o.log_dir + "\n";
   return s;
