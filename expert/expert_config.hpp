@@ -52,7 +52,7 @@ struct ExpertConfig {
   // X(t) = x(t+1|t) ... x(t+P|t) from 1 as the paper does; 2 = "the second velocity".
   int command_step = 2;
   // Cost, eqs. (4)-(7).
-  double d_ref = 2.2;             // m, preferred neighbour distance of eq. (4)
+  double d_ref = 2.5;             // m, preferred neighbour distance of eq. (4)
   double w_sep = 0.02;            // 1/m^4 weight of eq. (4), divided by |N_i|
   double w_mig = 1.0;             // s^2/m^2 weight of eq. (5)
   double w_u = 0.1;               // s^4/m^2 weight of eq. (7)
@@ -64,8 +64,8 @@ struct ExpertConfig {
   double u_max = 2.0;             // m/s^2, |u_k| <= u_max per axis
   double z_min = 1.0;             // m, lowest predicted altitude (keeps plans off the ground)
   // Safety constraints, eqs. (8)-(9).
-  double d_agent_safety = 1.2;    // m, centre-to-centre distance to every neighbour
-  double d_obs_safety = 1.4;      // m, distance from the centre to an obstacle surface
+  double d_agent_safety = 1.4;    // m, centre-to-centre distance to every neighbour
+  double d_obs_safety = 1.8;      // m, distance from the centre to an obstacle surface
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours of N_i(t) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
