@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "engine/data.hpp"
 #include "engine/model.hpp"
@@ -99,7 +100,9 @@ struct RawScene {
 };
 
 // One camera's rays in 4x4 (or 4x2) pixel tiles; returns the sum of the finite hit distances
-// (the depth frame's sum for depth cameras) so the work cannot be optimised away.
+// (the depth frame's sum for depth cameras) so the work cannot be optimised away. Ray set-up as
+// lean as the engine's: constant fields once per frame, dir = (fwd + u right) + v up from
+// per-column and per-row tables, branch-free lanes.
 template <int N, class RayHit, class Intersect>
 double raw_trace(const RawScene& raw, const engine::CameraRays& c, Intersect intersect) {
   constexpr int tw = N == 4 ? 2 : 4, th = N / tw;
@@ -108,22 +111,34 @@ double raw_trace(const RawScene& raw, const engine::CameraRays& c, Intersect int
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  for (int l = 0; l < N; ++l) {
+    rh.ray.org_x[l] = c.org[0], rh.ray.org_y[l] = c.org[1], rh.ray.org_z[l] = c.org[2];
+    rh.ray.tnear[l] = c.tnear, rh.ray.time[l] = 0;
+    rh.ray.mask[l] = ~0u, rh.ray.id[l] = l, rh.ray.flags[l] = 0;
+  }
+  const int nx = c.width + tw, ny = c.height + th;
+  std::vector<float> col(3 * nx), row(3 * ny);
+  for (int px = 0; px < nx; ++px)
+    for (int k = 0; k < 3; ++k) col[k * nx + px] = c.fwd[k] + c.u(px) * c.right[k];
+  for (int py = 0; py < ny; ++py)
+    for (int k = 0; k < 3; ++k) row[k * ny + py] = c.v(py) * c.up[k];
+  const bool ground = raw.ground;
+  const float oz = c.org[2], tnear = c.tnear, tfar = c.tfar;
   double sum = 0;
   for (int py0 = 0; py0 < c.height; py0 += th) {
     for (int px0 = 0; px0 < c.width; px0 += tw) {
-      for (int l = 0; l < N; ++l) {
-        const int px = px0 + l % tw, py = py0 + l / tw;
-        valid[l] = (px < c.width && py < c.height) ? -1 : 0;
-        const float u = c.u(px), v = c.v(py);
-        rh.ray.org_x[l] = c.org[0], rh.ray.org_y[l] = c.org[1], rh.ray.org_z[l] = c.org[2];
-        rh.ray.dir_x[l] = c.fwd[0] + u * c.right[0] + v * c.up[0];
-        rh.ray.dir_y[l] = c.fwd[1] + u * c.right[1] + v * c.up[1];
-        rh.ray.dir_z[l] = c.fwd[2] + u * c.right[2] + v * c.up[2];
-        const float tg = -c.org[2] / rh.ray.dir_z[l];
-        rh.ray.tnear[l] = c.tnear, rh.ray.time[l] = 0;
-        rh.ray.tfar[l] = raw.ground && tg > c.tnear && tg < c.tfar ? tg : c.tfar;
-        rh.ray.mask[l] = ~0u, rh.ray.id[l] = l, rh.ray.flags[l] = 0;
-        rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+      for (int y = 0; y < th; ++y) {
+        for (int x = 0; x < tw; ++x) {
+          const int l = y * tw + x;
+          valid[l] = px0 + x < c.width && py0 + y < c.height ? -1 : 0;
+          const float dz = col[2 * nx + px0 + x] + row[2 * ny + py0 + y];
+          const float tg = -oz / dz;
+          rh.ray.dir_x[l] = col[px0 + x] + row[py0 + y];
+          rh.ray.dir_y[l] = col[nx + px0 + x] + row[ny + py0 + y];
+          rh.ray.dir_z[l] = dz;
+          rh.ray.tfar[l] = ground & (tg > tnear) & (tg < tfar) ? tg : tfar;
+          rh.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+        }
       }
       intersect(valid, raw.scene, &ctx, &rh);
       for (int l = 0; l < N; ++l) sum += valid[l] && rh.ray.tfar[l] < 1e30f ? rh.ray.tfar[l] : 0.0f;

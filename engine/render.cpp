@@ -187,14 +187,14 @@ enum LaneHit : int { kSky = -1, kGround = -2, kStatic = -3 };
 
 // A drone sphere seen by one camera and a pixel rectangle that holds its whole image.
 struct DroneInView {
-  double c[3];         // m, centre
+  float oc[3];         // m, camera centre minus sphere centre
   int x0, x1, y0, y1;  // px, inclusive
   int j;               // drone index
 };
 
 // Drones other than `self` that can cover a pixel of `cam` at a depth within (tnear, tfar).
-// A box around the sphere entirely in front of the camera projects into the hull of its
-// corners; a sphere reaching the image plane gets the whole frame.
+// The part of the sphere's bounding box at depths beyond tnear > 0 lies in front of the camera,
+// so it projects into the hull of its corners; without tnear the whole frame is searched.
 void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays& cam, int self,
                     std::vector<DroneInView>& out) {
   out.clear();
@@ -207,9 +207,10 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
     for (int k = 0; k < 3; ++k) rel[k] = double(c[k]) - cam.org[k];
     for (int k = 0; k < 3; ++k) x += rel[k] * cam.right[k], y += rel[k] * cam.up[k], z += rel[k] * cam.fwd[k];
     if (z + rad <= cam.tnear || z - rad >= cam.tfar) continue;
-    DroneInView v{{c[0], c[1], c[2]}, 0, cam.width - 1, 0, cam.height - 1, j};
-    if (z - rad > 1e-6) {
-      const double zn = z - rad, zf = z + rad;
+    DroneInView v{{static_cast<float>(-rel[0]), static_cast<float>(-rel[1]), static_cast<float>(-rel[2])},
+                  0, cam.width - 1, 0, cam.height - 1, j};
+    if (cam.tnear > 0) {
+      const double zn = std::max(z - rad, double(cam.tnear)), zf = z + rad;
       const double u0 = std::min((x - rad) / zn, (x - rad) / zf), u1 = std::max((x + rad) / zn, (x + rad) / zf);
       const double v0 = std::min((y - rad) / zn, (y - rad) / zf), v1 = std::max((y + rad) / zn, (y + rad) / zf);
       // Pixel centres: u(px) = (px + 0.5) du - tan_x, v(py) = tan_y - (py + 0.5) dv.
@@ -224,23 +225,30 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
   }
 }
 
-// Ray parameter of the first crossing of the sphere beyond tnear, or infinity.
-double ray_sphere(const double o[3], const double d[3], const double c[3], double r2, double tnear) {
-  const double oc[3] = {o[0] - c[0], o[1] - c[1], o[2] - c[2]};
-  const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-  const double b = oc[0] * d[0] + oc[1] * d[1] + oc[2] * d[2];
-  const double k = oc[0] * oc[0] + oc[1] * oc[1] + oc[2] * oc[2] - r2;
-  const double disc = b * b - a * k;
-  if (disc < 0) return std::numeric_limits<double>::infinity();
-  const double q = std::sqrt(disc);
-  if ((-b - q) / a > tnear) return (-b - q) / a;
-  if ((-b + q) / a > tnear) return (-b + q) / a;
-  return std::numeric_limits<double>::infinity();
+// Clips the lanes' rays at the first crossing of the sphere centred `oc` (m) behind the
+// origin beyond tnear: tfar and hit[l] = j where it is nearer. Float and branch-free so it
+// vectorises; the half chord comes from the closest-approach distance, which keeps its
+// precision for far spheres (b^2 - ac would cancel).
+template <int N>
+void clip_sphere(const float* dx, const float* dy, const float* dz, const float oc[3], float r2,
+                 float tnear, int j, float* tfar, int* hit) {
+  for (int l = 0; l < N; ++l) {
+    const float inv_a = 1.0f / (dx[l] * dx[l] + dy[l] * dy[l] + dz[l] * dz[l]);
+    const float tc = -(oc[0] * dx[l] + oc[1] * dy[l] + oc[2] * dz[l]) * inv_a;  // closest approach
+    const float lx = oc[0] + tc * dx[l], ly = oc[1] + tc * dy[l], lz = oc[2] + tc * dz[l];
+    const float h = r2 - (lx * lx + ly * ly + lz * lz);
+    const float half = std::sqrt(std::max(h, 0.0f) * inv_a);
+    const float t = tc - half > tnear ? tc - half : tc + half;
+    const bool take = (h >= 0.0f) & (t > tnear) & (t < tfar[l]);
+    tfar[l] = take ? t : tfar[l];
+    hit[l] = take ? j : hit[l];
+  }
 }
 
 // Traces every pixel of agent `self`'s camera `cam` in coherent tiles; on_tile(rayhit, hit,
 // px0, py0) sees each packet, lane l covering pixel (px0 + l % tw, py0 + l / tw) when that lies
-// inside the image, hit[l] a LaneHit or a drone index, rayhit.ray.tfar the depth along the axis.
+// inside the image, hit[l] a LaneHit or a drone index, rayhit.ray.tfar the depth along the axis,
+// rayhit.hit.primID 0 unless a triangle was hit.
 template <int N, class OnTile>
 void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& cam, int self,
                  OnTile&& on_tile) {
@@ -254,8 +262,7 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
   std::vector<DroneInView> seen;
   drones_in_view(w, r, cam, self, seen);
   std::vector<const DroneInView*> band;  // drones overlapping the current row of tiles
-  const double org[3] = {cam.org[0], cam.org[1], cam.org[2]};
-  const double r2 = double(w.drone_radius) * w.drone_radius;
+  const float r2 = w.drone_radius * w.drone_radius;
   // Embree writes only tfar and the hit: the other fields are set once per frame.
   for (int l = 0; l < N; ++l) {
     rh.ray.org_x[l] = cam.org[0];
@@ -276,7 +283,10 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
   for (int py = 0; py < ny; ++py)
     for (int k = 0; k < 3; ++k) row[k * ny + py] = cam.v(py) * cam.up[k];
   // The ground is the plane z = 0: clipping tfar there spares the BVH every node behind it.
-  const float ground = w.ground ? 1.0f : 0.0f;
+  const bool ground = w.ground;
+  const float oz = cam.org[2], tnear = cam.tnear, tfar = cam.tfar;
+  alignas(64) int all_valid[N];
+  std::fill(all_valid, all_valid + N, -1);
   for (int py0 = 0; py0 < cam.height; py0 += P::th) {
     band.clear();
     for (const auto& v : seen)
@@ -285,30 +295,30 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
     for (int px0 = 0; px0 < cam.width; px0 += P::tw) {
       const float *cx = &col[px0], *cy = &col[nx + px0], *cz = &col[2 * nx + px0];
       const bool whole = px0 + P::tw <= cam.width && py0 + P::th <= cam.height;
-      for (int l = 0; l < N; ++l) {
-        const int x = l % P::tw, y = l / P::tw;
-        valid[l] = whole || (px0 + x < cam.width && py0 + y < cam.height) ? -1 : 0;
-        const float dz = cz[x] + rz[y];
-        const float tg = -cam.org[2] / dz;  // NaN or inf when parallel: never taken
-        const bool on_ground = ground > 0 && tg > cam.tnear && tg < cam.tfar;
-        rh.ray.dir_x[l] = cx[x] + rx[y];
-        rh.ray.dir_y[l] = cy[x] + ry[y];
-        rh.ray.dir_z[l] = dz;
-        rh.ray.tfar[l] = on_ground ? tg : cam.tfar;
-        rh.hit.geomID[l] = kInvalid;
-        hit[l] = on_ground ? kGround : kSky;
-      }
-      for (const DroneInView* v : band) {
-        if (v->x1 < px0 || v->x0 >= px0 + P::tw) continue;
-        for (int l = 0; l < N; ++l) {
-          const double dir[3] = {rh.ray.dir_x[l], rh.ray.dir_y[l], rh.ray.dir_z[l]};
-          const double t = ray_sphere(org, dir, v->c, r2, cam.tnear);
-          if (t < rh.ray.tfar[l]) rh.ray.tfar[l] = static_cast<float>(t), hit[l] = v->j;
+      if (!whole)
+        for (int l = 0; l < N; ++l)
+          valid[l] = px0 + l % P::tw < cam.width && py0 + l / P::tw < cam.height ? -1 : 0;
+      // Branch-free rows of tw lanes, so the compiler vectorises them.
+      for (int y = 0; y < P::th; ++y) {
+        for (int x = 0; x < P::tw; ++x) {
+          const int l = y * P::tw + x;
+          const float dz = cz[x] + rz[y];
+          const float tg = -oz / dz;  // NaN or inf when parallel: never taken
+          const bool on_ground = ground & (tg > tnear) & (tg < tfar);
+          rh.ray.dir_x[l] = cx[x] + rx[y];
+          rh.ray.dir_y[l] = cy[x] + ry[y];
+          rh.ray.dir_z[l] = dz;
+          rh.ray.tfar[l] = on_ground ? tg : tfar;
+          rh.hit.geomID[l] = kInvalid;
+          rh.hit.primID[l] = 0;  // so per-triangle tables can be read without a branch
+          hit[l] = on_ground ? kGround : kSky;
         }
       }
-      P::intersect(valid, w.statics, &ctx, &rh);
-      for (int l = 0; l < N; ++l)
-        if (rh.hit.geomID[l] != kInvalid) hit[l] = kStatic;
+      for (const DroneInView* v : band)
+        if (v->x1 >= px0 && v->x0 < px0 + P::tw)
+          clip_sphere<N>(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z, v->oc, r2, tnear, v->j, rh.ray.tfar, hit);
+      P::intersect(whole ? all_valid : valid, w.statics, &ctx, &rh);
+      for (int l = 0; l < N; ++l) hit[l] = rh.hit.geomID[l] != kInvalid ? kStatic : hit[l];
       on_tile(rh, hit, px0, py0);
     }
   }
@@ -318,9 +328,15 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
 template <int N, class F>
 void for_pixels(const CameraRays& cam, int px0, int py0, F&& f) {
   using P = Packet<N>;
-  const int xe = std::min(P::tw, cam.width - px0), ye = std::min(P::th, cam.height - py0);
+  const int width = cam.width;  // a local: byte stores through f could alias cam
+  if (px0 + P::tw <= width && py0 + P::th <= cam.height) {  // fixed bounds: unrolled
+    for (int y = 0; y < P::th; ++y)
+      for (int x = 0; x < P::tw; ++x) f(y * P::tw + x, (py0 + y) * width + px0 + x);
+    return;
+  }
+  const int xe = std::min(P::tw, width - px0), ye = std::min(P::th, cam.height - py0);
   for (int y = 0; y < ye; ++y)
-    for (int x = 0; x < xe; ++x) f(y * P::tw + x, (py0 + y) * cam.width + px0 + x);
+    for (int x = 0; x < xe; ++x) f(y * P::tw + x, (py0 + y) * width + px0 + x);
 }
 
 // Runs f.template operator()<N>() with the world's packet width.
@@ -412,7 +428,7 @@ std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, c
 
   const StaticMesh mesh = tessellate_scene(scene);
   const std::size_t nt = mesh.material.size();
-  w->tri_gray.resize(nt);
+  w->tri_gray.resize(std::max<std::size_t>(nt, 1));  // read at primID 0 even without triangles
   for (std::size_t t = 0; t < nt; ++t) {
     auto vtx = [&](int k) {
       const unsigned v = mesh.triangles[3 * t + k];
@@ -475,15 +491,16 @@ void render_gray(const Model& m, Data& d, int i) {
   const CameraRays gc = gray_camera(m, d, i);
   std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(i) * gc.width * gc.height;
   const std::uint8_t* tri_gray = w.tri_gray.data();
+  const std::uint8_t drone = w.drone_gray, ground = w.ground_gray, sky = w.sky_gray;
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
     trace_tiles<N>(w, *d.render, gc, i, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
-      for_pixels<N>(gc, px0, py0, [&](int l, int p) {
-        gray[p] = hit[l] >= 0 ? w.drone_gray
-                  : hit[l] == kStatic ? tri_gray[rh.hit.primID[l]]
-                  : hit[l] == kGround ? w.ground_gray
-                                      : w.sky_gray;
-      });
+      alignas(64) std::uint8_t g[N];  // shaded first: byte stores into the frame alias everything
+      for (int l = 0; l < N; ++l) {
+        const std::uint8_t tri = tri_gray[rh.hit.primID[l]];
+        g[l] = hit[l] >= 0 ? drone : hit[l] == kStatic ? tri : hit[l] == kGround ? ground : sky;
+      }
+      for_pixels<N>(gc, px0, py0, [&](int l, int p) { gray[p] = g[l]; });
     });
   });
 }
