@@ -59,7 +59,7 @@ CameraRays depth_camera(const Model& m, const Data& d, int i);
 // The static obstacles as the triangles the renderer traces (cylinders tessellated so the
 // surface is within `kCylinderTolerance` of the true one). The ground is not among them: rays
 // meet the plane z = 0 analytically.
-inline constexpr double kCylinderTolerance = 0.004;  // m, radial
+inline constexpr double kCylinderTolerance = 0.005;  // m, radial
 struct StaticMesh {
   std::vector<float> vertices;        // (nv * 3) m, world frame
   std::vector<unsigned> triangles;    // (nt * 3) vertex indices, counter-clockwise seen from outside
