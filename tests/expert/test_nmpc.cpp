@@ -87,6 +87,8 @@ TEST(Nmpc, FreeSpaceFliesToTheGoalAtVref) {
 
 TEST(Nmpc, HeadOnSafetyConstraintsHold) {
   ExpertConfig cfg;
+  cfg.d_agent_safety = 1.2;  // the geometry below is crafted for these distances
+  cfg.d_obs_safety = 1.4;
   NmpcSolver solver(cfg);
   Problem p;
   p.p0 = {0, 0, 5};
