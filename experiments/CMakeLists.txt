@@ -8,7 +8,7 @@ add_library(swarmsim_cli
   png.cpp
 )
 target_link_libraries(swarmsim_cli PUBLIC swarmsim_engine swarmsim_scenes swarmsim_policies
-  swarmsim_expert
+  swarmsim_expert swarmsim_student
   CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
 
 # Step throughput (issue 8): `swarmsim bench` and bench/bench_step.
