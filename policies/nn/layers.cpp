@@ -74,24 +74,10 @@ ImageShape Conv2D::output(const ImageShape& s) const { return conv_output(s, out
 template <class T>
 void Conv2D::forward(const T* p, const Mat<T>& x, const ImageShape& s, int frames, Mat<T>& cols,
                      Mat<T>& y) const {
-  const ImageShape o = output(s);
-  const int pad = (kernel - 1) / 2, hw = s.height * s.width, ohw = o.height * o.width;
-  cols.setZero(kernel * kernel * in, std::size_t(frames) * ohw);
-  for (int f = 0; f < frames; ++f)
-    for (int oy = 0; oy < o.height; ++oy)
-      for (int ox = 0; ox < o.width; ++ox) {
-        const std::size_t oc = std::size_t(f) * ohw + oy * o.width + ox;
-        for (int ky = 0; ky < kernel; ++ky) {
-          const int iy = oy * stride + ky - pad;
-          if (iy < 0 || iy >= s.height) continue;
-          for (int kx = 0; kx < kernel; ++kx) {
-            const int ix = ox * stride + kx - pad;
-            if (ix < 0 || ix >= s.width) continue;
-            cols.block((ky * kernel + kx) * in, oc, in, 1) =
-                x.col(std::size_t(f) * hw + iy * s.width + ix);
-          }
-        }
-      }
+  cols.setZero(kernel * kernel * in, std::size_t(frames) * output(s).height * output(s).width);
+  for_each_tap(s, frames, [&](std::size_t pixel, std::size_t col, int row) {
+    cols.block(row, col, in, 1) = x.col(pixel);
+  });
   y.resize(out, cols.cols());
   y.noalias() = CMapMat<T>(p + w, out, kernel * kernel * in) * cols;
   y.colwise() += CMapVec<T>(p + b, out);
@@ -105,24 +91,10 @@ void Conv2D::backward(const T* p, T* g, const Mat<T>& cols, const ImageShape& s,
   MapVec<T>(g + b, out) += dy.rowwise().sum();
   if (!dx) return;
   const Mat<T> dcols = CMapMat<T>(p + w, out, kk).transpose() * dy;
-  const ImageShape o = output(s);
-  const int pad = (kernel - 1) / 2, hw = s.height * s.width, ohw = o.height * o.width;
-  dx->setZero(in, std::size_t(frames) * hw);
-  for (int f = 0; f < frames; ++f)
-    for (int oy = 0; oy < o.height; ++oy)
-      for (int ox = 0; ox < o.width; ++ox) {
-        const std::size_t oc = std::size_t(f) * ohw + oy * o.width + ox;
-        for (int ky = 0; ky < kernel; ++ky) {
-          const int iy = oy * stride + ky - pad;
-          if (iy < 0 || iy >= s.height) continue;
-          for (int kx = 0; kx < kernel; ++kx) {
-            const int ix = ox * stride + kx - pad;
-            if (ix < 0 || ix >= s.width) continue;
-            dx->col(std::size_t(f) * hw + iy * s.width + ix) +=
-                dcols.block((ky * kernel + kx) * in, oc, in, 1);
-          }
-        }
-      }
+  dx->setZero(in, std::size_t(frames) * s.height * s.width);
+  for_each_tap(s, frames, [&](std::size_t pixel, std::size_t col, int row) {
+    dx->col(pixel) += dcols.block(row, col, in, 1);
+  });
 }
 
 // ---- DepthwiseConv2D ----

@@ -81,6 +81,27 @@ struct Conv2D {
   void backward(const T* p, T* g, const Mat<T>& cols, const ImageShape& s, int frames,
                 const Mat<T>& dy, std::type_identity_t<Mat<T>>* dx) const;
   std::size_t fan_in() const { return static_cast<std::size_t>(kernel * kernel * in); }
+  // Calls f(input pixel column, im2col column, im2col row of channel 0) for every kernel tap
+  // that lands inside the image: the one index map shared by im2col and its transpose.
+  template <class F>
+  void for_each_tap(const ImageShape& s, int frames, F&& f) const {
+    const ImageShape o = output(s);
+    const int pad = (kernel - 1) / 2, hw = s.height * s.width, ohw = o.height * o.width;
+    for (int fr = 0; fr < frames; ++fr)
+      for (int oy = 0; oy < o.height; ++oy)
+        for (int ox = 0; ox < o.width; ++ox) {
+          const std::size_t col = std::size_t(fr) * ohw + oy * o.width + ox;
+          for (int ky = 0; ky < kernel; ++ky) {
+            const int iy = oy * stride + ky - pad;
+            if (iy < 0 || iy >= s.height) continue;
+            for (int kx = 0; kx < kernel; ++kx) {
+              const int ix = ox * stride + kx - pad;
+              if (ix < 0 || ix >= s.width) continue;
+              f(std::size_t(fr) * hw + iy * s.width + ix, col, (ky * kernel + kx) * in);
+            }
+          }
+        }
+  }
 };
 
 // Depthwise 3x3-style convolution (one k x k filter per channel), zero padding (k-1)/2.
