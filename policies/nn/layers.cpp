@@ -75,8 +75,8 @@ template <class T>
 void Conv2D::forward(const T* p, const Mat<T>& x, const ImageShape& s, int frames, Mat<T>& cols,
                      Mat<T>& y) const {
   cols.setZero(kernel * kernel * in, std::size_t(frames) * output(s).height * output(s).width);
-  for_each_tap(s, frames, [&](std::size_t pixel, std::size_t col, int row) {
-    cols.block(row, col, in, 1) = x.col(pixel);
+  for_each_tap(s, output(s), kernel, stride, frames, [&](std::size_t pixel, std::size_t col, int tap) {
+    cols.block(tap * in, col, in, 1) = x.col(pixel);
   });
   y.resize(out, cols.cols());
   y.noalias() = CMapMat<T>(p + w, out, kernel * kernel * in) * cols;
@@ -92,8 +92,8 @@ void Conv2D::backward(const T* p, T* g, const Mat<T>& cols, const ImageShape& s,
   if (!dx) return;
   const Mat<T> dcols = CMapMat<T>(p + w, out, kk).transpose() * dy;
   dx->setZero(in, std::size_t(frames) * s.height * s.width);
-  for_each_tap(s, frames, [&](std::size_t pixel, std::size_t col, int row) {
-    dx->col(pixel) += dcols.block(row, col, in, 1);
+  for_each_tap(s, output(s), kernel, stride, frames, [&](std::size_t pixel, std::size_t col, int tap) {
+    dx->col(pixel) += dcols.block(tap * in, col, in, 1);
   });
 }
 
@@ -110,53 +110,26 @@ template <class T>
 void DepthwiseConv2D::forward(const T* p, const Mat<T>& x, const ImageShape& s, int frames,
                               Mat<T>& y) const {
   const ImageShape o = output(s);
-  const int pad = (kernel - 1) / 2, hw = s.height * s.width, ohw = o.height * o.width;
   CMapMat<T> W(p + w, channels, kernel * kernel);
-  y.resize(channels, std::size_t(frames) * ohw);
+  y.resize(channels, std::size_t(frames) * o.height * o.width);
   y.colwise() = CMapVec<T>(p + b, channels);
-  for (int f = 0; f < frames; ++f)
-    for (int oy = 0; oy < o.height; ++oy)
-      for (int ox = 0; ox < o.width; ++ox) {
-        const std::size_t oc = std::size_t(f) * ohw + oy * o.width + ox;
-        for (int ky = 0; ky < kernel; ++ky) {
-          const int iy = oy * stride + ky - pad;
-          if (iy < 0 || iy >= s.height) continue;
-          for (int kx = 0; kx < kernel; ++kx) {
-            const int ix = ox * stride + kx - pad;
-            if (ix < 0 || ix >= s.width) continue;
-            y.col(oc).array() += W.col(ky * kernel + kx).array() *
-                                 x.col(std::size_t(f) * hw + iy * s.width + ix).array();
-          }
-        }
-      }
+  for_each_tap(s, o, kernel, stride, frames, [&](std::size_t pixel, std::size_t col, int tap) {
+    y.col(col).array() += W.col(tap).array() * x.col(pixel).array();
+  });
 }
 
 template <class T>
 void DepthwiseConv2D::backward(const T* p, T* g, const Mat<T>& x, const ImageShape& s, int frames,
                                const Mat<T>& dy, std::type_identity_t<Mat<T>>* dx) const {
   const ImageShape o = output(s);
-  const int pad = (kernel - 1) / 2, hw = s.height * s.width, ohw = o.height * o.width;
   CMapMat<T> W(p + w, channels, kernel * kernel);
   MapMat<T> gW(g + w, channels, kernel * kernel);
   MapVec<T>(g + b, channels) += dy.rowwise().sum();
-  if (dx) dx->setZero(channels, std::size_t(frames) * hw);
-  for (int f = 0; f < frames; ++f)
-    for (int oy = 0; oy < o.height; ++oy)
-      for (int ox = 0; ox < o.width; ++ox) {
-        const std::size_t oc = std::size_t(f) * ohw + oy * o.width + ox;
-        for (int ky = 0; ky < kernel; ++ky) {
-          const int iy = oy * stride + ky - pad;
-          if (iy < 0 || iy >= s.height) continue;
-          for (int kx = 0; kx < kernel; ++kx) {
-            const int ix = ox * stride + kx - pad;
-            if (ix < 0 || ix >= s.width) continue;
-            const std::size_t ic = std::size_t(f) * hw + iy * s.width + ix;
-            const int tap = ky * kernel + kx;
-            gW.col(tap).array() += dy.col(oc).array() * x.col(ic).array();
-            if (dx) dx->col(ic).array() += W.col(tap).array() * dy.col(oc).array();
-          }
-        }
-      }
+  if (dx) dx->setZero(channels, std::size_t(frames) * s.height * s.width);
+  for_each_tap(s, o, kernel, stride, frames, [&](std::size_t ic, std::size_t oc, int tap) {
+    gW.col(tap).array() += dy.col(oc).array() * x.col(ic).array();
+    if (dx) dx->col(ic).array() += W.col(tap).array() * dy.col(oc).array();
+  });
 }
 
 // ---- Conv1D ----

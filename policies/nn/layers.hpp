@@ -66,6 +66,28 @@ struct ImageShape {
   int channels = 0, height = 0, width = 0;
 };
 
+// Calls f(input pixel column, output column, tap = ky*k + kx) for every tap of a k x k kernel
+// (zero padding (k-1)/2) that lands inside the image: the index map of every 2-D convolution.
+template <class F>
+void for_each_tap(const ImageShape& s, const ImageShape& o, int kernel, int stride, int frames,
+                  F&& f) {
+  const int pad = (kernel - 1) / 2, hw = s.height * s.width, ohw = o.height * o.width;
+  for (int fr = 0; fr < frames; ++fr)
+    for (int oy = 0; oy < o.height; ++oy)
+      for (int ox = 0; ox < o.width; ++ox) {
+        const std::size_t col = std::size_t(fr) * ohw + oy * o.width + ox;
+        for (int ky = 0; ky < kernel; ++ky) {
+          const int iy = oy * stride + ky - pad;
+          if (iy < 0 || iy >= s.height) continue;
+          for (int kx = 0; kx < kernel; ++kx) {
+            const int ix = ox * stride + kx - pad;
+            if (ix < 0 || ix >= s.width) continue;
+            f(std::size_t(fr) * hw + iy * s.width + ix, col, ky * kernel + kx);
+          }
+        }
+      }
+}
+
 // Full 2-D convolution, square kernel, zero padding (k-1)/2, via im2col + one matrix product.
 // W is (out x k*k*in): column (ky*k + kx)*in + c.
 struct Conv2D {
@@ -81,27 +103,6 @@ struct Conv2D {
   void backward(const T* p, T* g, const Mat<T>& cols, const ImageShape& s, int frames,
                 const Mat<T>& dy, std::type_identity_t<Mat<T>>* dx) const;
   std::size_t fan_in() const { return static_cast<std::size_t>(kernel * kernel * in); }
-  // Calls f(input pixel column, im2col column, im2col row of channel 0) for every kernel tap
-  // that lands inside the image: the one index map shared by im2col and its transpose.
-  template <class F>
-  void for_each_tap(const ImageShape& s, int frames, F&& f) const {
-    const ImageShape o = output(s);
-    const int pad = (kernel - 1) / 2, hw = s.height * s.width, ohw = o.height * o.width;
-    for (int fr = 0; fr < frames; ++fr)
-      for (int oy = 0; oy < o.height; ++oy)
-        for (int ox = 0; ox < o.width; ++ox) {
-          const std::size_t col = std::size_t(fr) * ohw + oy * o.width + ox;
-          for (int ky = 0; ky < kernel; ++ky) {
-            const int iy = oy * stride + ky - pad;
-            if (iy < 0 || iy >= s.height) continue;
-            for (int kx = 0; kx < kernel; ++kx) {
-              const int ix = ox * stride + kx - pad;
-              if (ix < 0 || ix >= s.width) continue;
-              f(std::size_t(fr) * hw + iy * s.width + ix, col, (ky * kernel + kx) * in);
-            }
-          }
-        }
-  }
 };
 
 // Depthwise 3x3-style convolution (one k x k filter per channel), zero padding (k-1)/2.
