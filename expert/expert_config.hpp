@@ -19,11 +19,15 @@ struct IpoptConfig {
   double constr_viol_tol = 1e-4;      // absolute constraint violation tolerance (m^2 rows)
   double compl_inf_tol = 1e-3;        // absolute complementarity tolerance (1e-3: ~1 iteration less)
   int max_iter = 60;                  // iterations; hitting it is a failure (fallback)
-  double max_cpu_time = 0.5;          // s per solve; hitting it is a failure (fallback)
+  // s per solve, a guard only: a limit that binds makes results depend on the machine load.
+  double max_cpu_time = 5.0;          // hitting it is a failure (fallback)
   double mu_init = 1e-3;              // initial barrier parameter (small: warm starts)
   double bound_push = 1e-6;           // keep the warm start close to its bounds
   double bound_frac = 1e-6;
   std::string mu_strategy = "monotone";  // monotone | adaptive
+  // A failed solve is retried once with mu_strategy adaptive: slower per iteration, but it
+  // converges where monotone stalls (drones crossing head-on at a turn-around waypoint).
+  bool retry_adaptive = true;
   int mumps_pivot_order = 0;          // 0 AMD, 2 AMF, 4 PORD, 6 QAMD: fixed, deterministic ordering
   int print_level = 0;                // Ipopt console output, 0 = silent
   template <class V>
@@ -39,6 +43,7 @@ struct IpoptConfig {
     v("bound_push", bound_push, Range{1e-12, 1});
     v("bound_frac", bound_frac, Range{1e-12, 0.5});
     v("mu_strategy", mu_strategy, Choices{{"monotone", "adaptive"}});
+    v("retry_adaptive", retry_adaptive);
     v("mumps_pivot_order", mumps_pivot_order, Range{0, 7});
     v("print_level", print_level, Range{0, 12});
   }
@@ -58,7 +63,7 @@ struct ExpertConfig {
   double w_u = 0.1;               // s^4/m^2 weight of eq. (7)
   double v_ref = 2.05;            // m/s, migration speed of eq. (6)
   double goal_smoothing = 1.0;    // m, v* = v_ref r / sqrt(|r|^2 + s^2): smooth near the goal
-  // Bounds of eq. (10), per axis.
+  // Bounds of eq. (10), per axis (a measured state outside them is brought back at u_max / 2).
   double v_max = 3.0;             // m/s, |v_x|, |v_y| <= v_max
   double vz_max = 1.0;            // m/s, |v_z| <= vz_max
   double u_max = 2.0;             // m/s^2, |u_k| <= u_max per axis
@@ -66,6 +71,11 @@ struct ExpertConfig {
   // Safety constraints, eqs. (8)-(9).
   double d_agent_safety = 1.4;    // m, centre-to-centre distance to every neighbour
   double d_obs_safety = 1.8;      // m, distance from the centre to an obstacle surface
+  // Safety rows are soft: a violation s (m^2) costs penalty * s. Above the rows' multipliers
+  // the penalty is exact (feasible problems keep their hard-constraint optimum). Where rows
+  // conflict, drones squeeze each other (both yield) rather than a tree (which never does).
+  double agent_penalty = 1e3;     // 1/m^2, eq. (8) rows
+  double obstacle_penalty = 1e5;  // 1/m^2, eq. (9) rows
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours of N_i(t) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
@@ -93,6 +103,8 @@ struct ExpertConfig {
     v("z_min", z_min, Range{-1e3, 1e3});
     v("d_agent_safety", d_agent_safety, Range{0, 100});
     v("d_obs_safety", d_obs_safety, Range{0, 100});
+    v("agent_penalty", agent_penalty, Range{0, 1e9});
+    v("obstacle_penalty", obstacle_penalty, Range{0, 1e9});
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});

@@ -44,15 +44,17 @@ struct SafetyRow {
 class NmpcTnlp : public Ipopt::TNLP {
  public:
   NmpcTnlp(const ExpertConfig& cfg, const Problem& pr, Solution& out)
-      : cfg_(cfg), pr_(pr), out_(out), P_(cfg.horizon), n_(9 * cfg.horizon) {
+      : cfg_(cfg), pr_(pr), out_(out), P_(cfg.horizon) {
     build_rows();
+    build_bounds();
+    n_ = 9 * P_ + static_cast<int>(rows_.size());
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = n_;
     m = 6 * P_ + static_cast<Index>(rows_.size());
-    nnz_jac = 21 * P_ - 9 + 3 * static_cast<Index>(rows_.size());
+    nnz_jac = 21 * P_ - 9 + 4 * static_cast<Index>(rows_.size());
     nnz_h = 24 * P_;
     style = C_STYLE;
     return true;
@@ -66,16 +68,17 @@ class NmpcTnlp : public Ipopt::TNLP {
         xu[iu(l) + c] = cfg_.u_max;
         xl[ip(l + 1) + c] = -kInf;
         xu[ip(l + 1) + c] = kInf;
-        const double vb = c == 2 ? cfg_.vz_max : cfg_.v_max;
-        xl[iv(l + 1) + c] = -vb;
-        xu[iv(l + 1) + c] = vb;
+        xl[iv(l + 1) + c] = v_lo_[l][c];
+        xu[iv(l + 1) + c] = v_hi_[l][c];
       }
-      xl[ip(l + 1) + 2] = cfg_.z_min;
+      xl[ip(l + 1) + 2] = z_lo_[l];
     }
     for (int r = 0; r < 6 * P_; ++r) gl[r] = gu[r] = 0.0;
     for (std::size_t k = 0; k < rows_.size(); ++k) {
       gl[6 * P_ + k] = rows_[k].lower;
       gu[6 * P_ + k] = kInf;
+      xl[is(k)] = 0.0;
+      xu[is(k)] = kInf;
     }
     return true;
   }
@@ -88,11 +91,15 @@ class NmpcTnlp : public Ipopt::TNLP {
       for (int k = 0; k < 3 * P_; ++k) u[k] = std::clamp(pr_.warm_u[k], -cfg_.u_max, cfg_.u_max);
     const std::vector<double> x0 = rollout(cfg_, pr_.p0, pr_.v0, u);
     std::copy(x0.begin(), x0.end(), x);
+    // Slacks start at zero: Ipopt's filter treats a violated row as infeasibility to remove
+    // (fast), where a start made feasible by large slacks would crawl down the penalty.
+    std::fill(x + 9 * P_, x + n, 0.0);
     return true;
   }
 
   bool eval_f(Index, const Number* x, bool, Number& f) override {
     double sum = 0;
+    for (std::size_t k = 0; k < rows_.size(); ++k) sum += penalty(rows_[k]) * x[is(k)];
     for (int l = 0; l < P_; ++l) sum += cfg_.w_u * get3(x, iu(l)).squaredNorm();
     for (int l = 1; l <= P_; ++l) {
       const Vec3 p = get3(x, ip(l)), v = get3(x, iv(l));
@@ -123,6 +130,7 @@ class NmpcTnlp : public Ipopt::TNLP {
         grad[iv(l) + c] = g.grad_v[c];
       }
     }
+    for (std::size_t k = 0; k < rows_.size(); ++k) grad[is(k)] = penalty(rows_[k]);
     return true;
   }
 
@@ -141,7 +149,7 @@ class NmpcTnlp : public Ipopt::TNLP {
     }
     for (std::size_t k = 0; k < rows_.size(); ++k) {
       Vec3 grad;
-      g[6 * P_ + k] = safety(rows_[k], get3(x, ip(rows_[k].step)), grad);
+      g[6 * P_ + k] = safety(rows_[k], get3(x, ip(rows_[k].step)), grad) + x[is(k)];
     }
     return true;
   }
@@ -171,6 +179,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       Vec3 grad = Vec3::Zero();
       if (val) safety(rows_[k], get3(x, ip(l)), grad);
       for (int c = 0; c < 3; ++c) put(6 * P_ + static_cast<int>(k), ip(l) + c, grad[c]);
+      put(6 * P_ + static_cast<int>(k), is(k), 1.0);
     }
     return true;
   }
@@ -234,8 +243,10 @@ class NmpcTnlp : public Ipopt::TNLP {
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
                          const Number*, Index, const Number*, const Number*, Number obj,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    out_.x.assign(x, x + n);
+    out_.x.assign(x, x + 9 * P_);
     out_.objective = obj;
+    out_.max_slack = 0.0;
+    for (std::size_t k = 0; k < rows_.size(); ++k) out_.max_slack = std::max(out_.max_slack, x[is(k)]);
   }
 
  private:
@@ -243,6 +254,11 @@ class NmpcTnlp : public Ipopt::TNLP {
     Vec3 grad_p, grad_v;
     engine::Mat3 h_pp, h_vp;  // h_vp: d^2 c / (dv dp)
   };
+
+  int is(std::size_t k) const { return 9 * P_ + static_cast<int>(k); }  // slack of row k
+  double penalty(const SafetyRow& r) const {
+    return r.kind == SafetyRow::kAgent ? cfg_.agent_penalty : cfg_.obstacle_penalty;
+  }
 
   double w_sep_each() const {
     return pr_.neighbours.empty() ? 0.0 : cfg_.w_sep / static_cast<double>(pr_.neighbours.size());
@@ -326,12 +342,37 @@ class NmpcTnlp : public Ipopt::TNLP {
     }
   }
 
+  // Bounds on v_l and z_l that the measured state can always meet: a state outside
+  // [-v_max, v_max] or below z_min (the real drone tracks the plan imperfectly) is brought back
+  // at half the maximum acceleration instead of making the problem infeasible.
+  void build_bounds() {
+    const double dt = cfg_.dt, a = 0.5 * cfg_.u_max;
+    v_lo_.resize(P_);
+    v_hi_.resize(P_);
+    z_lo_.resize(P_);
+    for (int l = 0; l < P_; ++l)
+      for (int c = 0; c < 3; ++c) {
+        const double vb = c == 2 ? cfg_.vz_max : cfg_.v_max, back = a * (l + 1) * dt;
+        v_hi_[l][c] = std::max(vb, pr_.v0[c] - back);
+        v_lo_[l][c] = std::min(-vb, pr_.v0[c] + back);
+      }
+    double z = pr_.p0.z(), vz = pr_.v0.z();  // a climb at half acceleration toward vz_max / 2
+    for (int l = 0; l < P_; ++l) {
+      const double u = std::clamp((0.5 * cfg_.vz_max - vz) / dt, -a, a);
+      z += dt * vz + 0.5 * dt * dt * u;
+      vz += dt * u;
+      z_lo_[l] = std::min(cfg_.z_min, z);
+    }
+  }
+
   const ExpertConfig& cfg_;
   const Problem& pr_;
   Solution& out_;
   const int P_;
-  const int n_;
+  int n_ = 0;
   std::vector<SafetyRow> rows_;
+  std::vector<Vec3> v_lo_, v_hi_;  // (P) m/s, bounds of v_1 .. v_P
+  std::vector<double> z_lo_;       // (P) m, lower bound of p_1.z .. p_P.z
 };
 
 }  // namespace
@@ -366,14 +407,16 @@ std::vector<double> rollout(const ExpertConfig& cfg, const Vec3& p0, const Vec3&
 
 struct NmpcSolver::App {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> ipopt;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> retry;  // null unless ipopt.retry_adaptive
 };
 
-NmpcSolver::NmpcSolver(const ExpertConfig& cfg,
-                       std::vector<std::pair<std::string, std::string>> extra_options)
-    : cfg_(cfg), app_(std::make_unique<App>()) {
-  app_->ipopt = IpoptApplicationFactory();
-  Ipopt::OptionsList& o = *app_->ipopt->Options();
-  const IpoptConfig& c = cfg.ipopt;
+namespace {
+
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(
+    const IpoptConfig& c, const std::string& mu_strategy,
+    const std::vector<std::pair<std::string, std::string>>& extra_options) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *app->Options();
   o.SetStringValue("sb", "yes");  // no banner
   o.SetIntegerValue("print_level", c.print_level);
   o.SetStringValue("linear_solver", "mumps");
@@ -389,11 +432,11 @@ NmpcSolver::NmpcSolver(const ExpertConfig& cfg,
   o.SetNumericValue("mu_init", c.mu_init);
   o.SetNumericValue("bound_push", c.bound_push);
   o.SetNumericValue("bound_frac", c.bound_frac);
-  o.SetStringValue("mu_strategy", c.mu_strategy);
+  o.SetStringValue("mu_strategy", mu_strategy);
   o.SetStringValue("least_square_init_duals", "no");
   for (const auto& [k, v] : extra_options) {
     // Each extra option goes through the setter of its registered type.
-    Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt = app_->ipopt->RegOptions()->GetOption(k);
+    Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt = app->RegOptions()->GetOption(k);
     const bool set = !Ipopt::IsValid(opt)                      ? false
                      : opt->Type() == Ipopt::OT_Number  ? o.SetNumericValue(k, std::stod(v))
                      : opt->Type() == Ipopt::OT_Integer ? o.SetIntegerValue(k, std::stoi(v))
@@ -401,18 +444,38 @@ NmpcSolver::NmpcSolver(const ExpertConfig& cfg,
     if (!set) throw engine::ConfigError("expert.ipopt: bad Ipopt option " + k + "=" + v);
   }
   std::istringstream no_options_file;  // never read ./ipopt.opt: a solve depends on the config only
-  if (app_->ipopt->Initialize(no_options_file) != Ipopt::Solve_Succeeded)
+  if (app->Initialize(no_options_file) != Ipopt::Solve_Succeeded)
     throw engine::ConfigError("expert.ipopt: Ipopt rejected the options");
+  return app;
+}
+
+Solution solve_with(Ipopt::IpoptApplication& app, const ExpertConfig& cfg, const Problem& problem) {
+  Solution out;
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new NmpcTnlp(cfg, problem, out);
+  out.status = app.OptimizeTNLP(nlp);
+  if (Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app.Statistics(); Ipopt::IsValid(st))
+    out.iterations = st->IterationCount();
+  return out;
+}
+
+}  // namespace
+
+NmpcSolver::NmpcSolver(const ExpertConfig& cfg,
+                       std::vector<std::pair<std::string, std::string>> extra_options)
+    : cfg_(cfg), app_(std::make_unique<App>()) {
+  app_->ipopt = make_ipopt(cfg.ipopt, cfg.ipopt.mu_strategy, extra_options);
+  if (cfg.ipopt.retry_adaptive && cfg.ipopt.mu_strategy != "adaptive")
+    app_->retry = make_ipopt(cfg.ipopt, "adaptive", extra_options);
 }
 
 NmpcSolver::~NmpcSolver() = default;
 
 Solution NmpcSolver::solve(const Problem& problem) {
-  Solution out;
-  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new NmpcTnlp(cfg_, problem, out);
-  out.status = app_->ipopt->OptimizeTNLP(nlp);
-  if (Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app_->ipopt->Statistics(); Ipopt::IsValid(st))
-    out.iterations = st->IterationCount();
+  Solution out = solve_with(*app_->ipopt, cfg_, problem);
+  if (out.ok() || !Ipopt::IsValid(app_->retry)) return out;
+  const int first = out.iterations;
+  out = solve_with(*app_->retry, cfg_, problem);
+  out.iterations += first;
   return out;
 }
 
@@ -489,6 +552,7 @@ void serialize(const Solution& s, std::vector<char>& out) {
   put(out, static_cast<std::int32_t>(s.status));
   put(out, static_cast<std::int32_t>(s.iterations));
   put(out, s.objective);
+  put(out, s.max_slack);
   put(out, static_cast<std::uint32_t>(s.x.size()));
   for (double v : s.x) put(out, v);
 }
@@ -497,7 +561,8 @@ bool deserialize(const char* data, std::size_t size, Solution& s) {
   Cursor c{data, data + size};
   std::int32_t status = 0, iterations = 0;
   std::uint32_t n = 0;
-  if (!c.get(status) || !c.get(iterations) || !c.get(s.objective)) return false;
+  if (!c.get(status) || !c.get(iterations) || !c.get(s.objective) || !c.get(s.max_slack))
+    return false;
   if (!c.get_count(n, sizeof(double))) return false;
   s.status = status;
   s.iterations = iterations;

@@ -2,9 +2,11 @@
 // derivatives. A solve is a pure function of (ExpertConfig, Problem): no hidden state.
 //
 // Variables, stage by stage for a banded KKT matrix: for l = 0 .. P-1, u_l (3) then
-// x_{l+1} = [p_{l+1} (3), v_{l+1} (3)]; x_0 is the measured state (a constant).
-// Constraints: the double-integrator dynamics (6 rows per stage), then one row per kept
-// safety pair (neighbour or obstacle, step l):
+// x_{l+1} = [p_{l+1} (3), v_{l+1} (3)]; x_0 is the measured state (a constant). After the
+// stages, one slack s_k >= 0 per safety row (an L1 exact penalty, penalty * s_k in the
+// cost: a state the real drone reached inside a safety distance never makes the problem
+// infeasible). Constraints: the double-integrator dynamics (6 rows per stage), then one row
+// g_k(p_l) + s_k >= lower_k per kept safety pair (neighbour or obstacle, step l):
 //   neighbour j (eq. 8):  |p_l - q_j(l)|^2 >= d_agent_safety^2, q_j(l) = p_j + l dt v_j
 //   cylinder (eq. 9):     (p_x - c_x)^2 + (p_y - c_y)^2 >= (radius + d_obs_safety)^2
 //                         (trees are taller than the flight altitude: horizontal distance)
@@ -51,7 +53,8 @@ struct Solution {
   int status = -100;       // Ipopt ApplicationReturnStatus; kCrashed when the worker died
   int iterations = 0;
   double objective = 0;
-  std::vector<double> x;   // (9P) the optimum in the variable layout above, empty on crash
+  std::vector<double> x;   // (9P) the optimal trajectory in the layout above, empty on crash
+  double max_slack = 0;    // m^2, largest safety-row violation the optimum accepts
   bool ok() const;         // solved (to tolerance or acceptable level) and finite
   Vec3 u(int l) const;     // m/s^2, l = 0 .. P-1
   Vec3 p(int l) const;     // m, l = 1 .. P

@@ -45,6 +45,7 @@ std::string slurp(const std::string& path) {
 TEST(Nmpc, DerivativeCheckerFindsNoErrors) {
   ExpertConfig cfg;
   cfg.prune_margin = 100;  // keep every safety row so that all of them are checked
+  cfg.agent_penalty = cfg.obstacle_penalty = 1;  // the linear slack term is exact; a large one only adds round-off to f
   const std::string log = std::string(SWARMSIM_BINARY_DIR) + "/nmpc_derivative_test.log";
   std::remove(log.c_str());
   NmpcSolver solver(cfg, {{"derivative_test", "second-order"},
@@ -120,6 +121,35 @@ TEST(Nmpc, HeadOnSafetyConstraintsHold) {
     EXPECT_GE(off.norm(), cfg.d_obs_safety - tol) << "step " << l;
   }
   EXPECT_LT(closest_agent, cfg.d_agent_safety + 0.5);  // the constraint was actually binding
+  EXPECT_LT(s.max_slack, 1e-6);  // the L1 penalty is exact on a feasible problem
+}
+
+// The real drone tracks plans imperfectly and can end up where no plan meets the hard
+// constraints: inside a tree's safety distance and heading in, below z_min, above v_max.
+TEST(Nmpc, AStateThatViolatesTheConstraintsStillGetsARecoveringPlan) {
+  ExpertConfig cfg;
+  NmpcSolver solver(cfg);
+  Problem p;
+  p.p0 = {0, 0, 0.8};
+  p.v0 = {cfg.v_max + 0.3, 0, 0};
+  p.goal = {40, 0, 3};
+  ObstacleShape tree;
+  tree.kind = ObstacleShape::kCylinder;
+  tree.a = {0.5, 2.5, 1.0};  // surface 1.55 m away, inside d_obs_safety = 1.8
+  tree.b = {0, 0, 0};
+  p.obstacles = {tree};
+  p.neighbours = {{{0.2, -1.2, 0.8}, {cfg.v_max, 0.4, 0}}};  // 1.2 m away and closing
+  const Solution s = solver.solve(p);
+  ASSERT_TRUE(s.ok()) << "status " << s.status;
+  EXPECT_GT(s.max_slack, 0.0);  // the first steps cannot be made safe
+  const int P = cfg.horizon;
+  const Vec3 d = s.p(P) - tree.a;
+  EXPECT_GE(std::hypot(d.x(), d.y()) - tree.a.z(), cfg.d_obs_safety - 1e-3);
+  EXPECT_GE((s.p(P) - (p.neighbours[0].p + P * cfg.dt * p.neighbours[0].v)).norm(),
+            cfg.d_agent_safety - 1e-3);
+  EXPECT_GE(s.p(P).z(), cfg.z_min - 1e-6);
+  EXPECT_LE(s.v(P).x(), cfg.v_max + 1e-6);
+  EXPECT_LT(s.v(1).x(), p.v0.x());  // braking back under v_max from the first step
 }
 
 TEST(Nmpc, IterationLimitIsReportedAsFailure) {
@@ -128,7 +158,9 @@ TEST(Nmpc, IterationLimitIsReportedAsFailure) {
   NmpcSolver solver(cfg);
   const Solution s = solver.solve(crowded_problem(cfg));
   EXPECT_FALSE(s.ok());
-  EXPECT_EQ(s.iterations, 1);
+  EXPECT_EQ(s.iterations, 2);  // the monotone attempt, then the adaptive retry
+  cfg.ipopt.retry_adaptive = false;
+  EXPECT_EQ(NmpcSolver(cfg).solve(crowded_problem(cfg)).iterations, 1);
 }
 
 TEST(Nmpc, SolveIsAPureFunctionOfItsInputs) {
