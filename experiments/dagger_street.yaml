@@ -2,22 +2,18 @@
 #   swarmsim train experiments/dagger_street.yaml --out runs/dagger_street
 # then: swarmsim eval experiments/street.yaml --policy student:runs/dagger_street/student.weights
 experiment: street.yaml
-# Training runs only: gray frames of 240x180 (the detector still finds drones beyond 10 m,
-# boxes are normalised); depth stays 224x224 (the student pools it to 32x32 either way).
+# Training runs only: gray frames of 240x180 (boxes are normalised, and a drone 10 m away still
+# covers ~6x6 px); depth stays 224x224 (the student pools it to 32x32 either way).
 set:
   - sensors.gray.width=240
   - sensors.gray.height=180
-  # The expert's neighbour set is eq. (1)'s 120 deg sector; the current expert then loses sight of
-  # side-by-side drones and crashes within ~5 s (seed 0, both scenes). Omnidirectional N_i(t)
-  # (privileged) until that is fixed; evaluate expert and student with the same setting.
-  - fov.omega_deg=360
   - sim.t_max=60       # s, collection episodes end at success or here
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19)
-iterations: 1           # DAgger collection rounds with the student after the expert rollouts
-initial_episodes: 3     # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
-episodes: 2             # episodes per DAgger iteration
-parallel_episodes: 3
-epochs: 8               # training epochs per round
+iterations: 2           # DAgger collection rounds with the student after the expert rollouts
+initial_episodes: 10    # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
+episodes: 10            # episodes per DAgger iteration
+parallel_episodes: 10
+epochs: 10              # training epochs per round (each round continues from the last weights)
 warm_start: true
 mix:
   rule: switch          # Algorithm 1: student when |a_std - a_exp| < xi and no predicted collision
