@@ -129,7 +129,9 @@ void BM_EngineTick(benchmark::State& state, Point p) {
 }
 
 // Render ceiling: the gray + depth rays of every agent of the workload at its start, traced by
-// bare Embree packets with the same OpenMP pattern over (episode, agent) pairs.
+// bare Embree packets over the static triangles (RawDrones::kNone: Embree's own spheres run at
+// ~1/4 of that, the engine intersects drones per ray beside the BVH) with the same OpenMP
+// pattern over (episode, agent) pairs.
 void BM_RawRays(benchmark::State& state, Point p) {
   omp_set_num_threads(p.threads);
   p.policy = "goal";
@@ -139,24 +141,23 @@ void BM_RawRays(benchmark::State& state, Point p) {
   std::vector<std::unique_ptr<bench::RawScene>> scenes;
   std::vector<std::pair<engine::CameraRays, int>> cams;  // camera, scene index
   for (const auto& d : b.episodes()) {
-    scenes.push_back(std::make_unique<bench::RawScene>(m, d));
+    scenes.push_back(std::make_unique<bench::RawScene>(m, d, bench::RawDrones::kNone));
     for (int i = 0; i < d.n; ++i) {
       cams.emplace_back(engine::gray_camera(m, d, i), static_cast<int>(scenes.size()) - 1);
       cams.emplace_back(engine::depth_camera(m, d, i), static_cast<int>(scenes.size()) - 1);
     }
   }
   const int n_cams = static_cast<int>(cams.size());
-  std::vector<double> cpu(n_cams);
+  std::vector<double> cpu(n_cams), sums(n_cams);
   double idle_s = 0;
   for (auto _ : state) {
-    float sum = 0;
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : sum)
+#pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < n_cams; ++k) {
       const double c0 = experiments::thread_cpu_s();
-      sum += bench::raw_frame(*scenes[cams[k].second], cams[k].first);
+      sums[k] = bench::raw_frame(*scenes[cams[k].second], cams[k].first);
       cpu[k] = experiments::thread_cpu_s() - c0;
     }
-    benchmark::DoNotOptimize(sum);
+    benchmark::DoNotOptimize(sums.data());
     idle_s += experiments::makespan(cpu, p.threads);
   }
   const double agents = n_cams / 2;

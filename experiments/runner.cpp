@@ -34,8 +34,19 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
     for (int k = 0; k < count; ++k) batch[k].slot = k, ptrs.push_back(&batch[k]);
     policy.begin(m, ptrs);
     const auto start = Clock::now();
+    auto last_report = start;
     engine::rollout(
-        m, batch, [&](std::span<engine::Data* const> live) { policy.act(m, live); },
+        m, batch,
+        [&](std::span<engine::Data* const> live) {
+          // A lockstep batch finishes its episodes together: say where it is every 30 s.
+          if (opt.progress && Clock::now() - last_report > std::chrono::seconds(30)) {
+            last_report = Clock::now();
+            std::fprintf(stderr, "[%s] episodes %d-%d of %d: %.1f s simulated, %zu live, %.0f s wall\n",
+                         opt.label.c_str(), first + 1, first + count, e.episodes, live[0]->t,
+                         live.size(), std::chrono::duration<double>(last_report - start).count());
+          }
+          policy.act(m, live);
+        },
         [&](const engine::Data& d, int slot) {
           const int k = first + slot;
           if (opt.trajectories) append_trajectory(out.trajectories[k], m, d);

@@ -15,7 +15,7 @@ namespace swarmsim::experiments {
 struct RunOptions {
   bool trajectories = false;   // keep one CSV per episode
   bool frame_digest = false;   // render every tick and fold gray + depth into the digests
-  bool progress = true;        // one line per finished episode on stderr
+  bool progress = true;        // on stderr: a line per finished episode, and every 30 s
   std::string label = "run";   // prefix of the progress lines
 };
 

@@ -25,9 +25,10 @@ struct IpoptConfig {
   double bound_push = 1e-6;           // keep the warm start close to its bounds
   double bound_frac = 1e-6;
   std::string mu_strategy = "monotone";  // monotone | adaptive
-  // A failed solve is retried once with mu_strategy adaptive: slower per iteration, but it
-  // converges where monotone stalls (drones crossing head-on at a turn-around waypoint).
-  bool retry_adaptive = true;
+  // A failed solve is retried once with unscaled slack variables (see nmpc.cpp) and
+  // mu_strategy adaptive: slower, but it converges where the first attempt stalls (drones
+  // crossing head-on at a turn-around waypoint).
+  bool retry = true;
   int mumps_pivot_order = 0;          // 0 AMD, 2 AMF, 4 PORD, 6 QAMD: fixed, deterministic ordering
   int print_level = 0;                // Ipopt console output, 0 = silent
   template <class V>
@@ -43,7 +44,7 @@ struct IpoptConfig {
     v("bound_push", bound_push, Range{1e-12, 1});
     v("bound_frac", bound_frac, Range{1e-12, 0.5});
     v("mu_strategy", mu_strategy, Choices{{"monotone", "adaptive"}});
-    v("retry_adaptive", retry_adaptive);
+    v("retry", retry);
     v("mumps_pivot_order", mumps_pivot_order, Range{0, 7});
     v("print_level", print_level, Range{0, 12});
   }

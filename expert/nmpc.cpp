@@ -43,8 +43,9 @@ struct SafetyRow {
 
 class NmpcTnlp : public Ipopt::TNLP {
  public:
-  NmpcTnlp(const ExpertConfig& cfg, const Problem& pr, Solution& out)
-      : cfg_(cfg), pr_(pr), out_(out), P_(cfg.horizon) {
+  // scaled: the slack variables are t_k = penalty_k s_k (see is()); else s_k itself.
+  NmpcTnlp(const ExpertConfig& cfg, const Problem& pr, bool scaled, Solution& out)
+      : cfg_(cfg), pr_(pr), out_(out), P_(cfg.horizon), scaled_(scaled) {
     build_rows();
     build_bounds();
     n_ = 9 * P_ + static_cast<int>(rows_.size());
@@ -99,7 +100,7 @@ class NmpcTnlp : public Ipopt::TNLP {
 
   bool eval_f(Index, const Number* x, bool, Number& f) override {
     double sum = 0;
-    for (std::size_t k = 0; k < rows_.size(); ++k) sum += penalty(rows_[k]) * x[is(k)];
+    for (std::size_t k = 0; k < rows_.size(); ++k) sum += cost(rows_[k]) * x[is(k)];
     for (int l = 0; l < P_; ++l) sum += cfg_.w_u * get3(x, iu(l)).squaredNorm();
     for (int l = 1; l <= P_; ++l) {
       const Vec3 p = get3(x, ip(l)), v = get3(x, iv(l));
@@ -130,7 +131,7 @@ class NmpcTnlp : public Ipopt::TNLP {
         grad[iv(l) + c] = g.grad_v[c];
       }
     }
-    for (std::size_t k = 0; k < rows_.size(); ++k) grad[is(k)] = penalty(rows_[k]);
+    for (std::size_t k = 0; k < rows_.size(); ++k) grad[is(k)] = cost(rows_[k]);
     return true;
   }
 
@@ -149,7 +150,7 @@ class NmpcTnlp : public Ipopt::TNLP {
     }
     for (std::size_t k = 0; k < rows_.size(); ++k) {
       Vec3 grad;
-      g[6 * P_ + k] = safety(rows_[k], get3(x, ip(rows_[k].step)), grad) + x[is(k)];
+      g[6 * P_ + k] = safety(rows_[k], get3(x, ip(rows_[k].step)), grad) + x[is(k)] / scale(rows_[k]);
     }
     return true;
   }
@@ -179,7 +180,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       Vec3 grad = Vec3::Zero();
       if (val) safety(rows_[k], get3(x, ip(l)), grad);
       for (int c = 0; c < 3; ++c) put(6 * P_ + static_cast<int>(k), ip(l) + c, grad[c]);
-      put(6 * P_ + static_cast<int>(k), is(k), 1.0);
+      put(6 * P_ + static_cast<int>(k), is(k), 1.0 / scale(rows_[k]));
     }
     return true;
   }
@@ -246,7 +247,8 @@ class NmpcTnlp : public Ipopt::TNLP {
     out_.x.assign(x, x + 9 * P_);
     out_.objective = obj;
     out_.max_slack = 0.0;
-    for (std::size_t k = 0; k < rows_.size(); ++k) out_.max_slack = std::max(out_.max_slack, x[is(k)]);
+    for (std::size_t k = 0; k < rows_.size(); ++k)
+      out_.max_slack = std::max(out_.max_slack, x[is(k)] / scale(rows_[k]));
   }
 
  private:
@@ -255,10 +257,16 @@ class NmpcTnlp : public Ipopt::TNLP {
     engine::Mat3 h_pp, h_vp;  // h_vp: d^2 c / (dv dp)
   };
 
-  int is(std::size_t k) const { return 9 * P_ + static_cast<int>(k); }  // slack of row k
+  // The slack of row k. Scaled as t_k = penalty * s_k, its cost is t_k and its bound multiplier
+  // ~1 at the optimum, Ipopt's initial value: typical solves take 5.5 iterations. Unscaled, the
+  // 1e5 cost gradient makes Ipopt scale the whole objective down (nlp_scaling_max_gradient):
+  // 15 iterations, but feasibility first, which converges where the scaled form stalls.
+  int is(std::size_t k) const { return 9 * P_ + static_cast<int>(k); }
   double penalty(const SafetyRow& r) const {
     return r.kind == SafetyRow::kAgent ? cfg_.agent_penalty : cfg_.obstacle_penalty;
   }
+  double scale(const SafetyRow& r) const { return scaled_ ? penalty(r) : 1.0; }  // t_k / s_k
+  double cost(const SafetyRow& r) const { return scaled_ ? 1.0 : penalty(r); }    // per t_k
 
   double w_sep_each() const {
     return pr_.neighbours.empty() ? 0.0 : cfg_.w_sep / static_cast<double>(pr_.neighbours.size());
@@ -369,6 +377,7 @@ class NmpcTnlp : public Ipopt::TNLP {
   const Problem& pr_;
   Solution& out_;
   const int P_;
+  const bool scaled_;
   int n_ = 0;
   std::vector<SafetyRow> rows_;
   std::vector<Vec3> v_lo_, v_hi_;  // (P) m/s, bounds of v_1 .. v_P
@@ -407,7 +416,7 @@ std::vector<double> rollout(const ExpertConfig& cfg, const Vec3& p0, const Vec3&
 
 struct NmpcSolver::App {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> ipopt;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> retry;  // null unless ipopt.retry_adaptive
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> retry;  // mu_strategy adaptive; null unless ipopt.retry
 };
 
 namespace {
@@ -449,9 +458,10 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(
   return app;
 }
 
-Solution solve_with(Ipopt::IpoptApplication& app, const ExpertConfig& cfg, const Problem& problem) {
+Solution solve_with(Ipopt::IpoptApplication& app, const ExpertConfig& cfg, const Problem& problem,
+                    bool scaled_slacks) {
   Solution out;
-  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new NmpcTnlp(cfg, problem, out);
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new NmpcTnlp(cfg, problem, scaled_slacks, out);
   out.status = app.OptimizeTNLP(nlp);
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app.Statistics(); Ipopt::IsValid(st))
     out.iterations = st->IterationCount();
@@ -464,17 +474,16 @@ NmpcSolver::NmpcSolver(const ExpertConfig& cfg,
                        std::vector<std::pair<std::string, std::string>> extra_options)
     : cfg_(cfg), app_(std::make_unique<App>()) {
   app_->ipopt = make_ipopt(cfg.ipopt, cfg.ipopt.mu_strategy, extra_options);
-  if (cfg.ipopt.retry_adaptive && cfg.ipopt.mu_strategy != "adaptive")
-    app_->retry = make_ipopt(cfg.ipopt, "adaptive", extra_options);
+  if (cfg.ipopt.retry) app_->retry = make_ipopt(cfg.ipopt, "adaptive", extra_options);
 }
 
 NmpcSolver::~NmpcSolver() = default;
 
 Solution NmpcSolver::solve(const Problem& problem) {
-  Solution out = solve_with(*app_->ipopt, cfg_, problem);
+  Solution out = solve_with(*app_->ipopt, cfg_, problem, true);
   if (out.ok() || !Ipopt::IsValid(app_->retry)) return out;
   const int first = out.iterations;
-  out = solve_with(*app_->retry, cfg_, problem);
+  out = solve_with(*app_->retry, cfg_, problem, false);
   out.iterations += first;
   return out;
 }

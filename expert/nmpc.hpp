@@ -3,10 +3,10 @@
 //
 // Variables, stage by stage for a banded KKT matrix: for l = 0 .. P-1, u_l (3) then
 // x_{l+1} = [p_{l+1} (3), v_{l+1} (3)]; x_0 is the measured state (a constant). After the
-// stages, one slack s_k >= 0 per safety row (an L1 exact penalty, penalty * s_k in the
-// cost: a state the real drone reached inside a safety distance never makes the problem
-// infeasible). Constraints: the double-integrator dynamics (6 rows per stage), then one row
-// g_k(p_l) + s_k >= lower_k per kept safety pair (neighbour or obstacle, step l):
+// stages, one slack per safety row, stored scaled as t_k = penalty_k s_k >= 0 with cost t_k
+// (an L1 exact penalty: a state the real drone reached inside a safety distance never makes
+// the problem infeasible). Constraints: the double-integrator dynamics (6 rows per stage), then
+// one row g_k(p_l) + t_k / penalty_k >= lower_k per kept safety pair (neighbour or obstacle, step l):
 //   neighbour j (eq. 8):  |p_l - q_j(l)|^2 >= d_agent_safety^2, q_j(l) = p_j + l dt v_j
 //   cylinder (eq. 9):     (p_x - c_x)^2 + (p_y - c_y)^2 >= (radius + d_obs_safety)^2
 //                         (trees are taller than the flight altitude: horizontal distance)

@@ -45,7 +45,7 @@ std::string slurp(const std::string& path) {
 TEST(Nmpc, DerivativeCheckerFindsNoErrors) {
   ExpertConfig cfg;
   cfg.prune_margin = 100;  // keep every safety row so that all of them are checked
-  cfg.agent_penalty = cfg.obstacle_penalty = 1;  // the linear slack term is exact; a large one only adds round-off to f
+  cfg.agent_penalty = cfg.obstacle_penalty = 10;  // slack terms are linear; a 1e5 cost swamps f's finite differences
   const std::string log = std::string(SWARMSIM_BINARY_DIR) + "/nmpc_derivative_test.log";
   std::remove(log.c_str());
   NmpcSolver solver(cfg, {{"derivative_test", "second-order"},
@@ -158,8 +158,8 @@ TEST(Nmpc, IterationLimitIsReportedAsFailure) {
   NmpcSolver solver(cfg);
   const Solution s = solver.solve(crowded_problem(cfg));
   EXPECT_FALSE(s.ok());
-  EXPECT_EQ(s.iterations, 2);  // the monotone attempt, then the adaptive retry
-  cfg.ipopt.retry_adaptive = false;
+  EXPECT_EQ(s.iterations, 2);  // the first attempt, then the retry
+  cfg.ipopt.retry = false;
   EXPECT_EQ(NmpcSolver(cfg).solve(crowded_problem(cfg)).iterations, 1);
 }
 
