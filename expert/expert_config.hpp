@@ -30,6 +30,9 @@ struct IpoptConfig {
   // crossing head-on at a turn-around waypoint).
   bool retry = true;
   int mumps_pivot_order = 0;          // 0 AMD, 2 AMF, 4 PORD, 6 QAMD: fixed, deterministic ordering
+  // % of extra MUMPS workspace; Ipopt's 1000 costs 20 % of a solve in page faults here, and a
+  // factorisation that runs short is redone with more (same result).
+  int mumps_mem_percent = 5;
   int print_level = 0;                // Ipopt console output, 0 = silent
   template <class V>
   void visit(V& v) {
@@ -46,6 +49,7 @@ struct IpoptConfig {
     v("mu_strategy", mu_strategy, Choices{{"monotone", "adaptive"}});
     v("retry", retry);
     v("mumps_pivot_order", mumps_pivot_order, Range{0, 7});
+    v("mumps_mem_percent", mumps_mem_percent, Range{0, 100000});
     v("print_level", print_level, Range{0, 12});
   }
 };

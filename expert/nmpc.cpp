@@ -430,6 +430,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(
   o.SetIntegerValue("print_level", c.print_level);
   o.SetStringValue("linear_solver", "mumps");
   o.SetIntegerValue("mumps_pivot_order", c.mumps_pivot_order);
+  o.SetIntegerValue("mumps_mem_percent", c.mumps_mem_percent);
   o.SetStringValue("hessian_approximation", "exact");
   o.SetNumericValue("tol", c.tol);
   o.SetNumericValue("acceptable_tol", c.acceptable_tol);
