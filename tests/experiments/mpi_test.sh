@@ -11,14 +11,5 @@ mpirun --oversubscribe --allow-run-as-root -np 2 "$swarmsim" sweep "$sweep" --ou
 for k in 0 1; do
   grep -q "shard $k/2 has" "$work/mpi.log" || { echo "FAIL: no rank ran shard $k/2"; cat "$work/mpi.log"; exit 1; }
 done
-"$swarmsim" sweep "$sweep" --out "$work/one" --threads 1 >"$work/one.log" 2>&1
-"$swarmsim" collect "$work/mpi" >/dev/null
-"$swarmsim" collect "$work/one" >/dev/null
-if ! cmp "$work/mpi/results.md" "$work/one/results.md"; then
-  echo "FAIL: 2 MPI ranks and one process give different tables"; diff "$work/mpi/results.md" "$work/one/results.md"; exit 1
-fi
-for cell in "$work"/one/*/; do
-  name=$(basename "$cell")
-  cmp "$cell/digest.txt" "$work/mpi/$name/digest.txt" || { echo "FAIL: digest of $name differs"; exit 1; }
-done
-echo "OK: 2 MPI ranks == 1 process ($(ls -d "$work"/one/*/ | wc -l) cells)"; tail -1 "$work/one/results.md"
+source "$src/tests/experiments/same_as_one_process.sh"
+same_as_one_process mpi "2 MPI ranks" --threads 1

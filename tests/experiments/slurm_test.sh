@@ -86,14 +86,5 @@ for k in 0 1 2 3; do
   grep -q "shard $k/4 has" "$work"/slurm/slurm-"$job"_*.out || { cat "$work"/slurm/slurm-*.out; echo "FAIL: no task ran shard $k/4"; exit 1; }
 done
 
-"$swarmsim" sweep "$sweep" --out "$work/one" >"$work/one.log" 2>&1
-"$swarmsim" collect "$work/slurm" >/dev/null
-"$swarmsim" collect "$work/one" >/dev/null
-if ! cmp "$work/slurm/results.md" "$work/one/results.md"; then
-  echo "FAIL: the Slurm array and one process give different tables"; diff "$work/slurm/results.md" "$work/one/results.md"; exit 1
-fi
-for cell in "$work"/one/*/; do
-  name=$(basename "$cell")
-  cmp "$cell/digest.txt" "$work/slurm/$name/digest.txt" || { echo "FAIL: digest of $name differs"; exit 1; }
-done
-echo "OK: Slurm array of 4 tasks == 1 process"; tail -1 "$work/one/results.md"
+source "$src/tests/experiments/same_as_one_process.sh"
+same_as_one_process slurm "the Slurm array of 4 tasks"

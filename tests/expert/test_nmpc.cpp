@@ -194,12 +194,14 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   s.status = 1;
   s.iterations = 7;
   s.objective = 2.5;
+  s.max_slack = 0.25;
   s.x = {1, 2, 3};
   serialize(s, buf);
   Solution t;
   ASSERT_TRUE(deserialize(buf.data(), buf.size(), t));
   EXPECT_EQ(t.status, 1);
   EXPECT_EQ(t.iterations, 7);
+  EXPECT_EQ(t.max_slack, 0.25);
   EXPECT_EQ(t.x, s.x);
 }
 
