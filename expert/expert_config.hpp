@@ -81,6 +81,11 @@ struct ExpertConfig {
   // conflict, drones squeeze each other (both yield) rather than a tree (which never does).
   double agent_penalty = 1e3;     // 1/m^2, eq. (8) rows
   double obstacle_penalty = 1e5;  // 1/m^2, eq. (9) rows
+  // Drones that get eq. (8) rows: "fov" = N_i(t) only (the paper); "range" = every drone within
+  // fov.range, privileged. With a camera-sized sector, drones side by side never see each other
+  // and only privileged safety keeps the teacher from flying into them; separation (eq. 4) stays
+  // on N_i(t) either way, so the demonstrations react only to drones the student's camera sees.
+  std::string safety_neighbours = "range";
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours of N_i(t) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
@@ -110,6 +115,7 @@ struct ExpertConfig {
     v("d_obs_safety", d_obs_safety, Range{0, 100});
     v("agent_penalty", agent_penalty, Range{0, 1e9});
     v("obstacle_penalty", obstacle_penalty, Range{0, 1e9});
+    v("safety_neighbours", safety_neighbours, Choices{{"fov", "range"}});
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});

@@ -65,13 +65,20 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   pr.p0 = d.pos[i];
   pr.v0 = d.vel[i];
   pr.goal = engine::to_vec(engine::current_waypoint(m, d, i));
-  // Nearest neighbours of N_i(t) first (ties by id, nb_index is ascending).
-  std::vector<int> nb(d.nb_index.begin() + d.nb_offset[i], d.nb_index.begin() + d.nb_offset[i + 1]);
+  // N_i(t), or every flying drone within R; the nearest first (ties by id: both lists ascend).
+  const auto fov_begin = d.nb_index.begin() + d.nb_offset[i], fov_end = d.nb_index.begin() + d.nb_offset[i + 1];
+  std::vector<int> nb;
+  if (cfg.safety_neighbours == "range") {
+    for (int j = 0; j < d.n; ++j)
+      if (j != i && !d.crashed[j] && (d.pos[j] - pr.p0).norm() <= m.cfg.fov.range) nb.push_back(j);
+  } else {
+    nb.assign(fov_begin, fov_end);
+  }
   std::stable_sort(nb.begin(), nb.end(), [&](int a, int b) {
     return (d.pos[a] - pr.p0).squaredNorm() < (d.pos[b] - pr.p0).squaredNorm();
   });
   if (static_cast<int>(nb.size()) > cfg.max_neighbours) nb.resize(cfg.max_neighbours);
-  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j]});
+  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], std::binary_search(fov_begin, fov_end, j)});
   if (!m.obstacles.empty() && cfg.max_obstacles > 0) {
     std::vector<engine::ObstacleRef> refs;
     m.obstacles.near(m.scene, pr.p0, cfg.obstacle_range, refs);

@@ -48,6 +48,10 @@ class NmpcTnlp : public Ipopt::TNLP {
       : cfg_(cfg), pr_(pr), out_(out), P_(cfg.horizon), scaled_(scaled) {
     build_rows();
     build_bounds();
+    const auto seen = std::count_if(pr.neighbours.begin(), pr.neighbours.end(),
+                                    [](const NeighbourState& s) { return s.seen; });
+    for (const NeighbourState& s : pr.neighbours)
+      w_sep_.push_back(s.seen ? cfg.w_sep / static_cast<double>(seen) : 0.0);
     n_ = 9 * P_ + static_cast<int>(rows_.size());
   }
 
@@ -107,7 +111,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       sum += cfg_.w_mig * (v - cfg_.v_ref * goal_dir(p)).squaredNorm();
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
         const double a = (p - predicted(j, l)).squaredNorm() - cfg_.d_ref * cfg_.d_ref;
-        sum += w_sep_each() * a * a;
+        sum += w_sep_[j] * a * a;
       }
     }
     f = sum;
@@ -124,7 +128,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
         const Vec3 d = p - predicted(j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
-        gp += 4.0 * w_sep_each() * a * d;
+        gp += 4.0 * w_sep_[j] * a * d;
       }
       for (int c = 0; c < 3; ++c) {
         grad[ip(l) + c] = gp[c];
@@ -211,7 +215,7 @@ class NmpcTnlp : public Ipopt::TNLP {
         const Vec3 d = p - predicted(j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
         H.topLeftCorner<3, 3>() +=
-            4.0 * w_sep_each() * (a * engine::Mat3::Identity() + 2.0 * d * d.transpose());
+            4.0 * w_sep_[j] * (a * engine::Mat3::Identity() + 2.0 * d * d.transpose());
       }
       H *= obj_factor;
     }
@@ -267,10 +271,6 @@ class NmpcTnlp : public Ipopt::TNLP {
   }
   double scale(const SafetyRow& r) const { return scaled_ ? penalty(r) : 1.0; }  // t_k / s_k
   double cost(const SafetyRow& r) const { return scaled_ ? 1.0 : penalty(r); }    // per t_k
-
-  double w_sep_each() const {
-    return pr_.neighbours.empty() ? 0.0 : cfg_.w_sep / static_cast<double>(pr_.neighbours.size());
-  }
 
   Vec3 predicted(std::size_t j, int l) const {
     return pr_.neighbours[j].p + (l * cfg_.dt) * pr_.neighbours[j].v;
@@ -380,6 +380,7 @@ class NmpcTnlp : public Ipopt::TNLP {
   const bool scaled_;
   int n_ = 0;
   std::vector<SafetyRow> rows_;
+  std::vector<double> w_sep_;      // (neighbours) 1/m^4, w_sep / |N_i| for those in N_i, else 0
   std::vector<Vec3> v_lo_, v_hi_;  // (P) m/s, bounds of v_1 .. v_P
   std::vector<double> z_lo_;       // (P) m, lower bound of p_1.z .. p_P.z
 };
@@ -495,8 +496,9 @@ namespace {
 
 template <class T>
 void put(std::vector<char>& out, const T& v) {
-  const char* b = reinterpret_cast<const char*>(&v);
-  out.insert(out.end(), b, b + sizeof(T));
+  const std::size_t at = out.size();
+  out.resize(at + sizeof(T));
+  std::memcpy(out.data() + at, &v, sizeof(T));
 }
 void put_vec3(std::vector<char>& out, const Vec3& v) {
   for (int c = 0; c < 3; ++c) put(out, v[c]);
@@ -526,7 +528,8 @@ void serialize(const Problem& p, std::vector<char>& out) {
   put_vec3(out, p.v0);
   put_vec3(out, p.goal);
   put(out, static_cast<std::uint32_t>(p.neighbours.size()));
-  for (const NeighbourState& n : p.neighbours) put_vec3(out, n.p), put_vec3(out, n.v);
+  for (const NeighbourState& n : p.neighbours)
+    put_vec3(out, n.p), put_vec3(out, n.v), put(out, static_cast<std::uint8_t>(n.seen));
   put(out, static_cast<std::uint32_t>(p.obstacles.size()));
   for (const ObstacleShape& o : p.obstacles)
     put(out, static_cast<std::int32_t>(o.kind)), put_vec3(out, o.a), put_vec3(out, o.b);
@@ -538,10 +541,13 @@ bool deserialize(const char* data, std::size_t size, Problem& p) {
   Cursor c{data, data + size};
   std::uint32_t n = 0;
   if (!c.get_vec3(p.p0) || !c.get_vec3(p.v0) || !c.get_vec3(p.goal)) return false;
-  if (!c.get_count(n, 6 * sizeof(double))) return false;
+  if (!c.get_count(n, 6 * sizeof(double) + 1)) return false;
   p.neighbours.resize(n);
-  for (NeighbourState& s : p.neighbours)
-    if (!c.get_vec3(s.p) || !c.get_vec3(s.v)) return false;
+  for (NeighbourState& s : p.neighbours) {
+    std::uint8_t seen = 0;
+    if (!c.get_vec3(s.p) || !c.get_vec3(s.v) || !c.get(seen) || seen > 1) return false;
+    s.seen = seen != 0;
+  }
   if (!c.get_count(n, 4 + 6 * sizeof(double))) return false;
   p.obstacles.resize(n);
   for (ObstacleShape& o : p.obstacles) {

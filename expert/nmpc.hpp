@@ -1,6 +1,7 @@
 // One drone's optimal control problem of paper eq. (10), solved by Ipopt with exact sparse
 // derivatives. A solve is a pure function of (ExpertConfig, Problem): no hidden state.
 //
+// Separation (eq. 4) averages over the neighbours in N_i(t) (`seen`); safety rows cover them all.
 // Variables, stage by stage for a banded KKT matrix: for l = 0 .. P-1, u_l (3) then
 // x_{l+1} = [p_{l+1} (3), v_{l+1} (3)]; x_0 is the measured state (a constant). After the
 // stages, one slack per safety row, stored scaled as t_k = penalty_k s_k >= 0 with cost t_k
@@ -29,8 +30,9 @@ namespace swarmsim::expert {
 using engine::Vec3;
 
 struct NeighbourState {
-  Vec3 p;  // m, privileged current position
-  Vec3 v;  // m/s, privileged current velocity (predicted constant)
+  Vec3 p;            // m, privileged current position
+  Vec3 v;            // m/s, privileged current velocity (predicted constant)
+  bool seen = true;  // in N_i(t): enters the separation cost of eq. (4); every neighbour gets eq. (8) rows
 };
 
 struct ObstacleShape {
@@ -44,7 +46,7 @@ struct Problem {
   Vec3 p0;                                  // m, own position x(t|t)
   Vec3 v0;                                  // m/s, own velocity
   Vec3 goal;                                // m, current migration point
-  std::vector<NeighbourState> neighbours;   // (|N_i|) FOV neighbours kept in the problem
+  std::vector<NeighbourState> neighbours;   // nearest neighbours kept in the problem
   std::vector<ObstacleShape> obstacles;     // nearest obstacles kept in the problem
   std::vector<double> warm_u;               // (3P) initial controls, empty = all zero
 };

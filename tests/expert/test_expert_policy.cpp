@@ -51,6 +51,36 @@ TEST(ExpertPolicy, HeadsForTheFirstMigrationPoint) {
   }
 }
 
+// "range": every flying drone within R enters the problem, nearest first, flagged whether it
+// is in N_i(t); "fov": N_i(t) alone.
+TEST(ExpertPolicy, SafetyNeighboursAreTheDronesInRangeOrInTheSector) {
+  const engine::Model m = forest();  // the engine's default 120 deg sector
+  engine::Data d = engine::make_data(m, 3);
+  engine::observe(m, d);
+  ExpertConfig range, fov;
+  fov.safety_neighbours = "fov";
+  int unseen = 0;
+  for (int i = 0; i < d.n; ++i) {
+    const int in_sector = d.nb_offset[i + 1] - d.nb_offset[i];
+    const Problem a = make_problem(range, m, d, i, WarmStart{});
+    const Problem b = make_problem(fov, m, d, i, WarmStart{});
+    int in_range = 0, seen = 0;
+    for (int j = 0; j < d.n; ++j) in_range += j != i && (d.pos[j] - d.pos[i]).norm() <= m.cfg.fov.range;
+    for (std::size_t k = 0; k < a.neighbours.size(); ++k) {
+      seen += a.neighbours[k].seen;
+      if (k > 0) {
+        EXPECT_LE((a.neighbours[k - 1].p - d.pos[i]).norm(), (a.neighbours[k].p - d.pos[i]).norm());
+      }
+    }
+    EXPECT_EQ(static_cast<int>(a.neighbours.size()), in_range) << "agent " << i;
+    EXPECT_EQ(seen, in_sector) << "agent " << i;
+    EXPECT_EQ(static_cast<int>(b.neighbours.size()), in_sector) << "agent " << i;
+    for (const NeighbourState& s : b.neighbours) EXPECT_TRUE(s.seen);
+    unseen += in_range - in_sector;
+  }
+  EXPECT_GT(unseen, 0);  // the start formation has drones beside and behind each other
+}
+
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
   const engine::Model m = forest();
   ExpertConfig cfg;

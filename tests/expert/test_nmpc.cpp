@@ -124,6 +124,39 @@ TEST(Nmpc, HeadOnSafetyConstraintsHold) {
   EXPECT_LT(s.max_slack, 1e-6);  // the L1 penalty is exact on a feasible problem
 }
 
+// Eq. (4) averages over N_i(t) only; a neighbour outside it (privileged, beside or behind)
+// still gets the eq. (8) rows.
+TEST(Nmpc, UnseenNeighboursAreAvoidedButDoNotAttract) {
+  ExpertConfig cfg;
+  NmpcSolver solver(cfg);
+  Problem alone;
+  alone.p0 = {0, 0, 5};
+  alone.v0 = {2, 0, 0};
+  alone.goal = {50, 0, 5};
+  const Solution free = solver.solve(alone);
+  ASSERT_TRUE(free.ok());
+  Problem beside = alone;  // flying parallel 3.5 m to the left: farther than d_ref
+  beside.neighbours = {{{0.0, 3.5, 5.0}, {2.0, 0.0, 0.0}, true}};
+  const Solution drawn = solver.solve(beside);
+  ASSERT_TRUE(drawn.ok());
+  EXPECT_GT(drawn.p(cfg.horizon).y(), 0.1);  // seen: pulled towards d_ref
+  beside.neighbours[0].seen = false;
+  const Solution ignored = solver.solve(beside);
+  ASSERT_TRUE(ignored.ok());
+  for (int l = 1; l <= cfg.horizon; ++l)
+    EXPECT_NEAR((ignored.p(l) - free.p(l)).norm(), 0.0, 1e-3) << "step " << l;
+
+  Problem head_on = alone;
+  head_on.neighbours = {{{5.0, 0.05, 5.0}, {-2.0, 0.0, 0.0}, false}};
+  const Solution s = solver.solve(head_on);
+  ASSERT_TRUE(s.ok());
+  double closest = 1e9;
+  for (int l = 1; l <= cfg.horizon; ++l)
+    closest = std::min(closest, (s.p(l) - (head_on.neighbours[0].p + l * cfg.dt * head_on.neighbours[0].v)).norm());
+  EXPECT_GE(closest, cfg.d_agent_safety - 1e-3);
+  EXPECT_LT(closest, cfg.d_agent_safety + 0.5);
+}
+
 // The real drone tracks plans imperfectly and can end up where no plan meets the hard
 // constraints: inside a tree's safety distance and heading in, below z_min, above v_max.
 TEST(Nmpc, AStateThatViolatesTheConstraintsStillGetsARecoveringPlan) {
@@ -178,7 +211,8 @@ TEST(Nmpc, SolveIsAPureFunctionOfItsInputs) {
 
 TEST(Nmpc, BinaryFormRoundTrips) {
   ExpertConfig cfg;
-  const Problem p = crowded_problem(cfg);
+  Problem p = crowded_problem(cfg);
+  p.neighbours[1].seen = false;
   std::vector<char> buf;
   serialize(p, buf);
   Problem q;
@@ -186,6 +220,8 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   EXPECT_EQ(q.p0, p.p0);
   EXPECT_EQ(q.neighbours.size(), 2u);
   EXPECT_EQ(q.neighbours[1].v, p.neighbours[1].v);
+  EXPECT_TRUE(q.neighbours[0].seen);
+  EXPECT_FALSE(q.neighbours[1].seen);
   EXPECT_EQ(q.obstacles[1].kind, ObstacleShape::kBox);
   EXPECT_EQ(q.obstacles[1].b, p.obstacles[1].b);
   EXPECT_EQ(q.warm_u, p.warm_u);
