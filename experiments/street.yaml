@@ -5,8 +5,9 @@ episodes: 1
 policy: flocking
 sim:
   t_max: 100.0
-# The expert's neighbour set N_i(t) (eq. 1) is omnidirectional within R: with a 120 deg sector,
-# drones flying side by side never see each other and the NMPC steers them into one another.
-# The student still sees only its forward camera frames.
-fov:
-  omega_deg: 360
+# N_i(t) of eq. (1) is the 120 deg sector (fov.omega_deg) that the gray camera sees, so the
+# expert's separation (eq. 4) reacts to the drones the student can detect; its safety rows
+# (eq. 8) cover every drone within R (expert.safety_neighbours: range).
+sensors:
+  gray:
+    hfov_deg: 120

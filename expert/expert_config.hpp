@@ -62,14 +62,14 @@ struct ExpertConfig {
   // X(t) = x(t+1|t) ... x(t+P|t) from 1 as the paper does; 2 = "the second velocity".
   int command_step = 2;
   // Cost, eqs. (4)-(7).
-  double d_ref = 2.5;             // m, preferred neighbour distance of eq. (4)
+  double d_ref = 2.3;             // m, preferred neighbour distance of eq. (4)
   double w_sep = 0.02;            // 1/m^4 weight of eq. (4), divided by |N_i|
   double w_mig = 1.0;             // s^2/m^2 weight of eq. (5)
   double w_u = 0.1;               // s^4/m^2 weight of eq. (7)
   double v_ref = 2.05;            // m/s, migration speed of eq. (6)
   double goal_smoothing = 1.0;    // m, v* = v_ref r / sqrt(|r|^2 + s^2): smooth near the goal
   // Bounds of eq. (10), per axis (a measured state outside them is brought back at u_max / 2).
-  double v_max = 3.0;             // m/s, |v_x|, |v_y| <= v_max
+  double v_max = 2.5;             // m/s, |v_x|, |v_y| <= v_max (3: a drone chasing the drones ahead reaches a tree too fast to stop)
   double vz_max = 1.0;            // m/s, |v_z| <= vz_max
   double u_max = 2.0;             // m/s^2, |u_k| <= u_max per axis
   double z_min = 1.0;             // m, lowest predicted altitude (keeps plans off the ground)
