@@ -59,8 +59,10 @@ struct ExpertConfig {
   int horizon = 20;               // P, steps
   double dt = 0.1;                // s, prediction step (= the control period)
   // The executed command is v(t + command_step | t), counting the predicted sequence
-  // X(t) = x(t+1|t) ... x(t+P|t) from 1 as the paper does; 2 = "the second velocity".
-  int command_step = 2;
+  // X(t) = x(t+1|t) ... x(t+P|t) from 1 as the paper does (2 = its "second velocity"). The
+  // inner velocity loop lags by 1/quad.kv = 0.33 s: tracking v(t+0.2|t) brakes at 60 % of the
+  // planned rate and fast drones reached trees; v(t+0.3|t) gives 90 %.
+  int command_step = 3;
   // Cost, eqs. (4)-(7).
   double d_ref = 2.3;             // m, preferred neighbour distance of eq. (4)
   double w_sep = 0.02;            // 1/m^4 weight of eq. (4), divided by |N_i|
