@@ -13,13 +13,19 @@
 namespace swarmsim::expert {
 namespace {
 
+// A drone at p0 with velocity v0 bound for goal, alone.
+Problem flight(const Vec3& p0, const Vec3& v0, const Vec3& goal) {
+  Problem p;
+  p.p0 = p0;
+  p.v0 = v0;
+  p.goal = goal;
+  return p;
+}
+
 // A drone among two neighbours, a tree and a building wall, with a non-trivial warm start
 // (so that the derivative check runs away from symmetric points and box kinks).
 Problem crowded_problem(const ExpertConfig& cfg) {
-  Problem p;
-  p.p0 = {0.0, 0.0, 5.0};
-  p.v0 = {1.5, 0.3, 0.1};
-  p.goal = {30.0, 5.0, 5.0};
+  Problem p = flight({0.0, 0.0, 5.0}, {1.5, 0.3, 0.1}, {30.0, 5.0, 5.0});
   p.neighbours = {{{1.5, 1.8, 5.2}, {1.4, 0.2, 0.0}}, {{-0.7, -2.1, 4.9}, {1.6, 0.5, 0.05}}};
   ObstacleShape tree;
   tree.kind = ObstacleShape::kCylinder;
@@ -67,10 +73,7 @@ TEST(Nmpc, DerivativeCheckerFindsNoErrors) {
 TEST(Nmpc, FreeSpaceFliesToTheGoalAtVref) {
   ExpertConfig cfg;
   NmpcSolver solver(cfg);
-  Problem p;
-  p.p0 = {0, 0, 5};
-  p.v0 = {0, 0, 0};
-  p.goal = {200, 30, 5};
+  Problem p = flight({0, 0, 5}, {0, 0, 0}, {200, 30, 5});
   for (int t = 0; t < 80; ++t) {
     const Solution s = solver.solve(p);
     ASSERT_TRUE(s.ok()) << "status " << s.status << " at tick " << t;
@@ -91,10 +94,7 @@ TEST(Nmpc, HeadOnSafetyConstraintsHold) {
   cfg.d_agent_safety = 1.2;  // the geometry below is crafted for these distances
   cfg.d_obs_safety = 1.4;
   NmpcSolver solver(cfg);
-  Problem p;
-  p.p0 = {0, 0, 5};
-  p.v0 = {2, 0, 0};
-  p.goal = {50, 0, 5};
+  Problem p = flight({0, 0, 5}, {2, 0, 0}, {50, 0, 5});
   p.neighbours = {{{5.0, 0.05, 5.0}, {-2.0, 0.0, 0.0}}};  // flying straight at us
   ObstacleShape tree;
   tree.kind = ObstacleShape::kCylinder;
@@ -129,10 +129,7 @@ TEST(Nmpc, HeadOnSafetyConstraintsHold) {
 TEST(Nmpc, UnseenNeighboursAreAvoidedButDoNotAttract) {
   ExpertConfig cfg;
   NmpcSolver solver(cfg);
-  Problem alone;
-  alone.p0 = {0, 0, 5};
-  alone.v0 = {2, 0, 0};
-  alone.goal = {50, 0, 5};
+  Problem alone = flight({0, 0, 5}, {2, 0, 0}, {50, 0, 5});
   const Solution free = solver.solve(alone);
   ASSERT_TRUE(free.ok());
   Problem beside = alone;  // flying parallel 3.5 m to the left: farther than d_ref
@@ -162,10 +159,7 @@ TEST(Nmpc, UnseenNeighboursAreAvoidedButDoNotAttract) {
 TEST(Nmpc, AStateThatViolatesTheConstraintsStillGetsARecoveringPlan) {
   ExpertConfig cfg;
   NmpcSolver solver(cfg);
-  Problem p;
-  p.p0 = {0, 0, 0.8};
-  p.v0 = {cfg.v_max + 0.3, 0, 0};
-  p.goal = {40, 0, 3};
+  Problem p = flight({0, 0, 0.8}, {cfg.v_max + 0.3, 0, 0}, {40, 0, 3});
   ObstacleShape tree;
   tree.kind = ObstacleShape::kCylinder;
   tree.a = {0.5, 2.5, 1.0};  // surface 1.55 m away, inside d_obs_safety = 1.8
