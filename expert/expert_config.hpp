@@ -89,7 +89,7 @@ struct ExpertConfig {
   // on N_i(t) either way, so the demonstrations react only to drones the student's camera sees.
   std::string safety_neighbours = "range";
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
-  int max_neighbours = 6;         // nearest neighbours of N_i(t) in the problem
+  int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
   // A constraint row at step l is dropped when even full acceleration cannot bring the pair
   // within its safety distance plus this margin by then (fewer rows, same solution).
