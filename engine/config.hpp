@@ -98,12 +98,15 @@ struct FovConfig {
 struct CameraConfig {
   int width = 224;          // px
   int height = 224;         // px
-  double hfov_deg = 90.0;   // deg, horizontal field of view
+  double hfov_deg = 90.0;   // deg, horizontal field of view (pinhole: at most 170)
+  // pinhole | cylindrical (columns at equal azimuth steps: wide views up to 360 deg)
+  std::string projection = "pinhole";
   template <class V>
   void visit(V& v) {
     v("width", width, Range{1, 8192});
     v("height", height, Range{1, 8192});
-    v("hfov_deg", hfov_deg, Range{1, 170});
+    v("hfov_deg", hfov_deg, Range{1, 360});
+    v("projection", projection, Choices{{"pinhole", "cylindrical"}});
   }
 };
 

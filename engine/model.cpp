@@ -1,6 +1,8 @@
 #include "engine/model.hpp"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "engine/render.hpp"
 
@@ -11,6 +13,10 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
   if (scene.waypoints.empty()) throw ConfigError("scene '" + scene.name + "': no waypoints");
   if (cfg.quad.thrust_max <= cfg.quad.mass * kGravity)
     throw ConfigError("quad.thrust_max must exceed mass * g (the drone could not hover)");
+  for (const auto& [name, cam] : {std::pair{"gray", &cfg.sensors.gray}, std::pair{"depth", &cfg.sensors.depth}})
+    if (cam->projection == "pinhole" && cam->hfov_deg > 170)
+      throw ConfigError(std::string("sensors.") + name + ".hfov_deg: a pinhole camera sees at most 170 deg; " +
+                        "wider views need projection: cylindrical");
   Model m;
   m.cfg = cfg;
   m.scene = scene;

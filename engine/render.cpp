@@ -206,19 +206,26 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
     double rel[3], x = 0, y = 0, z = 0;
     for (int k = 0; k < 3; ++k) rel[k] = double(c[k]) - cam.org[k];
     for (int k = 0; k < 3; ++k) x += rel[k] * cam.right[k], y += rel[k] * cam.up[k], z += rel[k] * cam.fwd[k];
-    if (z + rad <= cam.tnear || z - rad >= cam.tfar) continue;
+    // t of the sphere's points: depth z, or (cylindrical) the distance rho in the fwd-right plane.
+    const double rho = std::hypot(x, z), t = cam.cylindrical ? rho : z;
+    if (t + rad <= cam.tnear || t - rad >= cam.tfar) continue;
     DroneInView v{{static_cast<float>(-rel[0]), static_cast<float>(-rel[1]), static_cast<float>(-rel[2])},
                   0, cam.width - 1, 0, cam.height - 1, j};
     if (cam.tnear > 0) {
-      const double zn = std::max(z - rad, double(cam.tnear)), zf = z + rad;
-      const double u0 = std::min((x - rad) / zn, (x - rad) / zf), u1 = std::max((x + rad) / zn, (x + rad) / zf);
-      const double v0 = std::min((y - rad) / zn, (y - rad) / zf), v1 = std::max((y + rad) / zn, (y + rad) / zf);
-      // Pixel centres: u(px) = (px + 0.5) du - tan_x, v(py) = tan_y - (py + 0.5) dv.
+      const double tn = std::max(t - rad, double(cam.tnear)), tf = t + rad;
+      double u0 = std::min((x - rad) / tn, (x - rad) / tf), u1 = std::max((x + rad) / tn, (x + rad) / tf);
+      if (cam.cylindrical) {  // azimuth interval of the sphere's disc in the fwd-right plane
+        const double az = std::atan2(x, z), half = std::asin(std::min(1.0, rad / rho));
+        u0 = az - half, u1 = az + half;
+        if (rad >= rho || u0 < -M_PI || u1 > M_PI) u0 = -cam.u_max, u1 = cam.u_max;  // wraps around
+      }
+      const double v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
+      // Pixel centres: u(px) = (px + 0.5) du - u_max, v(py) = v_max - (py + 0.5) dv.
       auto px = [](double p, int size) { return static_cast<int>(std::clamp(p - 0.5, -1.0, double(size))); };
-      v.x0 = std::max(v.x0, px(std::floor((u0 + cam.tan_x) / cam.du), cam.width));
-      v.x1 = std::min(v.x1, px(std::ceil((u1 + cam.tan_x) / cam.du), cam.width));
-      v.y0 = std::max(v.y0, px(std::floor((cam.tan_y - v1) / cam.dv), cam.height));
-      v.y1 = std::min(v.y1, px(std::ceil((cam.tan_y - v0) / cam.dv), cam.height));
+      v.x0 = std::max(v.x0, px(std::floor((u0 + cam.u_max) / cam.du), cam.width));
+      v.x1 = std::min(v.x1, px(std::ceil((u1 + cam.u_max) / cam.du), cam.width));
+      v.y0 = std::max(v.y0, px(std::floor((cam.v_max - v1) / cam.dv), cam.height));
+      v.y1 = std::min(v.y1, px(std::ceil((cam.v_max - v0) / cam.dv), cam.height));
       if (v.x0 > v.x1 || v.y0 > v.y1) continue;
     }
     out.push_back(v);
@@ -274,12 +281,12 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
     rh.ray.id[l] = static_cast<unsigned>(l);
     rh.ray.flags[l] = 0;
   }
-  // dir = (fwd + u right) + v up, its two terms tabulated per column and per row (padded to
-  // whole tiles; lanes outside the image are traced invalid).
+  // dir = column + v up, its two terms tabulated per column and per row (padded to whole
+  // tiles; lanes outside the image are traced invalid).
   const int nx = cam.width + P::tw, ny = cam.height + P::th;
   std::vector<float> col(3 * static_cast<std::size_t>(nx)), row(3 * static_cast<std::size_t>(ny));
   for (int px = 0; px < nx; ++px)
-    for (int k = 0; k < 3; ++k) col[k * nx + px] = cam.fwd[k] + cam.u(px) * cam.right[k];
+    for (int k = 0; k < 3; ++k) col[k * nx + px] = cam.col_fwd(px) * cam.fwd[k] + cam.col_right(px) * cam.right[k];
   for (int py = 0; py < ny; ++py)
     for (int k = 0; k < 3; ++k) row[k * ny + py] = cam.v(py) * cam.up[k];
   // The ground is the plane z = 0: clipping tfar there spares the BVH every node behind it.
@@ -365,10 +372,12 @@ CameraRays make_camera(const Model& m, const Data& d, int i, const CameraConfig&
   }
   cam.width = c.width;
   cam.height = c.height;
-  cam.tan_x = static_cast<float>(std::tan(0.5 * c.hfov_deg * M_PI / 180.0));
-  cam.tan_y = cam.tan_x * static_cast<float>(c.height) / static_cast<float>(c.width);
-  cam.du = 2.0f * cam.tan_x / static_cast<float>(c.width);
-  cam.dv = 2.0f * cam.tan_y / static_cast<float>(c.height);
+  cam.cylindrical = c.projection == "cylindrical";
+  const double half = 0.5 * c.hfov_deg * M_PI / 180.0;
+  cam.u_max = static_cast<float>(cam.cylindrical ? half : std::tan(half));
+  cam.v_max = cam.u_max * static_cast<float>(c.height) / static_cast<float>(c.width);
+  cam.du = 2.0f * cam.u_max / static_cast<float>(c.width);
+  cam.dv = 2.0f * cam.v_max / static_cast<float>(c.height);
   // Any ray leaves the own body sphere within r_body + |mount| of the camera.
   cam.tnear = static_cast<float>(m.cfg.quad.r_body + mount.norm());
   cam.tfar = tfar;

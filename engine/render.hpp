@@ -1,6 +1,7 @@
 // Embree ray casting of gray and depth frames from each drone's forward camera.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,23 +36,30 @@ void detect_agent(const Model& m, Data& d, int i); // fills d.detections, d.dete
 // shows (-1 for anything else), traced on the scene of the last move_drones().
 void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& ids);
 
-// Pinhole camera of one agent in world coordinates. Pixel (px, py) looks along
-// fwd + u(px) * right + v(py) * up, so the ray parameter t is the depth along the optical axis.
+// Camera of one agent in world coordinates. Pixel (px, py) looks along
+// col_fwd(px) * fwd + col_right(px) * right + v(py) * up. Pinhole: u is the tangent-plane
+// coordinate, the column is fwd + u right, and the ray parameter t is the depth along the optical
+// axis. Cylindrical (wide angle, up to 360 deg): u is the azimuth from fwd, the column is
+// cos u fwd + sin u right, rows are linear in elevation tangent, and t is the distance in the
+// fwd-right plane. The column is never shorter than 1, so t <= distance along the ray.
 struct CameraRays {
   float org[3];      // m, camera centre
   float fwd[3];      // unit optical axis
   float right[3];    // unit image x
   float up[3];       // unit image -y (row 0 is the top)
-  float tan_x = 1;   // tan(hfov / 2)
-  float tan_y = 1;   // tan_x * height / width (square pixels)
+  float u_max = 1;   // tan(hfov / 2), or hfov / 2 in rad when cylindrical
+  float v_max = 1;   // u_max * height / width (square pixels; at the horizon when cylindrical)
   int width = 1;     // px
   int height = 1;    // px
-  float tnear = 0;   // m along the axis: skips the agent's own body sphere
-  float tfar = 0;    // m along the axis: max_range for depth, infinity for gray
-  float du = 1;      // 2 tan_x / width: u step per pixel
-  float dv = 1;      // 2 tan_y / height: v step per pixel
-  float u(int px) const { return (static_cast<float>(px) + 0.5f) * du - tan_x; }
-  float v(int py) const { return tan_y - (static_cast<float>(py) + 0.5f) * dv; }
+  bool cylindrical = false;
+  float tnear = 0;   // m along t: skips the agent's own body sphere
+  float tfar = 0;    // m along t: max_range for depth, infinity for gray
+  float du = 1;      // 2 u_max / width: u step per pixel
+  float dv = 1;      // 2 v_max / height: v step per pixel
+  float u(int px) const { return (static_cast<float>(px) + 0.5f) * du - u_max; }
+  float v(int py) const { return v_max - (static_cast<float>(py) + 0.5f) * dv; }
+  float col_fwd(int px) const { return cylindrical ? std::cos(u(px)) : 1.0f; }
+  float col_right(int px) const { return cylindrical ? std::sin(u(px)) : u(px); }
 };
 CameraRays gray_camera(const Model& m, const Data& d, int i);
 CameraRays depth_camera(const Model& m, const Data& d, int i);

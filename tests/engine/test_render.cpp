@@ -42,17 +42,26 @@ void place(const Model& m, Data& d, int j, const Vec3& p, double yaw = 0.0) {
 }
 
 Vec3 ray_dir(const CameraRays& c, int px, int py) {
-  const float u = c.u(px), v = c.v(py);
-  return {c.fwd[0] + u * c.right[0] + v * c.up[0], c.fwd[1] + u * c.right[1] + v * c.up[1],
-          c.fwd[2] + u * c.right[2] + v * c.up[2]};
+  const double a = c.col_fwd(px), b = c.col_right(px), v = c.v(py);
+  return a * Vec3(c.fwd[0], c.fwd[1], c.fwd[2]) + b * Vec3(c.right[0], c.right[1], c.right[2]) +
+         v * Vec3(c.up[0], c.up[1], c.up[2]);
 }
 
 const float* depth_of(const Model& m, const Data& d, int i) {
   return d.depth.data() + static_cast<std::size_t>(i) * m.cfg.sensors.depth.width * m.cfg.sensors.depth.height;
 }
 
-TEST(Render, DepthMatchesRayPlane) {
+class RenderProjection : public ::testing::TestWithParam<CameraConfig> {};
+
+// The pinhole depth camera, and a 240 deg cylindrical one whose side columns look backwards.
+INSTANTIATE_TEST_SUITE_P(Render, RenderProjection,
+                         ::testing::Values(CameraConfig{96, 96, 90.0, "pinhole"},
+                                           CameraConfig{192, 96, 240.0, "cylindrical"}),
+                         [](const auto& info) { return info.param.projection; });
+
+TEST_P(RenderProjection, DepthMatchesRayPlane) {
   EngineConfig cfg = small_config();
+  cfg.sensors.depth = GetParam();
   cfg.sensors.mount_pitch_deg = 30.0;  // looks down at the ground
   Scene scene = row_scene(1);
   const Model m = compile(cfg, scene, true);
@@ -65,7 +74,7 @@ TEST(Render, DepthMatchesRayPlane) {
   for (int py = 0; py < c.height; ++py) {
     for (int px = 0; px < c.width; ++px) {
       const Vec3 dir = ray_dir(c, px, py);
-      const double t = dir.z() < 0 ? -double(c.org[2]) / dir.z() : 1e30;  // along the axis
+      const double t = dir.z() < 0 ? -double(c.org[2]) / dir.z() : 1e30;  // in units of dir
       const double expect = std::min(t, cfg.sensors.max_range);
       ASSERT_NEAR(depth[py * c.width + px], expect, 1e-3 * std::max(1.0, expect)) << px << "," << py;
       (t < cfg.sensors.max_range ? hits : misses)++;
@@ -87,8 +96,9 @@ double ray_cylinder(const Vec3& o, const Vec3& dir, double cx, double cy, double
   return (-b - std::sqrt(disc)) / (2 * a);
 }
 
-TEST(Render, DepthMatchesRayCylinderWithinOneCentimetreAt20m) {
+TEST_P(RenderProjection, DepthMatchesRayCylinderWithinOneCentimetreAt20m) {
   EngineConfig cfg = small_config();
+  cfg.sensors.depth = GetParam();
   cfg.sensors.max_range = 30.0;
   Scene scene = row_scene(1);
   scene.ground = false;
@@ -135,7 +145,7 @@ TEST(Render, DroneInFrontAppearsAtItsProjectionAndIsDetected) {
   const Vec3 fwd(c.fwd[0], c.fwd[1], c.fwd[2]), right(c.right[0], c.right[1], c.right[2]),
       up(c.up[0], c.up[1], c.up[2]);
   const double u = rel.dot(right) / rel.dot(fwd), v = rel.dot(up) / rel.dot(fwd);
-  const double px = (u + c.tan_x) / c.du, py = (c.tan_y - v) / c.dv;  // continuous pixel coords
+  const double px = (u + c.u_max) / c.du, py = (c.v_max - v) / c.dv;  // continuous pixel coords
   const int W = c.width, H = c.height;
   const std::uint8_t drone = static_cast<std::uint8_t>(std::lround(m.scene.albedo[kDroneMaterial] * 255));
   EXPECT_EQ(d.gray[static_cast<int>(py) * W + static_cast<int>(px)], drone);
@@ -159,6 +169,45 @@ TEST(Render, DroneInFrontAppearsAtItsProjectionAndIsDetected) {
   const DetectionScore s = score_detections(box, 1, truth);
   EXPECT_EQ(s.true_positives, 1);
   EXPECT_GT(box_iou({box[0], box[1], box[2], box[3]}, truth[0]), 0.99);
+}
+
+// A drone beside the camera (bearing 90 deg, outside any pinhole) in a 240 deg cylindrical view:
+// its centre lies at the column of its azimuth and the row of its elevation tangent, its box
+// spans 2 asin(r / rho) in azimuth and 2 r / rho in v.
+TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.gray = {480, 240, 240.0, "cylindrical"};
+  const Model m = compile(cfg, row_scene(2), true);
+  Data d = make_data(m, 1);
+  d.pos[1] = {0.1, 3.0, 5.6};  // left of the camera, which looks along +x
+  place(m, d, 0, {0.0, 0.0, 5.0});
+  render_agent(m, d, 0);
+  detect_agent(m, d, 0);
+  const CameraRays c = gray_camera(m, d, 0);
+  const Vec3 rel = d.pos[1] - Vec3(c.org[0], c.org[1], c.org[2]);
+  const Vec3 fwd(c.fwd[0], c.fwd[1], c.fwd[2]), right(c.right[0], c.right[1], c.right[2]),
+      up(c.up[0], c.up[1], c.up[2]);
+  const double x = rel.dot(right), z = rel.dot(fwd), rho = std::hypot(x, z);
+  const double az = std::atan2(x, z);
+  ASSERT_NEAR(az, -M_PI / 2, 0.05);
+  const double px = (az + c.u_max) / c.du, py = (c.v_max - rel.dot(up) / rho) / c.dv;
+  const int W = c.width, H = c.height;
+  ASSERT_EQ(d.detection_count[0], 1);
+  const float* box = d.detections.data();
+  EXPECT_NEAR(box[0] * W, px, 1.0);
+  EXPECT_NEAR(box[1] * H, py, 1.0);
+  const double r = m.cfg.quad.r_body;
+  EXPECT_NEAR(box[2] * W, 2 * std::asin(r / rho) / c.du, 2.0);
+  EXPECT_NEAR(box[3] * H, 2 * r / rho / c.dv, 2.0);
+  EXPECT_FALSE(in_fov(m, d, 0, 1));  // N_i(t) keeps its own sector (fov.omega_deg)
+}
+
+TEST(Render, PinholeWiderThan170DegIsAConfigError) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.gray.hfov_deg = 200;
+  EXPECT_THROW(compile(cfg, row_scene(1), true), ConfigError);
+  cfg.sensors.gray.projection = "cylindrical";
+  EXPECT_NO_THROW(compile(cfg, row_scene(1), true));
 }
 
 TEST(Render, DroneBehindCylinderIsNeitherDetectedNorNeighbour) {
