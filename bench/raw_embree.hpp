@@ -101,7 +101,7 @@ struct RawScene {
 
 // One camera's rays in 4x4 (or 4x2) pixel tiles; returns the sum of the finite hit distances
 // (the depth frame's sum for depth cameras) so the work cannot be optimised away. Ray set-up as
-// lean as the engine's: constant fields once per frame, dir = (fwd + u right) + v up from
+// lean as the engine's: constant fields once per frame, dir = column + v up from
 // per-column and per-row tables, branch-free lanes.
 template <int N, class RayHit, class Intersect>
 double raw_trace(const RawScene& raw, const engine::CameraRays& c, Intersect intersect) {
@@ -119,7 +119,7 @@ double raw_trace(const RawScene& raw, const engine::CameraRays& c, Intersect int
   const int nx = c.width + tw, ny = c.height + th;
   std::vector<float> col(3 * nx), row(3 * ny);
   for (int px = 0; px < nx; ++px)
-    for (int k = 0; k < 3; ++k) col[k * nx + px] = c.fwd[k] + c.u(px) * c.right[k];
+    for (int k = 0; k < 3; ++k) col[k * nx + px] = c.col_fwd(px) * c.fwd[k] + c.col_right(px) * c.right[k];
   for (int py = 0; py < ny; ++py)
     for (int k = 0; k < 3; ++k) row[k * ny + py] = c.v(py) * c.up[k];
   const bool ground = raw.ground;

@@ -2,11 +2,8 @@
 #   swarmsim train experiments/dagger_street.yaml --out runs/dagger_street
 # then: swarmsim eval experiments/street.yaml --policy student:runs/dagger_street/student.weights
 experiment: street.yaml
-# Training runs only: gray frames of 240x180 (boxes are normalised, and a drone 10 m away still
-# covers ~6x6 px); depth stays 224x224 (the student pools it to 32x32 either way).
+# Frames as in the experiment (gray 480x240, depth 224x224 that the student pools to 32x32).
 set:
-  - sensors.gray.width=240
-  - sensors.gray.height=180
   - sim.t_max=60       # s, collection episodes end at success or here
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19)
 iterations: 2           # DAgger collection rounds with the student after the expert rollouts
