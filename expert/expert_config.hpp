@@ -34,6 +34,10 @@ struct IpoptConfig {
   // factorisation that runs short is redone with more (same result).
   int mumps_mem_percent = 5;
   int print_level = 0;                // Ipopt console output, 0 = silent
+  // Iterative refinement steps of every KKT solve even when the first solve's residual is
+  // already small: Ipopt's 1 costs a MUMPS solve per iteration (18 % of a solve here) and
+  // changes the commands by 1e-13 m/s. Refinement still runs when the residual is large.
+  int min_refinement_steps = 0;
   template <class V>
   void visit(V& v) {
     v("tol", tol, Range{1e-12, 1});
@@ -51,6 +55,7 @@ struct IpoptConfig {
     v("mumps_pivot_order", mumps_pivot_order, Range{0, 7});
     v("mumps_mem_percent", mumps_mem_percent, Range{0, 100000});
     v("print_level", print_level, Range{0, 12});
+    v("min_refinement_steps", min_refinement_steps, Range{0, 100});
   }
 };
 

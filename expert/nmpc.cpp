@@ -445,6 +445,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(
   o.SetNumericValue("bound_frac", c.bound_frac);
   o.SetStringValue("mu_strategy", mu_strategy);
   o.SetStringValue("least_square_init_duals", "no");
+  o.SetIntegerValue("min_refinement_steps", c.min_refinement_steps);
   for (const auto& [k, v] : extra_options) {
     // Each extra option goes through the setter of its registered type.
     Ipopt::SmartPtr<const Ipopt::RegisteredOption> opt = app->RegOptions()->GetOption(k);
