@@ -43,7 +43,7 @@ std::vector<Problem> forest_problems(int ticks) {
 void solve_loop(benchmark::State& state, const std::vector<Problem>& problems) {
   NmpcSolver solver(ExpertConfig{});
   std::vector<double> ms;
-  std::size_t k = 0, nb = 0, obs = 0, failed = 0;
+  std::size_t k = 0, nb = 0, obs = 0, failed = 0, iterations = 0;
   for (auto _ : state) {
     const Problem& p = problems[k++ % problems.size()];
     const auto t0 = std::chrono::steady_clock::now();
@@ -52,6 +52,7 @@ void solve_loop(benchmark::State& state, const std::vector<Problem>& problems) {
     nb += p.neighbours.size();
     obs += p.obstacles.size();
     failed += !s.ok();
+    iterations += s.iterations;
   }
   std::sort(ms.begin(), ms.end());
   state.counters["median_ms"] = ms[ms.size() / 2];
@@ -59,6 +60,7 @@ void solve_loop(benchmark::State& state, const std::vector<Problem>& problems) {
   state.counters["neighbours"] = static_cast<double>(nb) / ms.size();
   state.counters["obstacles"] = static_cast<double>(obs) / ms.size();
   state.counters["failed"] = static_cast<double>(failed);
+  state.counters["iterations"] = static_cast<double>(iterations) / ms.size();  // load-independent
 }
 
 void BM_SolveWarm(benchmark::State& state) {
