@@ -25,6 +25,12 @@ struct IpoptConfig {
   double bound_push = 1e-6;           // keep the warm start close to its bounds
   double bound_frac = 1e-6;
   std::string mu_strategy = "monotone";  // monotone | adaptive
+  // Start from the previous plan's multipliers shifted by a stage (Ipopt's warm_start_init_point,
+  // with bound_push / bound_frac also for the warm start's slacks): fewer iterations.
+  bool warm_start_duals = true;
+  // Smallest initial bound multiplier of a warm start; 1e-2: fewest iterations without moving
+  // the commands (1e-3 and 1e-1 land farther from the optimum in some forest problems).
+  double warm_start_mult_bound_push = 1e-2;
   // A failed solve is retried once with unscaled slack variables (see nmpc.cpp) and
   // mu_strategy adaptive: slower, but it converges where the first attempt stalls (drones
   // crossing head-on at a turn-around waypoint).
@@ -51,6 +57,8 @@ struct IpoptConfig {
     v("bound_push", bound_push, Range{1e-12, 1});
     v("bound_frac", bound_frac, Range{1e-12, 0.5});
     v("mu_strategy", mu_strategy, Choices{{"monotone", "adaptive"}});
+    v("warm_start_duals", warm_start_duals);
+    v("warm_start_mult_bound_push", warm_start_mult_bound_push, Range{1e-12, 1});
     v("retry", retry);
     v("mumps_pivot_order", mumps_pivot_order, Range{0, 7});
     v("mumps_mem_percent", mumps_mem_percent, Range{0, 100000});

@@ -16,6 +16,18 @@ std::vector<double> shifted(const std::vector<double>& u) {
   return s;
 }
 
+// Per-stage values (`stride` per stage) advanced by one tick; the last stage repeats its
+// predecessor (the multipliers of a stage change slowly along the horizon).
+std::vector<double> shifted_stages(const std::vector<double>& v, std::size_t stride) {
+  std::vector<double> s(v);
+  if (v.size() > stride) std::copy(v.begin() + stride, v.end(), s.begin());
+  return s;
+}
+
+Duals shifted(const Duals& d) {
+  return {shifted_stages(d.z_l, 9), shifted_stages(d.z_u, 9), shifted_stages(d.lambda, 6)};
+}
+
 Plan plan_from(const ExpertConfig& cfg, const std::vector<double>& x, bool solved) {
   Solution view;
   view.x = x;
@@ -86,6 +98,7 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
     for (const engine::ObstacleRef& r : refs) pr.obstacles.push_back(shape_of(m.scene, r));
   }
   if (!warm.u.empty()) pr.warm_u = shifted(warm.u);
+  if (cfg.ipopt.warm_start_duals) pr.warm_duals = shifted(warm.duals);
   return pr;
 }
 
@@ -94,12 +107,14 @@ Plan make_plan(const ExpertConfig& cfg, const Problem& pr, const Solution& s, Wa
     warm.u.resize(3 * cfg.horizon);
     for (int l = 0; l < cfg.horizon; ++l)
       for (int c = 0; c < 3; ++c) warm.u[3 * l + c] = s.u(l)[c];
+    warm.duals = s.duals;
     warm.age = 0;
     return plan_from(cfg, s.x, true);
   }
   // The problem's warm start is the previous plan already shifted to this tick.
   if (!warm.u.empty() && warm.age + 1 + cfg.command_step < cfg.horizon) {
     warm.u = pr.warm_u;
+    warm.duals = pr.warm_duals;
     ++warm.age;
     return plan_from(cfg, rollout(cfg, pr.p0, pr.v0, warm.u), false);
   }

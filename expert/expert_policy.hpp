@@ -22,6 +22,7 @@ struct Plan {
 // Per-(episode slot, agent) memory between ticks.
 struct WarmStart {
   std::vector<double> u;  // (3P) m/s^2, controls of the last executed plan; empty = none
+  Duals duals;            // that plan's multipliers; empty = none (or expert.ipopt.warm_start_duals off)
   int age = 0;            // ticks since that plan was last solved (fallbacks shift it)
 };
 

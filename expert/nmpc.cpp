@@ -88,9 +88,19 @@ class NmpcTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*,
-                          Index, bool init_lambda, Number*) override {
-    if (init_z || init_lambda) return false;
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l,
+                          Number* z_u, Index m, bool init_lambda, Number* lambda) override {
+    if (init_z || init_lambda) {
+      if (!warm_starts_duals(cfg_, pr_)) return false;
+      const Duals& d = pr_.warm_duals;
+      std::copy(d.z_l.begin(), d.z_l.end(), z_l);
+      std::copy(d.z_u.begin(), d.z_u.end(), z_u);
+      std::copy(d.lambda.begin(), d.lambda.end(), lambda);
+      // Safety rows start inactive: lambda 0 and, for the scaled slack t_k, z = 1 - lambda = 1.
+      std::fill(z_l + 9 * P_, z_l + n, 1.0);
+      std::fill(z_u + 9 * P_, z_u + n, 0.0);
+      std::fill(lambda + 6 * P_, lambda + m, 0.0);
+    }
     std::vector<double> u(3 * P_, 0.0);
     if (pr_.warm_u.size() == u.size())
       for (int k = 0; k < 3 * P_; ++k) u[k] = std::clamp(pr_.warm_u[k], -cfg_.u_max, cfg_.u_max);
@@ -245,10 +255,14 @@ class NmpcTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number obj,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
+                         const Number* z_u, Index, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     out_.x.assign(x, x + 9 * P_);
+    out_.duals.z_l.assign(z_l, z_l + 9 * P_);
+    out_.duals.z_u.assign(z_u, z_u + 9 * P_);
+    out_.duals.lambda.assign(lambda, lambda + 6 * P_);
     out_.objective = obj;
     out_.max_slack = 0.0;
     for (std::size_t k = 0; k < rows_.size(); ++k)
@@ -396,6 +410,12 @@ Vec3 Solution::u(int l) const { return get3(x.data(), iu(l)); }
 Vec3 Solution::p(int l) const { return get3(x.data(), ip(l)); }
 Vec3 Solution::v(int l) const { return get3(x.data(), iv(l)); }
 
+bool warm_starts_duals(const ExpertConfig& cfg, const Problem& p) {
+  const std::size_t P = cfg.horizon;
+  return cfg.ipopt.warm_start_duals && p.warm_duals.z_l.size() == 9 * P &&
+         p.warm_duals.z_u.size() == 9 * P && p.warm_duals.lambda.size() == 6 * P;
+}
+
 std::vector<double> rollout(const ExpertConfig& cfg, const Vec3& p0, const Vec3& v0,
                             const std::vector<double>& u) {
   const int P = cfg.horizon;
@@ -443,6 +463,11 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(
   o.SetNumericValue("mu_init", c.mu_init);
   o.SetNumericValue("bound_push", c.bound_push);
   o.SetNumericValue("bound_frac", c.bound_frac);
+  for (const char* k : {"warm_start_bound_push", "warm_start_slack_bound_push"})
+    o.SetNumericValue(k, c.bound_push);
+  for (const char* k : {"warm_start_bound_frac", "warm_start_slack_bound_frac"})
+    o.SetNumericValue(k, c.bound_frac);
+  o.SetNumericValue("warm_start_mult_bound_push", c.warm_start_mult_bound_push);
   o.SetStringValue("mu_strategy", mu_strategy);
   o.SetStringValue("least_square_init_duals", "no");
   o.SetIntegerValue("min_refinement_steps", c.min_refinement_steps);
@@ -461,9 +486,11 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(
   return app;
 }
 
+// `warm`: start from problem.warm_duals (Ipopt reads its options afresh on every solve).
 Solution solve_with(Ipopt::IpoptApplication& app, const ExpertConfig& cfg, const Problem& problem,
-                    bool scaled_slacks) {
+                    bool scaled_slacks, bool warm) {
   Solution out;
+  app.Options()->SetStringValue("warm_start_init_point", warm ? "yes" : "no");
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = new NmpcTnlp(cfg, problem, scaled_slacks, out);
   out.status = app.OptimizeTNLP(nlp);
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app.Statistics(); Ipopt::IsValid(st))
@@ -483,10 +510,10 @@ NmpcSolver::NmpcSolver(const ExpertConfig& cfg,
 NmpcSolver::~NmpcSolver() = default;
 
 Solution NmpcSolver::solve(const Problem& problem) {
-  Solution out = solve_with(*app_->ipopt, cfg_, problem, true);
+  Solution out = solve_with(*app_->ipopt, cfg_, problem, true, warm_starts_duals(cfg_, problem));
   if (out.ok() || !Ipopt::IsValid(app_->retry)) return out;
   const int first = out.iterations;
-  out = solve_with(*app_->retry, cfg_, problem, false);
+  out = solve_with(*app_->retry, cfg_, problem, false, false);  // a cold start where the warm one stalled
   out.iterations += first;
   return out;
 }
@@ -504,6 +531,13 @@ void put(std::vector<char>& out, const T& v) {
 void put_vec3(std::vector<char>& out, const Vec3& v) {
   for (int c = 0; c < 3; ++c) put(out, v[c]);
 }
+void put_doubles(std::vector<char>& out, const std::vector<double>& v) {
+  put(out, static_cast<std::uint32_t>(v.size()));
+  for (double x : v) put(out, x);
+}
+void put_duals(std::vector<char>& out, const Duals& d) {
+  put_doubles(out, d.z_l), put_doubles(out, d.z_u), put_doubles(out, d.lambda);
+}
 
 struct Cursor {
   const char* p;
@@ -519,6 +553,15 @@ struct Cursor {
   bool get_count(std::uint32_t& n, std::size_t item) {
     return get(n) && static_cast<std::size_t>(end - p) / item >= n;
   }
+  bool get_doubles(std::vector<double>& v) {
+    std::uint32_t n = 0;
+    if (!get_count(n, sizeof(double))) return false;
+    v.resize(n);
+    for (double& x : v)
+      if (!get(x)) return false;
+    return true;
+  }
+  bool get_duals(Duals& d) { return get_doubles(d.z_l) && get_doubles(d.z_u) && get_doubles(d.lambda); }
 };
 
 }  // namespace
@@ -534,8 +577,8 @@ void serialize(const Problem& p, std::vector<char>& out) {
   put(out, static_cast<std::uint32_t>(p.obstacles.size()));
   for (const ObstacleShape& o : p.obstacles)
     put(out, static_cast<std::int32_t>(o.kind)), put_vec3(out, o.a), put_vec3(out, o.b);
-  put(out, static_cast<std::uint32_t>(p.warm_u.size()));
-  for (double u : p.warm_u) put(out, u);
+  put_doubles(out, p.warm_u);
+  put_duals(out, p.warm_duals);
 }
 
 bool deserialize(const char* data, std::size_t size, Problem& p) {
@@ -557,10 +600,7 @@ bool deserialize(const char* data, std::size_t size, Problem& p) {
     if (kind != ObstacleShape::kCylinder && kind != ObstacleShape::kBox) return false;
     o.kind = static_cast<ObstacleShape::Kind>(kind);
   }
-  if (!c.get_count(n, sizeof(double))) return false;
-  p.warm_u.resize(n);
-  for (double& u : p.warm_u)
-    if (!c.get(u)) return false;
+  if (!c.get_doubles(p.warm_u) || !c.get_duals(p.warm_duals)) return false;
   return c.p == c.end;
 }
 
@@ -570,22 +610,18 @@ void serialize(const Solution& s, std::vector<char>& out) {
   put(out, static_cast<std::int32_t>(s.iterations));
   put(out, s.objective);
   put(out, s.max_slack);
-  put(out, static_cast<std::uint32_t>(s.x.size()));
-  for (double v : s.x) put(out, v);
+  put_doubles(out, s.x);
+  put_duals(out, s.duals);
 }
 
 bool deserialize(const char* data, std::size_t size, Solution& s) {
   Cursor c{data, data + size};
   std::int32_t status = 0, iterations = 0;
-  std::uint32_t n = 0;
   if (!c.get(status) || !c.get(iterations) || !c.get(s.objective) || !c.get(s.max_slack))
     return false;
-  if (!c.get_count(n, sizeof(double))) return false;
+  if (!c.get_doubles(s.x) || !c.get_duals(s.duals)) return false;
   s.status = status;
   s.iterations = iterations;
-  s.x.resize(n);
-  for (double& v : s.x)
-    if (!c.get(v)) return false;
   return c.p == c.end;
 }
 

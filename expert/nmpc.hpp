@@ -41,6 +41,14 @@ struct ObstacleShape {
   Vec3 b;  // cylinder: unused (zero); box: max corner m
 };
 
+// Ipopt's multipliers of the stage part of the problem (bounds of u, p, v and the dynamics rows);
+// the safety rows and their slacks change from tick to tick and are not kept.
+struct Duals {
+  std::vector<double> z_l;     // (9P) lower-bound multipliers in the variable layout, cost / bound unit
+  std::vector<double> z_u;     // (9P) upper-bound multipliers, cost / bound unit
+  std::vector<double> lambda;  // (6P) dynamics-row multipliers, stage by stage, cost / row unit
+};
+
 // Everything a solve depends on.
 struct Problem {
   Vec3 p0;                                  // m, own position x(t|t)
@@ -49,6 +57,7 @@ struct Problem {
   std::vector<NeighbourState> neighbours;   // nearest neighbours kept in the problem
   std::vector<ObstacleShape> obstacles;     // nearest obstacles kept in the problem
   std::vector<double> warm_u;               // (3P) initial controls, empty = all zero
+  Duals warm_duals;                         // initial multipliers, empty = Ipopt's cold start
 };
 
 struct Solution {
@@ -57,12 +66,16 @@ struct Solution {
   double objective = 0;
   std::vector<double> x;   // (9P) the optimal trajectory in the layout above, empty on crash
   double max_slack = 0;    // m^2, largest safety-row violation the optimum accepts
+  Duals duals;             // the optimum's multipliers (the next tick's warm start), empty on crash
   bool ok() const;         // solved (to tolerance or acceptable level) and finite
   Vec3 u(int l) const;     // m/s^2, l = 0 .. P-1
   Vec3 p(int l) const;     // m, l = 1 .. P
   Vec3 v(int l) const;     // m/s, l = 1 .. P
   static constexpr int kCrashed = -1000;
 };
+
+// Whether a solve of `p` starts from its warm multipliers (enabled and shaped for the horizon).
+bool warm_starts_duals(const ExpertConfig& cfg, const Problem& p);
 
 // Rolls controls out through the prediction model from (p0, v0) into the variable layout.
 std::vector<double> rollout(const ExpertConfig& cfg, const Vec3& p0, const Vec3& v0,

@@ -93,6 +93,34 @@ TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
   EXPECT_EQ(a.policy_failures, b.policy_failures);
 }
 
+// Along one forest flight (flown on the primal-only expert's commands), the expert that also
+// starts from the previous plan's multipliers needs fewer iterations for the same commands.
+TEST(ExpertPolicy, MultiplierWarmStartSavesIterationsNotAccuracy) {
+  const engine::Model m = forest();
+  ExpertConfig dual, primal;
+  primal.ipopt.warm_start_duals = false;
+  NmpcSolver sd(dual), sp(primal);
+  engine::Data d = engine::make_data(m, 1);
+  std::vector<WarmStart> wd(d.n), wp(d.n);
+  int iter_dual = 0, iter_primal = 0;
+  double worst = 0;
+  for (int t = 0; t < 40; ++t) {
+    engine::observe(m, d);
+    for (int i = 0; i < d.n; ++i) {
+      const Problem pp = make_problem(primal, m, d, i, wp[i]), pd = make_problem(dual, m, d, i, wd[i]);
+      EXPECT_TRUE(pp.warm_duals.lambda.empty());
+      EXPECT_EQ(pd.warm_duals.lambda.empty(), t == 0);
+      const Solution a = sp.solve(pp), b = sd.solve(pd);
+      if (t > 0) iter_primal += a.iterations, iter_dual += b.iterations;  // tick 0: both cold
+      d.action[i] = make_plan(primal, pp, a, wp[i]).command;
+      worst = std::max(worst, (make_plan(dual, pd, b, wd[i]).command - d.action[i]).norm());
+    }
+    engine::advance(m, d);
+  }
+  EXPECT_LT(iter_dual, 0.95 * iter_primal);
+  EXPECT_LT(worst, 0.01);  // m/s
+}
+
 TEST(ExpertPolicy, FailedSolvesBrakeAndAreCounted) {
   const engine::Model m = forest();
   ExpertConfig cfg;

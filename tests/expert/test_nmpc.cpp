@@ -201,12 +201,21 @@ TEST(Nmpc, SolveIsAPureFunctionOfItsInputs) {
   ASSERT_TRUE(sa.ok());
   EXPECT_EQ(sa.x, sb.x);
   EXPECT_EQ(sa.objective, sb.objective);
+  EXPECT_EQ(sa.duals.lambda, sb.duals.lambda);
+  Problem warm = p;  // likewise from warm multipliers, after a cold solve
+  warm.warm_duals = sa.duals;
+  ASSERT_TRUE(warm_starts_duals(cfg, warm));
+  const Solution wa = a.solve(warm), wb = b.solve(warm);
+  ASSERT_TRUE(wa.ok());
+  EXPECT_EQ(wa.x, wb.x);
+  EXPECT_EQ(wa.duals.z_l, wb.duals.z_l);
 }
 
 TEST(Nmpc, BinaryFormRoundTrips) {
   ExpertConfig cfg;
   Problem p = crowded_problem(cfg);
   p.neighbours[1].seen = false;
+  p.warm_duals = {{0.5, 0.25}, {1.5}, {-2.0, 3.0, 4.0}};
   std::vector<char> buf;
   serialize(p, buf);
   Problem q;
@@ -219,6 +228,9 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   EXPECT_EQ(q.obstacles[1].kind, ObstacleShape::kBox);
   EXPECT_EQ(q.obstacles[1].b, p.obstacles[1].b);
   EXPECT_EQ(q.warm_u, p.warm_u);
+  EXPECT_EQ(q.warm_duals.z_l, p.warm_duals.z_l);
+  EXPECT_EQ(q.warm_duals.z_u, p.warm_duals.z_u);
+  EXPECT_EQ(q.warm_duals.lambda, p.warm_duals.lambda);
   EXPECT_FALSE(deserialize(buf.data(), buf.size() - 1, q));  // truncated
   Solution s;
   s.status = 1;
@@ -226,6 +238,7 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   s.objective = 2.5;
   s.max_slack = 0.25;
   s.x = {1, 2, 3};
+  s.duals = {{0.125}, {}, {7.0, -8.0}};
   serialize(s, buf);
   Solution t;
   ASSERT_TRUE(deserialize(buf.data(), buf.size(), t));
@@ -233,6 +246,10 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   EXPECT_EQ(t.iterations, 7);
   EXPECT_EQ(t.max_slack, 0.25);
   EXPECT_EQ(t.x, s.x);
+  EXPECT_EQ(t.duals.z_l, s.duals.z_l);
+  EXPECT_TRUE(t.duals.z_u.empty());
+  EXPECT_EQ(t.duals.lambda, s.duals.lambda);
+  EXPECT_FALSE(deserialize(buf.data(), buf.size() - 1, t));  // truncated
 }
 
 }  // namespace
