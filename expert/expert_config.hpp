@@ -104,8 +104,8 @@ struct ExpertConfig {
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
-  // A constraint row at step l is dropped when even full acceleration cannot bring the pair
-  // within its safety distance plus this margin by then (fewer rows, same solution).
+  // A constraint row at step l is dropped when no admissible control (u and v bounds) can bring
+  // the pair within its safety distance plus this margin by then (fewer rows, same solution).
   double prune_margin = 0.5;      // m
   IpoptConfig ipopt;
   // Ipopt 3.11 with sequential MUMPS is not thread-safe: solves run in this many forked worker

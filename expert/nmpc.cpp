@@ -46,8 +46,8 @@ class NmpcTnlp : public Ipopt::TNLP {
   // scaled: the slack variables are t_k = penalty_k s_k (see is()); else s_k itself.
   NmpcTnlp(const ExpertConfig& cfg, const Problem& pr, bool scaled, Solution& out)
       : cfg_(cfg), pr_(pr), out_(out), P_(cfg.horizon), scaled_(scaled) {
+    build_bounds();  // build_rows() prunes with the velocity bounds
     build_rows();
-    build_bounds();
     const auto seen = std::count_if(pr.neighbours.begin(), pr.neighbours.end(),
                                     [](const NeighbourState& s) { return s.seen; });
     for (const NeighbourState& s : pr.neighbours)
@@ -332,31 +332,40 @@ class NmpcTnlp : public Ipopt::TNLP {
     return d2;
   }
 
-  // Keeps the rows that full acceleration could make active: the nominal (u = 0) position
-  // at step l is within the safety distance plus the reachable displacement plus a margin.
+  // Keeps the rows that some admissible control could make active: the box of positions
+  // reachable at step l is within the safety distance plus a margin. Per axis, the fastest
+  // (slowest) velocity sequence the bounds allow -- full acceleration until v_hi_ (v_lo_) --
+  // maximises (minimises) every p_l at once, p_{l+1} = p_l + dt (v_l + v_{l+1}) / 2.
   void build_rows() {
-    const double u_reach = 0.5 * std::sqrt(3.0) * cfg_.u_max;
+    const double dt = cfg_.dt, dv = dt * cfg_.u_max;
+    Vec3 p_lo = pr_.p0, p_hi = pr_.p0, v_lo = pr_.v0, v_hi = pr_.v0;
     for (int l = 1; l <= P_; ++l) {
-      const double t = l * cfg_.dt;
-      const Vec3 nominal = pr_.p0 + t * pr_.v0;
-      const double reach = u_reach * t * t + cfg_.prune_margin;
-      for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
-        const double d = (nominal - predicted(j, l)).norm();
-        if (d - reach <= cfg_.d_agent_safety)
+      for (int c = 0; c < 3; ++c) {
+        const double lo = std::max(v_lo_[l - 1][c], v_lo[c] - dv);
+        const double hi = std::min(v_hi_[l - 1][c], v_hi[c] + dv);
+        p_lo[c] += 0.5 * dt * (v_lo[c] + lo);
+        p_hi[c] += 0.5 * dt * (v_hi[c] + hi);
+        v_lo[c] = lo;
+        v_hi[c] = hi;
+      }
+      // Offset from the reachable box to a point (per axis, zero inside).
+      auto gap = [&](const Vec3& q) -> Vec3 {
+        return (p_lo - q).cwiseMax(q - p_hi).cwiseMax(0.0);
+      };
+      for (std::size_t j = 0; j < pr_.neighbours.size(); ++j)
+        if (gap(predicted(j, l)).norm() <= cfg_.d_agent_safety + cfg_.prune_margin)
           rows_.push_back({SafetyRow::kAgent, l, static_cast<int>(j),
                            cfg_.d_agent_safety * cfg_.d_agent_safety});
-      }
       for (std::size_t k = 0; k < pr_.obstacles.size(); ++k) {
         const ObstacleShape& o = pr_.obstacles[k];
         if (o.kind == ObstacleShape::kCylinder) {
-          const double d = std::hypot(nominal.x() - o.a.x(), nominal.y() - o.a.y()) - o.a.z();
+          const double d = gap(o.a).head<2>().norm() - o.a.z();
           const double clear = o.a.z() + cfg_.d_obs_safety;
-          if (d - reach <= cfg_.d_obs_safety)
+          if (d <= cfg_.d_obs_safety + cfg_.prune_margin)
             rows_.push_back({SafetyRow::kCylinder, l, static_cast<int>(k), clear * clear});
         } else {
-          Vec3 off;
-          const double d = std::sqrt(box_offset(o, nominal, off));
-          if (d - reach <= cfg_.d_obs_safety)
+          const Vec3 g = (o.a - p_hi).cwiseMax(p_lo - o.b).cwiseMax(0.0);  // box to box
+          if (g.norm() <= cfg_.d_obs_safety + cfg_.prune_margin)
             rows_.push_back({SafetyRow::kBox, l, static_cast<int>(k),
                              cfg_.d_obs_safety * cfg_.d_obs_safety});
         }

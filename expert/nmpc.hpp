@@ -13,7 +13,7 @@
 //                         (trees are taller than the flight altitude: horizontal distance)
 //   box (eq. 9):          sum_k max(0, lo_k - p_k, p_k - hi_k)^2 >= d_obs_safety^2
 //                         (squared distance to the box: C1, piecewise-constant Hessian)
-// Rows that full acceleration cannot make active within the horizon are pruned.
+// Rows that no admissible control (acceleration and velocity bounds) can make active are pruned.
 #pragma once
 
 #include <cstdint>
