@@ -21,7 +21,10 @@ struct IpoptConfig {
   int max_iter = 60;                  // iterations; hitting it is a failure (fallback)
   // s per solve, a guard only: a limit that binds makes results depend on the machine load.
   double max_cpu_time = 5.0;          // hitting it is a failure (fallback)
-  double mu_init = 1e-3;              // initial barrier parameter (small: warm starts)
+  // Initial barrier parameter, small for warm starts: 2e-4 starts near the final mu (tol / 11)
+  // and saves the 1e-3 stage (forest flight: 5.42 -> 4.52 iterations, commands within 0.004
+  // m/s; 5e-4 and 3e-4 put a start-up solve in another local optimum, 1e-4 takes 4.63).
+  double mu_init = 2e-4;
   double bound_push = 1e-6;           // keep the warm start close to its bounds
   double bound_frac = 1e-6;
   std::string mu_strategy = "monotone";  // monotone | adaptive
