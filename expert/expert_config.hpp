@@ -21,10 +21,19 @@ struct IpoptConfig {
   int max_iter = 60;                  // iterations; hitting it is a failure (fallback)
   // s per solve, a guard only: a limit that binds makes results depend on the machine load.
   double max_cpu_time = 5.0;          // hitting it is a failure (fallback)
-  double mu_init = 1e-3;              // initial barrier parameter (small: warm starts)
+  // Initial barrier parameter, small for warm starts: 2e-4 starts near the final mu (tol / 11)
+  // and saves the 1e-3 stage (forest flight: 5.42 -> 4.52 iterations, commands within 0.004
+  // m/s; 5e-4 and 3e-4 put a start-up solve in another local optimum, 1e-4 takes 4.63).
+  double mu_init = 2e-4;
   double bound_push = 1e-6;           // keep the warm start close to its bounds
   double bound_frac = 1e-6;
   std::string mu_strategy = "monotone";  // monotone | adaptive
+  // Start from the previous plan's multipliers shifted by a stage (Ipopt's warm_start_init_point,
+  // with bound_push / bound_frac also for the warm start's slacks): fewer iterations.
+  bool warm_start_duals = true;
+  // Smallest initial bound multiplier of a warm start; 1e-2: fewest iterations without moving
+  // the commands (1e-3 and 1e-1 land farther from the optimum in some forest problems).
+  double warm_start_mult_bound_push = 1e-2;
   // A failed solve is retried once with unscaled slack variables (see nmpc.cpp) and
   // mu_strategy adaptive: slower, but it converges where the first attempt stalls (drones
   // crossing head-on at a turn-around waypoint).
@@ -34,6 +43,10 @@ struct IpoptConfig {
   // factorisation that runs short is redone with more (same result).
   int mumps_mem_percent = 5;
   int print_level = 0;                // Ipopt console output, 0 = silent
+  // Iterative refinement steps of every KKT solve even when the first solve's residual is
+  // already small: Ipopt's 1 costs a MUMPS solve per iteration (18 % of a solve here) and
+  // changes the commands by 1e-13 m/s. Refinement still runs when the residual is large.
+  int min_refinement_steps = 0;
   template <class V>
   void visit(V& v) {
     v("tol", tol, Range{1e-12, 1});
@@ -47,10 +60,13 @@ struct IpoptConfig {
     v("bound_push", bound_push, Range{1e-12, 1});
     v("bound_frac", bound_frac, Range{1e-12, 0.5});
     v("mu_strategy", mu_strategy, Choices{{"monotone", "adaptive"}});
+    v("warm_start_duals", warm_start_duals);
+    v("warm_start_mult_bound_push", warm_start_mult_bound_push, Range{1e-12, 1});
     v("retry", retry);
     v("mumps_pivot_order", mumps_pivot_order, Range{0, 7});
     v("mumps_mem_percent", mumps_mem_percent, Range{0, 100000});
     v("print_level", print_level, Range{0, 12});
+    v("min_refinement_steps", min_refinement_steps, Range{0, 100});
   }
 };
 
@@ -91,8 +107,8 @@ struct ExpertConfig {
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
-  // A constraint row at step l is dropped when even full acceleration cannot bring the pair
-  // within its safety distance plus this margin by then (fewer rows, same solution).
+  // A constraint row at step l is dropped when no admissible control (u and v bounds) can bring
+  // the pair within its safety distance plus this margin by then (fewer rows, same solution).
   double prune_margin = 0.5;      // m
   IpoptConfig ipopt;
   // Ipopt 3.11 with sequential MUMPS is not thread-safe: solves run in this many forked worker
