@@ -2,11 +2,11 @@
 #   swarmsim train experiments/dagger_street.yaml --out runs/dagger_street
 # then: swarmsim eval experiments/street.yaml --policy student:runs/dagger_street/student.weights
 experiment: street.yaml
-# Frames as in the experiment (gray 480x240, depth 224x224 that the student pools to 32x32).
+# Frames as in the experiment (gray 720x240, depth 224x224 that the student pools to 32x32).
 set:
   - sim.t_max=60       # s, collection episodes end at success or here
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19)
-iterations: 2           # DAgger collection rounds with the student after the expert rollouts
+iterations: 3           # DAgger collection rounds with the student after the expert rollouts
 initial_episodes: 10    # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
 episodes: 10            # episodes per DAgger iteration
 parallel_episodes: 10

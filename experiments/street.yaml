@@ -6,13 +6,14 @@ policy: flocking
 sim:
   t_max: 100.0
 # N_i(t) of eq. (1) is the 120 deg sector ahead (fov.omega_deg): the expert's separation (eq. 4)
-# reacts to those drones only. Its safety rows (eq. 8) cover every drone within R
-# (expert.safety_neighbours: range), beside it too, so the student's gray camera, the one it
-# detects drones on, is a 240 deg cylindrical view (0.5 deg per pixel, +-46 deg vertically): with
-# a 120 deg camera the students flew into drones beside them that they could not see.
+# reacts to those drones only. Its safety rows (eq. 8) cover every drone within R, beside and
+# behind it too (expert.safety_neighbours: range), so the gray camera the student detects drones
+# on is a 360 deg cylindrical panorama (0.5 deg per pixel, +-46 deg vertically). Students with a
+# 120 deg camera flew into drones beside them, with 240 deg into drones cutting in from behind
+# at the turns (experiments/README.md, "DAgger students").
 sensors:
   gray:
     projection: cylindrical
-    hfov_deg: 240
-    width: 480
+    hfov_deg: 360
+    width: 720
     height: 240

@@ -202,6 +202,24 @@ TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
   EXPECT_FALSE(in_fov(m, d, 0, 1));  // N_i(t) keeps its own sector (fov.omega_deg)
 }
 
+// 360 deg: a drone right behind straddles the seam at +-180 deg and shows at both edges.
+TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.gray = {360, 120, 360.0, "cylindrical"};
+  const Model m = compile(cfg, row_scene(2), true);
+  Data d = make_data(m, 1);
+  d.pos[1] = {-3.0, 0.0, 5.0};
+  place(m, d, 0, {0.0, 0.0, 5.0});
+  render_agent(m, d, 0);
+  detect_agent(m, d, 0);
+  std::vector<int> ids;
+  render_drone_ids(m, d, 0, ids);
+  const int W = cfg.sensors.gray.width, mid = W * (cfg.sensors.gray.height / 2);
+  EXPECT_EQ(ids[mid], 1);          // leftmost column of the middle row
+  EXPECT_EQ(ids[mid + W - 1], 1);  // rightmost
+  EXPECT_EQ(d.detection_count[0], 2);
+}
+
 TEST(Render, PinholeWiderThan170DegIsAConfigError) {
   EngineConfig cfg = small_config();
   cfg.sensors.gray.hfov_deg = 200;
