@@ -47,6 +47,13 @@ Vec3 ray_dir(const CameraRays& c, int px, int py) {
          v * Vec3(c.up[0], c.up[1], c.up[2]);
 }
 
+// p in the camera's frame: (along right, along up, along fwd), metres from the camera centre.
+Vec3 in_camera(const CameraRays& c, const Vec3& p) {
+  const Vec3 rel = p - Vec3(c.org[0], c.org[1], c.org[2]);
+  return {rel.dot(Vec3(c.right[0], c.right[1], c.right[2])), rel.dot(Vec3(c.up[0], c.up[1], c.up[2])),
+          rel.dot(Vec3(c.fwd[0], c.fwd[1], c.fwd[2]))};
+}
+
 const float* depth_of(const Model& m, const Data& d, int i) {
   return d.depth.data() + static_cast<std::size_t>(i) * m.cfg.sensors.depth.width * m.cfg.sensors.depth.height;
 }
@@ -141,10 +148,8 @@ TEST(Render, DroneInFrontAppearsAtItsProjectionAndIsDetected) {
   render_agent(m, d, 0);
   detect_agent(m, d, 0);
   const CameraRays c = gray_camera(m, d, 0);
-  const Vec3 rel = d.pos[1] - Vec3(c.org[0], c.org[1], c.org[2]);
-  const Vec3 fwd(c.fwd[0], c.fwd[1], c.fwd[2]), right(c.right[0], c.right[1], c.right[2]),
-      up(c.up[0], c.up[1], c.up[2]);
-  const double u = rel.dot(right) / rel.dot(fwd), v = rel.dot(up) / rel.dot(fwd);
+  const Vec3 q = in_camera(c, d.pos[1]);
+  const double u = q.x() / q.z(), v = q.y() / q.z();
   const double px = (u + c.u_max) / c.du, py = (c.v_max - v) / c.dv;  // continuous pixel coords
   const int W = c.width, H = c.height;
   const std::uint8_t drone = static_cast<std::uint8_t>(std::lround(m.scene.albedo[kDroneMaterial] * 255));
@@ -153,7 +158,7 @@ TEST(Render, DroneInFrontAppearsAtItsProjectionAndIsDetected) {
   const float* box = d.detections.data();
   EXPECT_NEAR(box[0] * W, px, 1.0);
   EXPECT_NEAR(box[1] * H, py, 1.0);
-  const double diameter_px = 2 * m.cfg.quad.r_body / rel.dot(fwd) / c.du;
+  const double diameter_px = 2 * m.cfg.quad.r_body / q.z() / c.du;
   EXPECT_NEAR(box[2] * W, diameter_px, 2.0);
   EXPECT_NEAR(box[3] * H, diameter_px, 2.0);
 
@@ -184,13 +189,10 @@ TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
   render_agent(m, d, 0);
   detect_agent(m, d, 0);
   const CameraRays c = gray_camera(m, d, 0);
-  const Vec3 rel = d.pos[1] - Vec3(c.org[0], c.org[1], c.org[2]);
-  const Vec3 fwd(c.fwd[0], c.fwd[1], c.fwd[2]), right(c.right[0], c.right[1], c.right[2]),
-      up(c.up[0], c.up[1], c.up[2]);
-  const double x = rel.dot(right), z = rel.dot(fwd), rho = std::hypot(x, z);
-  const double az = std::atan2(x, z);
+  const Vec3 q = in_camera(c, d.pos[1]);
+  const double rho = std::hypot(q.x(), q.z()), az = std::atan2(q.x(), q.z());
   ASSERT_NEAR(az, -M_PI / 2, 0.05);
-  const double px = (az + c.u_max) / c.du, py = (c.v_max - rel.dot(up) / rho) / c.dv;
+  const double px = (az + c.u_max) / c.du, py = (c.v_max - q.y() / rho) / c.dv;
   const int W = c.width, H = c.height;
   ASSERT_EQ(d.detection_count[0], 1);
   const float* box = d.detections.data();
