@@ -213,11 +213,13 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
                   0, cam.width - 1, 0, cam.height - 1, j};
     if (cam.tnear > 0) {
       const double tn = std::max(t - rad, double(cam.tnear)), tf = t + rad;
-      double u0 = std::min((x - rad) / tn, (x - rad) / tf), u1 = std::max((x + rad) / tn, (x + rad) / tf);
+      double u0, u1;
       if (cam.cylindrical) {  // azimuth interval of the sphere's disc in the fwd-right plane
         const double az = std::atan2(x, z), half = std::asin(std::min(1.0, rad / rho));
         u0 = az - half, u1 = az + half;
         if (rad >= rho || u0 < -M_PI || u1 > M_PI) u0 = -cam.u_max, u1 = cam.u_max;  // wraps around
+      } else {
+        u0 = std::min((x - rad) / tn, (x - rad) / tf), u1 = std::max((x + rad) / tn, (x + rad) / tf);
       }
       const double v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
       // Pixel centres: u(px) = (px + 0.5) du - u_max, v(py) = v_max - (py + 0.5) dv.

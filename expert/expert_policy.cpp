@@ -9,23 +9,17 @@ namespace swarmsim::expert {
 
 namespace {
 
-// The previous controls advanced by one tick; the last step holds zero acceleration.
-std::vector<double> shifted(const std::vector<double>& u) {
-  std::vector<double> s(u.size(), 0.0);
-  if (u.size() > 3) std::copy(u.begin() + 3, u.end(), s.begin());
-  return s;
-}
-
-// Per-stage values (`stride` per stage) advanced by one tick; the last stage repeats its
-// predecessor (the multipliers of a stage change slowly along the horizon).
-std::vector<double> shifted_stages(const std::vector<double>& v, std::size_t stride) {
+// Per-stage values (`stride` per stage) advanced by one tick. The last stage repeats its
+// predecessor (multipliers change slowly along the horizon) or, for controls, holds zero.
+std::vector<double> shifted(const std::vector<double>& v, std::size_t stride, bool repeat_last) {
   std::vector<double> s(v);
   if (v.size() > stride) std::copy(v.begin() + stride, v.end(), s.begin());
+  if (!repeat_last) std::fill(s.end() - std::min(stride, s.size()), s.end(), 0.0);
   return s;
 }
 
 Duals shifted(const Duals& d) {
-  return {shifted_stages(d.z_l, 9), shifted_stages(d.z_u, 9), shifted_stages(d.lambda, 6)};
+  return {shifted(d.z_l, 9, true), shifted(d.z_u, 9, true), shifted(d.lambda, 6, true)};
 }
 
 Plan plan_from(const ExpertConfig& cfg, const std::vector<double>& x, bool solved) {
@@ -97,7 +91,7 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
     if (static_cast<int>(refs.size()) > cfg.max_obstacles) refs.resize(cfg.max_obstacles);
     for (const engine::ObstacleRef& r : refs) pr.obstacles.push_back(shape_of(m.scene, r));
   }
-  if (!warm.u.empty()) pr.warm_u = shifted(warm.u);
+  if (!warm.u.empty()) pr.warm_u = shifted(warm.u, 3, false);
   if (cfg.ipopt.warm_start_duals) pr.warm_duals = shifted(warm.duals);
   return pr;
 }
