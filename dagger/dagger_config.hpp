@@ -46,6 +46,10 @@ struct DaggerConfig {
   int epochs = 20;                 // training epochs per round (replaces student.train.epochs)
   // Each round continues from the previous round's weights (normalisation kept); false: fresh.
   bool warm_start = true;
+  // Loss weight of the agent-steps where the expert took over from the student (rounds >= 1),
+  // and of the takeover_lead seconds before each: the close calls the student handles worst.
+  double takeover_weight = 1;
+  double takeover_lead = 0;        // s
   MixConfig mix;
   template <class V>
   void visit(V& v) {
@@ -58,6 +62,8 @@ struct DaggerConfig {
     v("parallel_episodes", parallel_episodes, Range{1, 4096});
     v("epochs", epochs, Range{1, 1e6});
     v("warm_start", warm_start);
+    v("takeover_weight", takeover_weight, Range{0, 1e6});
+    v("takeover_lead", takeover_lead, Range{0, 60});
     v("mix", mix);
   }
 };

@@ -325,13 +325,27 @@ IterationData read_iteration(const std::string& path) {
   return data;
 }
 
-std::vector<policies::Sequence> load_sequences(const std::string& dir, int last) {
+void weigh_takeovers(Demo& d, int iteration, const TakeoverWeighting& w) {
+  d.seq.weight.clear();
+  if (iteration == 0 || w.weight == 1) return;
+  const int T = d.seq.ticks;
+  d.seq.weight.assign(T, 1.0f);
+  for (int t = 0; t < T; ++t)
+    if (d.executed_expert[t])
+      for (int u = std::max(0, t - w.lead_ticks); u <= t; ++u) d.seq.weight[u] = float(w.weight);
+}
+
+std::vector<policies::Sequence> load_sequences(const std::string& dir, int last,
+                                               const TakeoverWeighting& w) {
   std::vector<policies::Sequence> out;
   for (int k = 0; k <= last; ++k) {
     IterationData data = read_iteration(iteration_file(dir, k));
     if (data.iteration != k)
       throw ConfigError(iteration_file(dir, k) + ": holds iteration " + std::to_string(data.iteration));
-    for (Demo& d : data.demos) out.push_back(std::move(d.seq));
+    for (Demo& d : data.demos) {
+      weigh_takeovers(d, k, w);
+      out.push_back(std::move(d.seq));
+    }
   }
   return out;
 }

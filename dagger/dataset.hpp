@@ -40,7 +40,18 @@ void write_iteration(const std::string& dir, const IterationData& data);
 // checksum mismatch) is an engine::ConfigError naming the file.
 IterationData read_iteration(const std::string& file);
 
+// Extra loss weight on the agent-steps where the expert took over from the student.
+struct TakeoverWeighting {
+  double weight = 1;   // loss weight of a takeover tick (1 = plain eq. 11)
+  int lead_ticks = 0;  // ticks before each takeover that get the weight too
+};
+
+// Sets d.seq.weight from d.executed_expert: `weight` on every takeover tick of a student round
+// (iteration >= 1; iteration 0 is all expert) and on the lead_ticks before it, 1 elsewhere.
+void weigh_takeovers(Demo& d, int iteration, const TakeoverWeighting& w);
+
 // The training sequences of iterations 0 .. last, in iteration then (episode, agent) order.
-std::vector<policies::Sequence> load_sequences(const std::string& dir, int last);
+std::vector<policies::Sequence> load_sequences(const std::string& dir, int last,
+                                               const TakeoverWeighting& w = {});
 
 }  // namespace swarmsim::dagger

@@ -1,6 +1,7 @@
 #include "dagger/training_loop.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -122,8 +123,10 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
   std::vector<policies::Sequence> aggregate;
   std::optional<policies::Weights> weights;
   long long samples = 0;
+  const TakeoverWeighting takeovers{dc.takeover_weight,
+                                    int(std::lround(dc.takeover_lead / s.model->cfg.sim.dt_control))};
   if (ckpt.rounds_done > 0) {
-    aggregate = load_sequences(out, std::min(ckpt.rounds_done - 1, dc.iterations));
+    aggregate = load_sequences(out, std::min(ckpt.rounds_done - 1, dc.iterations), takeovers);
     for (const auto& q : aggregate) samples += q.ticks;
   }
   if (!ckpt.weights.empty()) {
@@ -181,6 +184,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
       data.demos = std::move(got.demos);
       write_iteration(out, data);
       for (auto& demo : data.demos) {
+        weigh_takeovers(demo, r, takeovers);
         samples += demo.seq.ticks;
         aggregate.push_back(std::move(demo.seq));
       }

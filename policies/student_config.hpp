@@ -61,7 +61,8 @@ struct StudentConfig {
   int depth_width = 32;             // px
   std::string depth_pool = "min";   // min keeps the nearest obstacle of a block; mean averages
   double leaky_slope = 0.01;        // LeakyReLU negative slope in the branches and the head
-  std::vector<int> det_layers{32, 64, 128, 128};  // per-box shared layers (then masked mean pool)
+  std::vector<int> det_layers{32, 64, 128, 128};  // per-box shared layers
+  std::string det_pool = "mean";    // mean | sum | max of the per-box features over a frame's boxes
   int det_fc = 128;                 // detection branch output features
   int depth_stem = 16;              // channels of the 3x3 stride-2 stem convolution
   std::vector<int> depth_blocks{32, 32};  // depthwise-separable blocks (3x3 dw stride 2 + 1x1 pw)
@@ -84,6 +85,7 @@ struct StudentConfig {
     v("depth_pool", depth_pool, Choices{{"min", "mean"}});
     v("leaky_slope", leaky_slope, Range{0, 1});
     v("det_layers", det_layers, Range{1, 4096});
+    v("det_pool", det_pool, Choices{{"mean", "sum", "max"}});
     v("det_fc", det_fc, Range{1, 4096});
     v("depth_stem", depth_stem, Range{1, 1024});
     v("depth_blocks", depth_blocks, Range{1, 1024});

@@ -221,22 +221,39 @@ void LayerNorm::backward(const T* p, T* g, const Mat<T>& xhat, const RowVec<T>& 
 
 // ---- pooling and reshapes ----
 template <class T>
-void segment_mean(const Mat<T>& x, const std::vector<int>& offsets, Mat<T>& y) {
+void segment_pool(Pool mode, const Mat<T>& x, const std::vector<int>& offsets, Mat<T>& y) {
   const int groups = static_cast<int>(offsets.size()) - 1;
   y.setZero(x.rows(), groups);
   for (int gi = 0; gi < groups; ++gi) {
     const int n = offsets[gi + 1] - offsets[gi];
-    if (n > 0) y.col(gi) = x.middleCols(offsets[gi], n).rowwise().sum() / T(n);
+    if (n == 0) continue;
+    const auto cols = x.middleCols(offsets[gi], n);
+    switch (mode) {
+      case Pool::kMean: y.col(gi) = cols.rowwise().sum() / T(n); break;
+      case Pool::kSum: y.col(gi) = cols.rowwise().sum(); break;
+      case Pool::kMax: y.col(gi) = cols.rowwise().maxCoeff(); break;
+    }
   }
 }
 
 template <class T>
-void segment_mean_backward(const Mat<T>& dy, const std::vector<int>& offsets, Mat<T>& dx) {
+void segment_pool_backward(Pool mode, const Mat<T>& x, const Mat<T>& dy,
+                           const std::vector<int>& offsets, Mat<T>& dx) {
   const int groups = static_cast<int>(offsets.size()) - 1;
-  dx.resize(dy.rows(), offsets.back());
+  dx.setZero(dy.rows(), offsets.back());
   for (int gi = 0; gi < groups; ++gi) {
-    const int n = offsets[gi + 1] - offsets[gi];
-    for (int k = offsets[gi]; k < offsets[gi + 1]; ++k) dx.col(k) = dy.col(gi) / T(n);
+    const int first = offsets[gi], n = offsets[gi + 1] - first;
+    if (n == 0) continue;
+    if (mode == Pool::kMax) {
+      for (Eigen::Index r = 0; r < dy.rows(); ++r) {
+        Eigen::Index k = 0;
+        x.row(r).segment(first, n).maxCoeff(&k);
+        dx(r, first + k) = dy(r, gi);
+      }
+      continue;
+    }
+    const T scale = mode == Pool::kMean ? T(1) / T(n) : T(1);
+    for (int k = first; k < first + n; ++k) dx.col(k) = dy.col(gi) * scale;
   }
 }
 
@@ -300,8 +317,9 @@ void unflatten_positions(const Mat<T>& y, int positions, Mat<T>& x) {
       const;                                                                                     \
   template void LayerNorm::backward<T>(const T*, T*, const Mat<T>&, const RowVec<T>&,            \
                                        const Mat<T>&, Mat<T>&) const;                            \
-  template void segment_mean<T>(const Mat<T>&, const std::vector<int>&, Mat<T>&);                \
-  template void segment_mean_backward<T>(const Mat<T>&, const std::vector<int>&, Mat<T>&);       \
+  template void segment_pool<T>(Pool, const Mat<T>&, const std::vector<int>&, Mat<T>&);          \
+  template void segment_pool_backward<T>(Pool, const Mat<T>&, const Mat<T>&,                     \
+                                         const std::vector<int>&, Mat<T>&);                      \
   template void image_to_width_sequence<T>(const Mat<T>&, const ImageShape&, int, Mat<T>&);      \
   template void width_sequence_to_image<T>(const Mat<T>&, const ImageShape&, int, Mat<T>&);      \
   template void flatten_positions<T>(const Mat<T>&, int, Mat<T>&);                               \

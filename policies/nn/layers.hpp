@@ -158,12 +158,17 @@ struct LayerNorm {
                 Mat<T>& dx) const;
 };
 
-// Mean of each group of columns (group g = columns [offsets[g], offsets[g+1])); an empty group
-// gives zeros. Pools the per-box features over a frame's valid boxes.
+// How the per-box features of a frame are pooled into one vector: mean, sum or max per feature.
+enum class Pool { kMean, kSum, kMax };
+
+// Pools each group of columns (group g = columns [offsets[g], offsets[g+1])) per row; an empty
+// group gives zeros. Max takes the first of equal maxima, and its backward (which reads x again
+// to find them) routes each gradient to that column only.
 template <class T>
-void segment_mean(const Mat<T>& x, const std::vector<int>& offsets, Mat<T>& y);
+void segment_pool(Pool mode, const Mat<T>& x, const std::vector<int>& offsets, Mat<T>& y);
 template <class T>
-void segment_mean_backward(const Mat<T>& dy, const std::vector<int>& offsets, Mat<T>& dx);
+void segment_pool_backward(Pool mode, const Mat<T>& x, const Mat<T>& dy,
+                           const std::vector<int>& offsets, Mat<T>& dx);
 
 // Permutes a (c x frames*h*w) map into width sequences (h*c x w*frames) for a Conv1D along the
 // image width: row = row_in_image*c + channel, column = col_in_image*frames + frame.

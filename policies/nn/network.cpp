@@ -69,6 +69,7 @@ Network::Network(const StudentConfig& cfg, double v_max) : cfg_(cfg), v_max_(v_m
   auto linear_init = [&](const Linear& l, double gain) { add_init(l.w, l.fan_in() * l.out, l.fan_in(), gain); };
 
   det_ = make_mlp(kBoxSize, cfg.det_layers, a);
+  det_pool_ = cfg.det_pool == "sum" ? Pool::kSum : cfg.det_pool == "max" ? Pool::kMax : Pool::kMean;
   det_fc_ = Linear(det_.empty() ? kBoxSize : det_.back().out, cfg.det_fc, a);
 
   depth_in_ = {1, cfg.depth_height, cfg.depth_width};
@@ -176,9 +177,9 @@ template <class T>
 void Network::encode(const T* p, const Inputs<T>& in, Tape<T>& t) const {
   const T slope = T(cfg_.leaky_slope);
   const int n = in.columns;
-  // Detections: shared layers on every valid box, mean over each frame's boxes.
+  // Detections: shared layers on every valid box, pooled over each frame's boxes.
   mlp_forward(p, det_, in.boxes, slope, t.det);
-  segment_mean(det_.empty() ? in.boxes : t.det.back(), in.box_offsets, t.det_pool);
+  segment_pool(det_pool_, det_.empty() ? in.boxes : t.det.back(), in.box_offsets, t.det_pool);
   det_fc_.forward(p, t.det_pool, t.det_out);
   leaky_relu(t.det_out, slope);
   // Depth.
@@ -250,7 +251,7 @@ void Network::encode_backward(const T* p, T* g, const Inputs<T>& in, Tape<T>& t,
   det_fc_.backward(p, g, t.det_pool, d, &dx);
   if (!det_.empty()) {
     Mat<T> dboxes;
-    segment_mean_backward(dx, in.box_offsets, dboxes);
+    segment_pool_backward(det_pool_, t.det.back(), dx, in.box_offsets, dboxes);
     if (dboxes.cols() > 0) mlp_backward(p, g, det_, in.boxes, slope, t.det, std::move(dboxes), nullptr);
   }
 }

@@ -1,5 +1,5 @@
 // The student network of paper 2.1 / DESIGN.md section 7 on the layers of nn/layers.hpp:
-//   detections -> per-box shared layers -> mean over the frame's valid boxes -> FC
+//   detections -> per-box shared layers -> mean, sum or max over the frame's valid boxes -> FC
 //   depth      -> 3x3 stride-2 stem -> depthwise-separable blocks -> 1-D conv along the width -> FC
 //   IMU        -> MLP -> FC
 //   concat per tick -> TCN of residual TemporalBlocks (causal dilated conv, LayerNorm, ReLU,
@@ -117,6 +117,7 @@ class Network {
   double v_max_;
   ImageShape depth_in_;
   std::vector<Linear> det_;
+  Pool det_pool_ = Pool::kMean;
   Linear det_fc_;
   Conv2D stem_;
   std::vector<DepthwiseConv2D> dw_;

@@ -24,6 +24,8 @@ struct Sequence {
   std::vector<float> depth;          // (ticks * depth_height * depth_width) m, pooled
   std::vector<float> imu;            // (ticks * engine::kImuSize) see engine::kImuSize
   std::vector<float> actions;        // (ticks * 3) m/s, expert labels
+  std::vector<float> weight;         // (ticks) loss weight of each tick; empty = 1 everywhere
+  float weight_at(int tick) const { return weight.empty() ? 1.0f : weight[tick]; }
   // Appends one tick; `depth_pooled` has depth_height * depth_width values.
   void push_back(std::span<const float> boxes, int count, std::span<const float> depth_pooled,
                  std::span<const float> imu_tick, const engine::Vec3& action);

@@ -98,11 +98,13 @@ double Trainer::task_loss(std::span<const Sequence> data, std::span<const Chunk>
     const Chunk& c = task[s];
     for (int t = c.context; t < c.context + c.ticks; ++t) {
       const int col = t * S + s;
-      const float* label = data[c.seq].actions.data() + std::size_t(c.start - c.context + t) * 3;
+      const int tick = c.start - c.context + t;
+      const float* label = data[c.seq].actions.data() + std::size_t(tick) * 3;
+      const double w = data[c.seq].weight_at(tick);
       for (int k = 0; k < nn::kActionSize; ++k) {
         const double diff = double(tape.out(k, col)) - label[k];
-        loss += l1 ? std::abs(diff) : diff * diff;
-        dout(k, col) = float(scale * (l1 ? (diff > 0) - (diff < 0) : 2 * diff));
+        loss += w * (l1 ? std::abs(diff) : diff * diff);
+        dout(k, col) = float(scale * w * (l1 ? (diff > 0) - (diff < 0) : 2 * diff));
       }
     }
   }
@@ -125,6 +127,14 @@ long long loss_ticks(std::span<const Trainer::Chunk> cs) {
   for (const auto& c : cs) n += c.ticks;
   return n;
 }
+
+// Sum of the loss weights of the chunks' loss ticks, in chunk order.
+double loss_weight(std::span<const Sequence> data, std::span<const Trainer::Chunk> cs) {
+  double w = 0;
+  for (const auto& c : cs)
+    for (int t = c.start; t < c.start + c.ticks; ++t) w += data[c.seq].weight_at(t);
+  return w;
+}
 }  // namespace
 
 double Trainer::mean_loss(std::span<const Sequence> data, std::span<const Chunk> all,
@@ -136,8 +146,8 @@ double Trainer::mean_loss(std::span<const Sequence> data, std::span<const Chunk>
   for (int i = 0; i < int(tasks.size()); ++i)
     loss[i] = task_loss(data, tasks[i], false, 0, 0, nullptr, tapes[omp_get_thread_num()]);
   const double total = std::accumulate(loss.begin(), loss.end(), 0.0);  // task order
-  const long long n = loss_ticks(all);
-  return n ? total / double(n) : 0.0;
+  const double w = loss_weight(data, all);
+  return w > 0 ? total / w : 0.0;
 }
 
 double Trainer::evaluate(std::span<const Sequence> data, int threads) const {
@@ -200,7 +210,7 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads) {
       const std::span<const Chunk> batch =
           std::span(order).subspan(b0, std::min<std::size_t>(tc.batch_chunks, order.size() - b0));
       const auto tasks = split_tasks(batch, tc.task_chunks);
-      const double scale = 1.0 / double(loss_ticks(batch));
+      const double scale = 1.0 / std::max(loss_weight(data, batch), 1e-12);
       std::vector<double> loss(tasks.size());
 #pragma omp parallel for num_threads(threads) schedule(dynamic)
       for (int i = 0; i < int(tasks.size()); ++i) {
@@ -230,7 +240,7 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads) {
         w_.params[k] -= step * m[k] / (std::sqrt(v[k]) + eps);
       }
     }
-    rep.train_loss.push_back(epoch_loss / double(loss_ticks(train_chunks)));
+    rep.train_loss.push_back(epoch_loss / std::max(loss_weight(data, train_chunks), 1e-12));
     const double val = val_chunks.empty() ? rep.train_loss.back() : mean_loss(data, val_chunks, threads);
     rep.val_loss.push_back(val);
     rep.epochs = epoch + 1;

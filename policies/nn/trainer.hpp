@@ -20,8 +20,8 @@ namespace swarmsim::policies {
 struct TrainReport {
   int epochs = 0;                   // epochs run (early stop may cut them short)
   int best_epoch = -1;              // epoch whose weights were kept
-  std::vector<double> train_loss;   // (epochs) mean loss per agent-step, dropout on
-  std::vector<double> val_loss;     // (epochs) mean loss per agent-step, dropout off
+  std::vector<double> train_loss;   // (epochs) weighted mean loss per agent-step, dropout on
+  std::vector<double> val_loss;     // (epochs) weighted mean loss per agent-step, dropout off
   long long samples = 0;            // loss-carrying agent-steps trained on
   double seconds = 0;               // wall time of the training epochs
 };
@@ -42,7 +42,7 @@ class Trainer {
   // weights of the best validation epoch. `threads` OpenMP threads; the result does not depend
   // on it.
   TrainReport fit(std::span<const Sequence> data, int threads);
-  // Mean loss per agent-step with dropout off.
+  // Mean loss per agent-step (weighted by Sequence::weight) with dropout off.
   double evaluate(std::span<const Sequence> data, int threads) const;
   // Network outputs (ticks * 3, m/s) of one whole sequence, dropout off.
   std::vector<float> predict(const Sequence& s) const;

@@ -93,18 +93,19 @@ def student_forward(cfg, v_max, stats, P, det, counts, depth, imu):
     imu = torch.tensor(imu).permute(1, 0, 2).reshape(T * S, IMU).double()
     N = T * S
 
-    # Detections: shared layers per valid box, mean over the frame's boxes (0 when none).
+    # Detections: shared layers per valid box, pooled over the frame's boxes (0 when none).
     layers, i = [], 4
     for o in cfg["det_layers"]:
         layers.append(P.linear(i, o))
         i = o
     det_fc = P.linear(i, cfg["det_fc"])
+    pool = {"mean": lambda x: x.mean(0), "sum": lambda x: x.sum(0), "max": lambda x: x.max(0).values}[cfg["det_pool"]]
     pooled = []
     for c in range(N):
         x = det[c, :counts[c]]
         for w, b in layers:
             x = leaky(x @ w.t() + b)
-        pooled.append(x.mean(0) if counts[c] > 0 else torch.zeros(i, dtype=torch.float64))
+        pooled.append(pool(x) if counts[c] > 0 else torch.zeros(i, dtype=torch.float64))
     f_det = leaky(torch.stack(pooled) @ det_fc[0].t() + det_fc[1])
 
     # Depth: stem, depthwise-separable blocks, 1-D conv along the width, FC.

@@ -101,6 +101,18 @@ TEST(Dataset, AppendKeepsEarlierIterationsAndOrder) {
   EXPECT_EQ(load_sequences(dir.string(), 0).size(), a.demos.size());
 }
 
+TEST(Dataset, TakeoversAreWeightedInStudentRoundsOnly) {
+  // executed_expert is set on ticks 0, 3, 6 (see make_iteration).
+  const fs::path dir = fresh_dir("dataset_takeovers");
+  write_iteration(dir.string(), make_iteration(0, 1, 1, 8));
+  write_iteration(dir.string(), make_iteration(1, 1, 1, 8));
+  const auto seqs = load_sequences(dir.string(), 1, {4.0, 1});
+  ASSERT_EQ(seqs.size(), 2u);
+  EXPECT_TRUE(seqs[0].weight.empty());  // iteration 0: the expert flew everything
+  EXPECT_EQ(seqs[1].weight, (std::vector<float>{4, 1, 4, 4, 1, 4, 4, 1}));
+  EXPECT_TRUE(load_sequences(dir.string(), 1)[1].weight.empty());  // weight 1: plain eq. 11
+}
+
 // Expects a ConfigError whose message names `file`.
 void expect_reported(const std::function<void()>& f, const std::string& file) {
   try {

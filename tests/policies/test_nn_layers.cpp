@@ -180,16 +180,34 @@ TEST(NnLayers, LayerNorm) {
                   });
 }
 
-TEST(NnLayers, SegmentMeanWithEmptyGroups) {
+class SegmentPool : public ::testing::TestWithParam<Pool> {};
+
+TEST_P(SegmentPool, GradientWithEmptyGroups) {
   const std::vector<int> offsets{0, 2, 2, 5};
+  const Pool mode = GetParam();
   check_gradients({}, random_matrix(3, 5, 14),
-                  [&](const double*, const M& x, M& y) { segment_mean(x, offsets, y); },
-                  [&](const double*, double*, const M&, const M& dy, M* dx) {
-                    segment_mean_backward(dy, offsets, *dx);
+                  [&](const double*, const M& x, M& y) { segment_pool(mode, x, offsets, y); },
+                  [&](const double*, double*, const M& x, const M& dy, M* dx) {
+                    segment_pool_backward(mode, x, dy, offsets, *dx);
                   });
   M y;
-  segment_mean(random_matrix(3, 5, 14), offsets, y);
+  segment_pool(mode, random_matrix(3, 5, 14), offsets, y);
   EXPECT_EQ(y.col(1).norm(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(NnLayers, SegmentPool, ::testing::Values(Pool::kMean, Pool::kSum, Pool::kMax));
+
+TEST(NnLayers, SegmentPoolValues) {
+  M x(1, 3);
+  x << 1, -4, 2;
+  const std::vector<int> offsets{0, 3};
+  M y;
+  segment_pool(Pool::kMean, x, offsets, y);
+  EXPECT_DOUBLE_EQ(y(0, 0), -1.0 / 3);
+  segment_pool(Pool::kSum, x, offsets, y);
+  EXPECT_DOUBLE_EQ(y(0, 0), -1.0);
+  segment_pool(Pool::kMax, x, offsets, y);
+  EXPECT_DOUBLE_EQ(y(0, 0), 2.0);
 }
 
 TEST(NnLayers, ReshapesAreInversePermutations) {

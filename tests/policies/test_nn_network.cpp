@@ -49,8 +49,11 @@ TEST(NnNetwork, DefaultArchitecture) {
   EXPECT_GT(net.macs_per_step(8), net.macs_per_step(0));
 }
 
-TEST(NnNetwork, GradientMatchesFiniteDifferences) {
+class NnNetworkPool : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(NnNetworkPool, GradientMatchesFiniteDifferences) {
   StudentConfig cfg = tiny_config();
+  cfg.det_pool = GetParam();
   const nn::Network net(cfg, 2.0);
   std::vector<double> p(net.size());
   net.init(3, p.data());
@@ -87,6 +90,8 @@ TEST(NnNetwork, GradientMatchesFiniteDifferences) {
   }
   EXPECT_GT(nonzero, 100);
 }
+
+INSTANTIATE_TEST_SUITE_P(NnNetwork, NnNetworkPool, ::testing::Values("mean", "sum", "max"));
 
 TEST(NnNetwork, StepByStepEqualsWholeSequence) {
   const StudentConfig cfg;

@@ -86,5 +86,31 @@ TEST(NnTrainer, ChunkedTrainingSeesWholeWindows) {
   EXPECT_NEAR(t.evaluate(data, 1), whole / n, 1e-5);
 }
 
+TEST(NnTrainer, LossIsWeightedPerTick) {
+  // Zero weight on a sequence's later ticks leaves the loss of its earlier ones: causal outputs
+  // make that the loss of the sequence cut there. Uniform weights change nothing.
+  StudentConfig cfg = tiny_config();
+  cfg.train.chunk_ticks = 7;
+  const auto data = dataset(cfg, 3, 30, 60);
+  const Trainer t(cfg, 2.0);
+  auto weighted = data, cut = data, uniform = data;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const int keep = 10 + 5 * int(i);
+    weighted[i].weight.assign(data[i].ticks, 0.0f);
+    std::fill(weighted[i].weight.begin(), weighted[i].weight.begin() + keep, 1.0f);
+    Sequence& c = cut[i];
+    c.ticks = keep;
+    c.detection_count.resize(keep);
+    c.imu.resize(std::size_t(keep) * engine::kImuSize);
+    c.actions.resize(std::size_t(keep) * 3);
+    c.depth.resize(std::size_t(keep) * cfg.depth_height * cfg.depth_width);
+    c.detections.resize(std::size_t(keep) * c.max_boxes * nn::kBoxSize);
+    uniform[i].weight.assign(data[i].ticks, 3.0f);
+  }
+  EXPECT_NEAR(t.evaluate(weighted, 1), t.evaluate(cut, 1), 1e-6);
+  EXPECT_NE(t.evaluate(weighted, 1), t.evaluate(data, 1));
+  EXPECT_NEAR(t.evaluate(uniform, 1), t.evaluate(data, 1), 1e-6);
+}
+
 }  // namespace
 }  // namespace swarmsim::policies
