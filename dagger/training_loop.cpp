@@ -75,6 +75,10 @@ Checkpoint read_checkpoint(const std::string& file) {
   return c;
 }
 
+TakeoverWeighting takeover_weighting(const TrainSetup& s) {
+  return {s.dagger.takeover_weight, int(std::lround(s.dagger.takeover_lead / s.model->cfg.sim.dt_control))};
+}
+
 policies::Trainer make_trainer(const TrainSetup& s, const std::optional<policies::Weights>& last) {
   policies::StudentConfig cfg = s.student;
   cfg.train.epochs = s.dagger.epochs;
@@ -123,8 +127,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
   std::vector<policies::Sequence> aggregate;
   std::optional<policies::Weights> weights;
   long long samples = 0;
-  const TakeoverWeighting takeovers{dc.takeover_weight,
-                                    int(std::lround(dc.takeover_lead / s.model->cfg.sim.dt_control))};
+  const TakeoverWeighting takeovers = takeover_weighting(s);
   if (ckpt.rounds_done > 0) {
     aggregate = load_sequences(out, std::min(ckpt.rounds_done - 1, dc.iterations), takeovers);
     for (const auto& q : aggregate) samples += q.ticks;
@@ -198,6 +201,28 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
   if (!weights) throw ConfigError(out + ": the run has no trained weights");
   policies::save_weights((dir / "student.weights").string(), *weights);
   return *weights;
+}
+
+policies::Weights refit_student(const TrainSetup& s, const std::string& data_dir,
+                                const std::string& out, RefitReport* report) {
+  const fs::path dir(out);
+  if (fs::exists(dir / "student.weights"))
+    throw ConfigError(out + ": already holds a student (student.weights); use another --out");
+  int last = -1;
+  while (fs::exists(iteration_file(data_dir, last + 1))) ++last;
+  if (last < 0) throw ConfigError(iteration_file(data_dir, 0) + ": dataset file does not exist");
+  const std::vector<policies::Sequence> data = load_sequences(data_dir, last, takeover_weighting(s));
+  fs::create_directories(dir);
+  write_atomic(dir / "config.yaml", s.experiment_yaml);
+  write_atomic(dir / "dagger.yaml", s.dagger_yaml);
+  policies::Trainer trainer = make_trainer(s, std::nullopt);
+  RefitReport rep;
+  rep.iterations = last + 1;
+  for (const auto& q : data) rep.aggregate += q.ticks;
+  rep.train = trainer.fit(data, s.threads);
+  policies::save_weights((dir / "student.weights").string(), trainer.weights());
+  if (report) *report = rep;
+  return trainer.weights();
 }
 
 }  // namespace swarmsim::dagger

@@ -1,4 +1,4 @@
-// swarmsim train DAGGER.yaml --out DIR [--resume]: DAgger (paper Algorithm 1, dagger/).
+// swarmsim train DAGGER.yaml --out DIR [--resume | --refit RUN]: DAgger (paper Algorithm 1, dagger/).
 #include <omp.h>
 
 #include <cstdio>
@@ -22,6 +22,7 @@ struct TrainCommand {
   std::vector<std::string> params;       // --param: keys of the DAgger file itself
   std::string out;
   bool resume = false;
+  std::string refit;                     // --refit: an earlier run whose datasets to train on
   int threads = 0;
 };
 
@@ -69,8 +70,20 @@ void run_train(const TrainCommand& c) {
   setup.experiment_yaml = resolved_yaml(e);
   setup.dagger_yaml = engine::write_config(dc);
   setup.threads = omp_get_max_threads();
-  std::ofstream log;
   const auto t0 = std::chrono::steady_clock::now();
+  if (!c.refit.empty()) {
+    if (c.resume) throw engine::ConfigError("--refit and --resume exclude each other");
+    dagger::RefitReport r;
+    const auto w = dagger::refit_student(setup, c.refit, c.out, &r);
+    const auto& t = r.train;
+    std::fprintf(stderr, "[train] refit on %d dataset files of %s, %lld samples: %d epochs, loss %.4f (val %.4f, best epoch %d) %.0f s\n",
+                 r.iterations, c.refit.c_str(), r.aggregate, t.epochs, t.train_loss[t.best_epoch],
+                 t.val_loss[t.best_epoch], t.best_epoch, t.seconds);
+    std::cout << "student: " << (fs::path(c.out) / "student.weights").string()
+              << "\nweights digest: " << dagger::weights_digest(w) << "\n";
+    return;
+  }
+  std::ofstream log;
   const auto w = dagger::train_dagger(setup, c.out, c.resume, [&](const dagger::RoundReport& r) {
     const std::string line = progress_line(r);
     std::fprintf(stderr, "%s\n", line.c_str());
@@ -92,6 +105,8 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--set", c->overrides, "override an experiment key: dotted.key=value (repeatable)");
   cmd->add_option("--param", c->params, "override a key of the DAgger file: key=value (repeatable)");
   cmd->add_flag("--resume", c->resume, "continue the run in --out after its last complete round");
+  cmd->add_option("--refit", c->refit,
+                  "no collection: train one fresh student on the datasets of the earlier run in this folder");
   cmd->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->callback([c] { run_train(*c); });
 }

@@ -101,6 +101,25 @@ TEST(Train, EndToEndLossDecreasesResumeAndThreadsGiveTheSameWeights) {
   EXPECT_EQ(weights_digest(train_dagger(s.setup, one.string(), false)), digest);
   omp_set_num_threads(2);
 
+  // A refit trains one fresh student on every dataset of the run, with the run's weighting.
+  s.setup.dagger.takeover_weight = 5;
+  RefitReport refit;
+  const fs::path re = fresh_dir("train_refit");
+  const policies::Weights w_refit = refit_student(s.setup, full.string(), re.string(), &refit);
+  EXPECT_EQ(refit.iterations, 2);
+  EXPECT_EQ(refit.aggregate, 3 * 5 * 20);
+  EXPECT_LT(refit.train.train_loss.back(), 0.8 * refit.train.train_loss.front());
+  policies::StudentConfig cfg = s.setup.student;
+  cfg.train.epochs = s.setup.dagger.epochs;
+  policies::Trainer fresh(cfg, s.m.cfg.limits.v_max);
+  fresh.fit(load_sequences(full.string(), 1, {5, 0}), 2);
+  EXPECT_EQ(weights_digest(w_refit), weights_digest(fresh.weights()));
+  EXPECT_EQ(weights_digest(policies::load_weights((re / "student.weights").string())), weights_digest(w_refit));
+  EXPECT_THROW(refit_student(s.setup, full.string(), re.string()), engine::ConfigError);  // never overwrites
+  EXPECT_THROW(refit_student(s.setup, (full / "nothing").string(), fresh_dir("train_refit_none").string()),
+               engine::ConfigError);
+  s.setup.dagger.takeover_weight = 1;
+
   // Resuming with another configuration is refused.
   s.setup.dagger.epochs = 3;
   s.setup.dagger_yaml = engine::write_config(s.setup.dagger);
