@@ -6,17 +6,12 @@ experiment: street.yaml
 set:
   - sim.t_max=60       # s, collection episodes end at success or here
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19)
-iterations: 4           # DAgger collection rounds with the student after the expert rollouts
+iterations: 3           # DAgger collection rounds with the student after the expert rollouts
 initial_episodes: 10    # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
 episodes: 10            # episodes per DAgger iteration
 parallel_episodes: 10
 epochs: 10              # training epochs per round (each round continues from the last weights)
 warm_start: true
-# The close calls, where the expert took over from the student, and the second before each weigh
-# 10x in the loss: without it the students kept the expert's pace and heading but not its
-# distance to the drone ahead (experiments/README.md, "DAgger students").
-takeover_weight: 10
-takeover_lead: 1.0      # s
 mix:
   rule: switch          # Algorithm 1: student when |a_std - a_exp| < xi and no predicted collision
   xi: 0.5               # m/s

@@ -252,8 +252,8 @@ void segment_pool_backward(Pool mode, const Mat<T>& x, const Mat<T>& dy,
       }
       continue;
     }
-    const T scale = mode == Pool::kMean ? T(1) / T(n) : T(1);
-    for (int k = first; k < first + n; ++k) dx.col(k) = dy.col(gi) * scale;
+    for (int k = first; k < first + n; ++k)
+      dx.col(k) = mode == Pool::kMean ? Mat<T>(dy.col(gi) / T(n)) : Mat<T>(dy.col(gi));
   }
 }
 
