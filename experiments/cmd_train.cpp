@@ -1,6 +1,7 @@
 // swarmsim train DAGGER.yaml --out DIR [--resume | --refit RUN]: DAgger (paper Algorithm 1, dagger/).
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,9 +77,10 @@ void run_train(const TrainCommand& c) {
     dagger::RefitReport r;
     const auto w = dagger::refit_student(setup, c.refit, c.out, &r);
     const auto& t = r.train;
+    const int best = std::max(0, t.best_epoch);
     std::fprintf(stderr, "[train] refit on %d dataset files of %s, %lld samples: %d epochs, loss %.4f (val %.4f, best epoch %d) %.0f s\n",
-                 r.iterations, c.refit.c_str(), r.aggregate, t.epochs, t.train_loss[t.best_epoch],
-                 t.val_loss[t.best_epoch], t.best_epoch, t.seconds);
+                 r.iterations, c.refit.c_str(), r.aggregate, t.epochs, t.train_loss[best],
+                 t.val_loss[best], t.best_epoch, t.seconds);
     std::cout << "student: " << (fs::path(c.out) / "student.weights").string()
               << "\nweights digest: " << dagger::weights_digest(w) << "\n";
     return;

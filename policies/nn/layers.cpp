@@ -252,8 +252,10 @@ void segment_pool_backward(Pool mode, const Mat<T>& x, const Mat<T>& dy,
       }
       continue;
     }
-    for (int k = first; k < first + n; ++k)
-      dx.col(k) = mode == Pool::kMean ? Mat<T>(dy.col(gi) / T(n)) : Mat<T>(dy.col(gi));
+    if (mode == Pool::kMean)
+      for (int k = first; k < first + n; ++k) dx.col(k) = dy.col(gi) / T(n);
+    else
+      for (int k = first; k < first + n; ++k) dx.col(k) = dy.col(gi);
   }
 }
 
