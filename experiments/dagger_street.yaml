@@ -1,6 +1,9 @@
 # DAgger for the street student (issue 6, paper section 2.3 and Algorithm 1).
 #   swarmsim train experiments/dagger_street.yaml --out runs/dagger_street
 # then: swarmsim eval experiments/street.yaml --policy student:runs/dagger_street/student.weights
+# policies/models/street.weights is a refit of this run's data with the takeovers weighted:
+#   swarmsim train experiments/dagger_street.yaml --refit runs/dagger_street --out runs/street_refit \
+#       --param takeover_weight=10 --param epochs=30
 experiment: street.yaml
 # Frames as in the experiment (gray 720x240, depth 224x224 that the student pools to 32x32).
 set:
