@@ -27,17 +27,22 @@ struct TrainCommand {
   int threads = 0;
 };
 
+// "trained E epochs on S samples, loss L (val V, best epoch B) T s"
+std::string fit_summary(const policies::TrainReport& t, long long samples, double seconds) {
+  const int best = std::max(0, t.best_epoch);
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "trained %d epochs on %lld samples, loss %.4f (val %.4f, best epoch %d) %.0f s",
+                t.epochs, samples, t.train_loss.empty() ? 0.0 : t.train_loss[best],
+                t.val_loss.empty() ? 0.0 : t.val_loss[best], t.best_epoch, seconds);
+  return buf;
+}
+
 std::string progress_line(const dagger::RoundReport& r) {
   char buf[512];
   int n = std::snprintf(buf, sizeof buf, "[train] round %d/%d:", r.round, r.rounds - 1);
-  if (r.trained) {
-    const auto& t = r.train;
-    n += std::snprintf(buf + n, sizeof buf - n, " trained %d epochs on %lld samples, loss %.4f (val %.4f, best epoch %d) %.0f s;",
-                       t.epochs, r.aggregate - (r.collected ? r.collect.agent_steps : 0),
-                       t.train_loss.empty() ? 0.0 : t.train_loss[t.best_epoch < 0 ? 0 : t.best_epoch],
-                       t.val_loss.empty() ? 0.0 : t.val_loss[t.best_epoch < 0 ? 0 : t.best_epoch],
-                       t.best_epoch, r.train_s);
-  }
+  if (r.trained)
+    n += std::snprintf(buf + n, sizeof buf - n, " %s;",
+                       fit_summary(r.train, r.aggregate - (r.collected ? r.collect.agent_steps : 0), r.train_s).c_str());
   if (r.collected) {
     const auto& c = r.collect;
     n += std::snprintf(buf + n, sizeof buf - n,
@@ -71,27 +76,23 @@ void run_train(const TrainCommand& c) {
   setup.experiment_yaml = resolved_yaml(e);
   setup.dagger_yaml = engine::write_config(dc);
   setup.threads = omp_get_max_threads();
+  if (!c.refit.empty() && c.resume) throw engine::ConfigError("--refit and --resume exclude each other");
   const auto t0 = std::chrono::steady_clock::now();
-  if (!c.refit.empty()) {
-    if (c.resume) throw engine::ConfigError("--refit and --resume exclude each other");
-    dagger::RefitReport r;
-    const auto w = dagger::refit_student(setup, c.refit, c.out, &r);
-    const auto& t = r.train;
-    const int best = std::max(0, t.best_epoch);
-    std::fprintf(stderr, "[train] refit on %d dataset files of %s, %lld samples: %d epochs, loss %.4f (val %.4f, best epoch %d) %.0f s\n",
-                 r.iterations, c.refit.c_str(), r.aggregate, t.epochs, t.train_loss[best],
-                 t.val_loss[best], t.best_epoch, t.seconds);
-    std::cout << "student: " << (fs::path(c.out) / "student.weights").string()
-              << "\nweights digest: " << dagger::weights_digest(w) << "\n";
-    return;
-  }
   std::ofstream log;
-  const auto w = dagger::train_dagger(setup, c.out, c.resume, [&](const dagger::RoundReport& r) {
-    const std::string line = progress_line(r);
-    std::fprintf(stderr, "%s\n", line.c_str());
-    if (!log.is_open()) log.open(fs::path(c.out) / "progress.txt", std::ios::app);
-    log << line << "\n" << std::flush;
-  });
+  const auto w = [&] {
+    if (c.refit.empty())
+      return dagger::train_dagger(setup, c.out, c.resume, [&](const dagger::RoundReport& r) {
+        const std::string line = progress_line(r);
+        std::fprintf(stderr, "%s\n", line.c_str());
+        if (!log.is_open()) log.open(fs::path(c.out) / "progress.txt", std::ios::app);
+        log << line << "\n" << std::flush;
+      });
+    dagger::RefitReport r;
+    policies::Weights refit = dagger::refit_student(setup, c.refit, c.out, &r);
+    std::fprintf(stderr, "[train] refit on %d dataset files of %s: %s\n", r.iterations, c.refit.c_str(),
+                 fit_summary(r.train, r.aggregate, r.train.seconds).c_str());
+    return refit;
+  }();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "student: " << (fs::path(c.out) / "student.weights").string()
             << "\nweights digest: " << dagger::weights_digest(w) << "\nwall time: " << wall << " s\n";
