@@ -80,8 +80,8 @@ struct ExpertConfig {
   // planned rate and fast drones reached trees; v(t+0.3|t) gives 90 %.
   int command_step = 3;
   // Cost, eqs. (4)-(7).
-  double d_ref = 2.3;             // m, preferred neighbour distance of eq. (4)
-  double w_sep = 0.02;            // 1/m^4 weight of eq. (4), divided by |N_i|
+  double d_ref = 2.5;             // m, preferred neighbour distance of eq. (4) (2.3 with "fov" separation)
+  double w_sep = 0.02;            // 1/m^4 weight of eq. (4), divided by the separation set's size
   double w_mig = 1.0;             // s^2/m^2 weight of eq. (5)
   double w_u = 0.1;               // s^4/m^2 weight of eq. (7)
   double v_ref = 2.05;            // m/s, migration speed of eq. (6)
@@ -101,15 +101,22 @@ struct ExpertConfig {
   double obstacle_penalty = 1e5;  // 1/m^2, eq. (9) rows
   // Drones that get eq. (8) rows: "fov" = N_i(t) only (the paper); "range" = every drone within
   // fov.range, privileged. With a camera-sized sector, drones side by side never see each other
-  // and only privileged safety keeps the teacher from flying into them; separation (eq. 4) stays
-  // on N_i(t) either way, so the demonstrations react only to drones the student's camera sees.
+  // and only privileged safety keeps the teacher from flying into them.
   std::string safety_neighbours = "range";
+  // Drones in the separation cost (eq. 4): "fov" = N_i(t) (the paper); "range" = every drone of the
+  // safety set. With "fov" a neighbour beside or behind was kept off only by its safety rows,
+  // which switch on at d_agent_safety: labels students could not imitate (they see all around).
+  std::string separation_neighbours = "range";
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
   // A constraint row at step l is dropped when no admissible control (u and v bounds) can bring
   // the pair within its safety distance plus this margin by then (fewer rows, same solution).
   double prune_margin = 0.5;      // m
+  // Safety rows at prediction steps 1, 1 + stride, 1 + 2 stride, ...: every row costs the KKT
+  // factorisations (2: -24 % instructions per warm solve), and in between a plan cuts a corner by
+  // at most the sagitta (stride dt v_rel / 2)^2 / (2 d): 6 cm at 2 for two drones closing at 4 m/s.
+  int safety_stride = 2;
   IpoptConfig ipopt;
   // Ipopt 3.11 with sequential MUMPS is not thread-safe: solves run in this many forked worker
   // processes; 0 solves in-process, one at a time.
@@ -134,10 +141,12 @@ struct ExpertConfig {
     v("agent_penalty", agent_penalty, Range{0, 1e9});
     v("obstacle_penalty", obstacle_penalty, Range{0, 1e9});
     v("safety_neighbours", safety_neighbours, Choices{{"fov", "range"}});
+    v("separation_neighbours", separation_neighbours, Choices{{"fov", "range"}});
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});
     v("prune_margin", prune_margin, Range{0, 100});
+    v("safety_stride", safety_stride, Range{1, 100});
     v("ipopt", ipopt);
     v("workers", workers, Range{0, 256});
   }

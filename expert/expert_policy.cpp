@@ -84,7 +84,9 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
     return (d.pos[a] - pr.p0).squaredNorm() < (d.pos[b] - pr.p0).squaredNorm();
   });
   if (static_cast<int>(nb.size()) > cfg.max_neighbours) nb.resize(cfg.max_neighbours);
-  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], std::binary_search(fov_begin, fov_end, j)});
+  const bool separate_all = cfg.separation_neighbours == "range";
+  for (int j : nb)
+    pr.neighbours.push_back({d.pos[j], d.vel[j], separate_all || std::binary_search(fov_begin, fov_end, j)});
   if (!m.obstacles.empty() && cfg.max_obstacles > 0) {
     std::vector<engine::ObstacleRef> refs;
     m.obstacles.near(m.scene, pr.p0, cfg.obstacle_range, refs);

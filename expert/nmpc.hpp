@@ -1,7 +1,8 @@
 // One drone's optimal control problem of paper eq. (10), solved by Ipopt with exact sparse
 // derivatives. A solve is a pure function of (ExpertConfig, Problem): no hidden state.
 //
-// Separation (eq. 4) averages over the neighbours in N_i(t) (`seen`); safety rows cover them all.
+// Separation (eq. 4) averages over the `seen` neighbours (N_i(t), or all of them with
+// separation_neighbours: range); safety rows cover them all.
 // Variables, stage by stage for a banded KKT matrix: for l = 0 .. P-1, u_l (3) then
 // x_{l+1} = [p_{l+1} (3), v_{l+1} (3)]; x_0 is the measured state (a constant). After the
 // stages, one slack per safety row, stored scaled as t_k = penalty_k s_k >= 0 with cost t_k
@@ -13,7 +14,8 @@
 //                         (trees are taller than the flight altitude: horizontal distance)
 //   box (eq. 9):          sum_k max(0, lo_k - p_k, p_k - hi_k)^2 >= d_obs_safety^2
 //                         (squared distance to the box: C1, piecewise-constant Hessian)
-// Rows that no admissible control (acceleration and velocity bounds) can make active are pruned.
+// Rows sit at every safety_stride-th step; rows that no admissible control (acceleration and
+// velocity bounds) can make active are pruned.
 #pragma once
 
 #include <cstdint>
@@ -32,7 +34,7 @@ using engine::Vec3;
 struct NeighbourState {
   Vec3 p;            // m, privileged current position
   Vec3 v;            // m/s, privileged current velocity (predicted constant)
-  bool seen = true;  // in N_i(t): enters the separation cost of eq. (4); every neighbour gets eq. (8) rows
+  bool seen = true;  // enters the separation cost of eq. (4); every neighbour gets eq. (8) rows
 };
 
 struct ObstacleShape {

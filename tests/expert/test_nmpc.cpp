@@ -89,8 +89,14 @@ TEST(Nmpc, FreeSpaceFliesToTheGoalAtVref) {
   EXPECT_NEAR(p.p0.z(), 5.0, 1e-3);
 }
 
-TEST(Nmpc, HeadOnSafetyConstraintsHold) {
+// With safety_stride s the rows sit at steps 1, 1 + s, ...: there the distances hold to the
+// solver's tolerance, and in between this plan cuts corners by millimetres (3 mm at stride 3;
+// the bound is the sagitta (s dt v_rel / 2)^2 / (2 d): 6 cm for drones closing at 4 m/s, s = 2).
+class NmpcSafetyStride : public ::testing::TestWithParam<int> {};
+
+TEST_P(NmpcSafetyStride, HeadOnSafetyConstraintsHold) {
   ExpertConfig cfg;
+  cfg.safety_stride = GetParam();
   cfg.d_agent_safety = 1.2;  // the geometry below is crafted for these distances
   cfg.d_obs_safety = 1.4;
   NmpcSolver solver(cfg);
@@ -107,9 +113,9 @@ TEST(Nmpc, HeadOnSafetyConstraintsHold) {
   p.obstacles = {tree, wall};
   const Solution s = solver.solve(p);
   ASSERT_TRUE(s.ok()) << "status " << s.status;
-  const double tol = 1e-3;
   double closest_agent = 1e9;
   for (int l = 1; l <= cfg.horizon; ++l) {
+    const double tol = (l - 1) % cfg.safety_stride == 0 ? 1e-3 : 0.01;
     const Vec3 q = p.neighbours[0].p + l * cfg.dt * p.neighbours[0].v;
     closest_agent = std::min(closest_agent, (s.p(l) - q).norm());
     EXPECT_GE((s.p(l) - q).norm(), cfg.d_agent_safety - tol) << "step " << l;
@@ -124,10 +130,13 @@ TEST(Nmpc, HeadOnSafetyConstraintsHold) {
   EXPECT_LT(s.max_slack, 1e-6);  // the L1 penalty is exact on a feasible problem
 }
 
+INSTANTIATE_TEST_SUITE_P(Nmpc, NmpcSafetyStride, ::testing::Values(1, 2, 3));
+
 // Eq. (4) averages over N_i(t) only; a neighbour outside it (privileged, beside or behind)
 // still gets the eq. (8) rows.
 TEST(Nmpc, UnseenNeighboursAreAvoidedButDoNotAttract) {
   ExpertConfig cfg;
+  cfg.safety_stride = 1;  // rows at every step, where the closest approach below is checked
   NmpcSolver solver(cfg);
   Problem alone = flight({0, 0, 5}, {2, 0, 0}, {50, 0, 5});
   const Solution free = solver.solve(alone);
