@@ -1,6 +1,7 @@
-// NMPC expert speed: one solve in the forest (5 drones, the neighbour and obstacle counts of a
-// real flight), cold and warm; and the real-time factor of a whole 5-drone forest episode
-// under the expert with 1 and 2 worker processes.
+// NMPC expert speed: one solve in the forest (the problems of 5 drones at every 20th tick of the
+// first 40 s of an expert flight, with that flight's neighbour and obstacle counts), cold and
+// warm; and the real-time factor of a whole 5-drone forest episode under the expert with 1 and
+// 2 worker processes.
 #include <algorithm>
 #include <chrono>
 #include <vector>
@@ -20,8 +21,9 @@ engine::Model forest() {
   return engine::compile(engine::EngineConfig{}, scene, false);
 }
 
-// The five problems of tick `ticks` of an expert flight, with their warm starts.
-std::vector<Problem> forest_problems(int ticks) {
+// The five problems of every `every`-th tick of an expert flight up to `ticks`, with their warm
+// starts: one snapshot can be all easy or all hard, a sample along the flight is typical.
+std::vector<Problem> forest_problems(int ticks, int every) {
   const engine::Model m = forest();
   ExpertConfig cfg;
   NmpcSolver solver(cfg);
@@ -30,10 +32,10 @@ std::vector<Problem> forest_problems(int ticks) {
   std::vector<Problem> problems;
   for (int t = 0; t <= ticks; ++t) {
     engine::observe(m, d);
-    problems.clear();
     for (int i = 0; i < d.n; ++i) {
-      problems.push_back(make_problem(cfg, m, d, i, warm[i]));
-      d.action[i] = make_plan(cfg, problems[i], solver.solve(problems[i]), warm[i]).command;
+      const Problem p = make_problem(cfg, m, d, i, warm[i]);
+      d.action[i] = make_plan(cfg, p, solver.solve(p), warm[i]).command;
+      if (t > 0 && t % every == 0) problems.push_back(p);
     }
     engine::advance(m, d);
   }
@@ -56,6 +58,7 @@ void solve_loop(benchmark::State& state, const std::vector<Problem>& problems) {
   }
   std::sort(ms.begin(), ms.end());
   state.counters["median_ms"] = ms[ms.size() / 2];
+  state.counters["p90_ms"] = ms[ms.size() * 9 / 10];
   state.counters["solves_per_s"] = benchmark::Counter(static_cast<double>(ms.size()), benchmark::Counter::kIsRate);
   state.counters["neighbours"] = static_cast<double>(nb) / ms.size();
   state.counters["obstacles"] = static_cast<double>(obs) / ms.size();
@@ -63,15 +66,17 @@ void solve_loop(benchmark::State& state, const std::vector<Problem>& problems) {
   state.counters["iterations"] = static_cast<double>(iterations) / ms.size();  // load-independent
 }
 
-void BM_SolveWarm(benchmark::State& state) {
-  static const std::vector<Problem> problems = forest_problems(60);
-  solve_loop(state, problems);
+const std::vector<Problem>& flight_problems() {
+  static const std::vector<Problem> problems = forest_problems(400, 20);
+  return problems;
 }
+
+void BM_SolveWarm(benchmark::State& state) { solve_loop(state, flight_problems()); }
 
 void BM_SolveCold(benchmark::State& state) {
   static const std::vector<Problem> problems = [] {
-    std::vector<Problem> p = forest_problems(60);
-    for (Problem& q : p) q.warm_u.clear();
+    std::vector<Problem> p = flight_problems();
+    for (Problem& q : p) q.warm_u.clear(), q.warm_duals = Duals{};
     return p;
   }();
   solve_loop(state, problems);
@@ -103,8 +108,8 @@ void BM_ForestEpisode(benchmark::State& state) {
   state.counters["success"] = success;
 }
 
-BENCHMARK(BM_SolveCold)->Unit(benchmark::kMillisecond)->Iterations(100);
-BENCHMARK(BM_SolveWarm)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK(BM_SolveCold)->Unit(benchmark::kMillisecond)->Iterations(300);
+BENCHMARK(BM_SolveWarm)->Unit(benchmark::kMillisecond)->Iterations(300);
 BENCHMARK(BM_ForestEpisode)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
