@@ -348,11 +348,11 @@ class NmpcTnlp : public Ipopt::TNLP {
         v_lo[c] = lo;
         v_hi[c] = hi;
       }
+      if ((l - 1) % cfg_.safety_stride != 0) continue;  // the reachable box above still advances
       // Offset from the reachable box to a point (per axis, zero inside).
       auto gap = [&](const Vec3& q) -> Vec3 {
         return (p_lo - q).cwiseMax(q - p_hi).cwiseMax(0.0);
       };
-      if ((l - 1) % cfg_.safety_stride != 0) continue;
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j)
         if (gap(predicted(j, l)).norm() <= cfg_.d_agent_safety + cfg_.prune_margin)
           rows_.push_back({SafetyRow::kAgent, l, static_cast<int>(j),
