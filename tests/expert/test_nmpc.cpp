@@ -128,6 +128,14 @@ TEST_P(NmpcSafetyStride, HeadOnSafetyConstraintsHold) {
   }
   EXPECT_LT(closest_agent, cfg.d_agent_safety + 0.5);  // the constraint was actually binding
   EXPECT_LT(s.max_slack, 1e-6);  // the L1 penalty is exact on a feasible problem
+  // Fewer rows, another optimum: the stride reaches the problem (a solve is a pure function).
+  ExpertConfig every_step = cfg;
+  every_step.safety_stride = 1;
+  const Solution all = NmpcSolver(every_step).solve(p);
+  double moved = 0;
+  for (int l = 1; l <= cfg.horizon; ++l) moved = std::max(moved, (s.p(l) - all.p(l)).norm());
+  if (cfg.safety_stride == 1) EXPECT_EQ(moved, 0.0);
+  else EXPECT_GT(moved, 1e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Nmpc, NmpcSafetyStride, ::testing::Values(1, 2, 3));
