@@ -124,7 +124,7 @@ void BM_Detect(benchmark::State& state) {
   for (int i = 0; i < f.d.n; ++i) {
     engine::render_drone_ids(f.m, f.d, i, ids);
     std::vector<engine::NormBox> truth, big;
-    for (const auto& b : engine::id_boxes(ids, s.gray.width, s.gray.height)) {
+    for (const auto& b : engine::id_boxes(ids, s.gray.width, s.gray.height, s.gray.wraps())) {
       engine::NormBox nb;
       engine::normalise_box(b, s.gray.width, s.gray.height, nb.data());
       truth.push_back(nb);

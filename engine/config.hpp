@@ -101,6 +101,8 @@ struct CameraConfig {
   double hfov_deg = 90.0;   // deg, horizontal field of view (pinhole: at most 170)
   // pinhole | cylindrical (columns at equal azimuth steps: wide views up to 360 deg)
   std::string projection = "pinhole";
+  // A full panorama: its first and last columns look in neighbouring directions.
+  bool wraps() const { return projection == "cylindrical" && hfov_deg == 360.0; }
   template <class V>
   void visit(V& v) {
     v("width", width, Range{1, 8192});

@@ -18,7 +18,8 @@ struct RenderStateDeleter {
   void operator()(RenderState* r) const;  // defined with RenderState in engine/render.cpp
 };
 
-// Size of one agent's IMU + reference vector: v (3), a (3), R row-major (9), omega (3).
+// Size of one agent's IMU + reference vector: v (3), a (3), R row-major (9), unit direction to
+// the current waypoint (3).
 inline constexpr int kImuSize = 18;
 
 // Running sums of paper 3.3.1 (eqs. 12-18), updated every control tick.

@@ -19,10 +19,27 @@ void unite(std::vector<int>& parent, int a, int b) {
   else if (b < a) parent[a] = b;
 }
 
+// Columns of one box twice: as they are, and with the left half moved past the right edge. In
+// an image that wraps (a 360 deg panorama) the narrower of the two is the box's extent.
+struct ColumnSpan {
+  int x0 = 0, x1 = 0;  // px, plain columns
+  int s0 = 0, s1 = 0;  // px, columns with x < width / 2 shifted by +width
+  ColumnSpan(int x, int width) : x0(x), x1(x), s0(shift(x, width)), s1(s0) {}
+  static int shift(int x, int width) { return x < width / 2 ? x + width : x; }
+  void add(int x, int width) {
+    x0 = std::min(x0, x), x1 = std::max(x1, x);
+    s0 = std::min(s0, shift(x, width)), s1 = std::max(s1, shift(x, width));
+  }
+  void write(PixelBox& b, bool wrap_x) const {
+    const bool shifted = wrap_x && s1 - s0 < x1 - x0;
+    b.x0 = shifted ? s0 : x0, b.x1 = shifted ? s1 : x1;
+  }
+};
+
 }  // namespace
 
 std::vector<PixelBox> find_components(const std::uint8_t* gray, int width, int height,
-                                      std::uint8_t value, int min_pixels) {
+                                      std::uint8_t value, int min_pixels, bool wrap_x) {
   // Per-thread scratch: detectors of different agents run concurrently. Only rows that hold
   // a drone pixel are labelled (and fully overwritten), so nothing needs clearing per frame.
   thread_local std::vector<int> label;
@@ -54,9 +71,12 @@ std::vector<PixelBox> find_components(const std::uint8_t* gray, int width, int h
         lrow[x] = std::max(left, up);
       }
     }
+    if (wrap_x && width > 1 && lrow[0] >= 0 && lrow[width - 1] >= 0)
+      unite(parent, lrow[0], lrow[width - 1]);
   }
   std::vector<int> slot(parent.size(), -1);  // root label -> index into boxes
   std::vector<PixelBox> boxes;
+  std::vector<ColumnSpan> spans;
   for (int y = 0; y < height; ++y) {
     if (!row_used[y]) continue;
     for (int x = 0; x < width; ++x) {
@@ -66,12 +86,15 @@ std::vector<PixelBox> find_components(const std::uint8_t* gray, int width, int h
       if (slot[root] < 0) {
         slot[root] = static_cast<int>(boxes.size());
         boxes.push_back({x, y, x, y, 0, y * width + x});
+        spans.emplace_back(x, width);
       }
       PixelBox& b = boxes[slot[root]];
-      b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x), b.y1 = y;
+      spans[slot[root]].add(x, width);
+      b.y1 = y;
       ++b.pixels;
     }
   }
+  for (std::size_t k = 0; k < boxes.size(); ++k) spans[k].write(boxes[k], wrap_x);
   std::erase_if(boxes, [&](const PixelBox& b) { return b.pixels < min_pixels; });
   std::sort(boxes.begin(), boxes.end(), [](const PixelBox& a, const PixelBox& b) {
     return a.pixels != b.pixels ? a.pixels > b.pixels : a.first < b.first;
@@ -79,26 +102,36 @@ std::vector<PixelBox> find_components(const std::uint8_t* gray, int width, int h
   return boxes;
 }
 
-std::vector<PixelBox> id_boxes(const std::vector<int>& ids, int width, int height) {
+std::vector<PixelBox> id_boxes(const std::vector<int>& ids, int width, int height, bool wrap_x) {
   std::vector<PixelBox> by_id;
+  std::vector<ColumnSpan> spans;
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       const int id = ids[static_cast<std::size_t>(y) * width + x];
       if (id < 0) continue;
-      if (id >= static_cast<int>(by_id.size())) by_id.resize(id + 1);
+      if (id >= static_cast<int>(by_id.size())) {
+        by_id.resize(id + 1);
+        spans.resize(id + 1, ColumnSpan(0, width));
+      }
       PixelBox& b = by_id[id];
-      if (b.pixels == 0) b = {x, y, x, y, 0, y * width + x};
-      b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x), b.y1 = y;
+      if (b.pixels == 0) {
+        b = {x, y, x, y, 0, y * width + x};
+        spans[id] = ColumnSpan(x, width);
+      }
+      spans[id].add(x, width);
+      b.y1 = y;
       ++b.pixels;
     }
   }
+  for (std::size_t k = 0; k < by_id.size(); ++k) spans[k].write(by_id[k], wrap_x);
   std::erase_if(by_id, [](const PixelBox& b) { return b.pixels == 0; });
   return by_id;
 }
 
 void normalise_box(const PixelBox& b, int width, int height, float out[4]) {
   const float w = static_cast<float>(width), h = static_cast<float>(height);
-  out[0] = 0.5f * static_cast<float>(b.x0 + b.x1 + 1) / w;
+  const float cx = 0.5f * static_cast<float>(b.x0 + b.x1 + 1) / w;
+  out[0] = cx < 1.0f ? cx : cx - 1.0f;  // a box across a wrapping image's seam
   out[1] = 0.5f * static_cast<float>(b.y0 + b.y1 + 1) / h;
   out[2] = static_cast<float>(b.x1 - b.x0 + 1) / w;
   out[3] = static_cast<float>(b.y1 - b.y0 + 1) / h;
@@ -108,7 +141,10 @@ double box_iou(const NormBox& a, const NormBox& b) {
   auto overlap = [](double ca, double sa, double cb, double sb) {
     return std::max(0.0, std::min(ca + sa / 2, cb + sb / 2) - std::max(ca - sa / 2, cb - sb / 2));
   };
-  const double inter = overlap(a[0], a[2], b[0], b[2]) * overlap(a[1], a[3], b[1], b[3]);
+  // x is periodic in a wrapping image; in any other, boxes one image-width apart cannot overlap.
+  double ox = 0;
+  for (double shift : {-1.0, 0.0, 1.0}) ox = std::max(ox, overlap(a[0], a[2], b[0] + shift, b[2]));
+  const double inter = ox * overlap(a[1], a[3], b[1], b[3]);
   const double uni = double(a[2]) * a[3] + double(b[2]) * b[3] - inter;
   return uni > 0 ? inter / uni : 0.0;
 }

@@ -8,22 +8,27 @@
 
 namespace swarmsim::engine {
 
-// Inclusive pixel bounds of one component.
+// Inclusive pixel bounds of one component. In an image that wraps horizontally, a box across the
+// seam ends past the right edge: x1 >= width, its columns x1 - width and below are on the left.
 struct PixelBox {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // px
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // px, x0 <= x1 < 2 * width
   int pixels = 0;                      // px in the component
   int first = 0;                       // raster index of its first pixel (a unique tie-break)
 };
 
 // 4-connected components of pixels equal to `value` with at least `min_pixels` pixels, largest
-// first, ties by first pixel in raster order. Two-pass union-find: deterministic.
+// first, ties by first pixel in raster order. Two-pass union-find: deterministic. `wrap_x`: the
+// image is a 360 deg panorama, its first and last columns are neighbours.
 std::vector<PixelBox> find_components(const std::uint8_t* gray, int width, int height,
-                                      std::uint8_t value, int min_pixels);
+                                      std::uint8_t value, int min_pixels, bool wrap_x = false);
 
-// Bounding box of the pixels of every id >= 0 in `ids` (width * height), ascending id.
-std::vector<PixelBox> id_boxes(const std::vector<int>& ids, int width, int height);
+// Bounding box of the pixels of every id >= 0 in `ids` (width * height), ascending id; with
+// `wrap_x`, the narrower of the box as it is and the box across the seam.
+std::vector<PixelBox> id_boxes(const std::vector<int>& ids, int width, int height,
+                               bool wrap_x = false);
 
-// [x, y, size_x, size_y] normalised to the image, (x, y) the box centre.
+// [x, y, size_x, size_y] normalised to the image, (x, y) the box centre; x in [0, 1) also for a
+// box across the seam.
 void normalise_box(const PixelBox& b, int width, int height, float out[4]);
 
 using NormBox = std::array<float, 4>;  // [x, y, size_x, size_y] in [0, 1]

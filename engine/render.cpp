@@ -560,7 +560,7 @@ void detect_agent(const Model& m, Data& d, int i) {
   const int width = s.gray.width, height = s.gray.height, k_max = s.max_detections;
   const std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(i) * width * height;
   const std::vector<PixelBox> comps =
-      find_components(gray, width, height, w.drone_gray, s.min_box_pixels);
+      find_components(gray, width, height, w.drone_gray, s.min_box_pixels, s.gray.wraps());
   float* out = d.detections.data() + static_cast<std::size_t>(i) * k_max * 4;
   std::fill(out, out + static_cast<std::size_t>(k_max) * 4, 0.0f);
   const RngKey key{d.seed, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(d.step),
@@ -575,7 +575,8 @@ void detect_agent(const Model& m, Data& d, int i) {
     if (s.box_jitter > 0) {
       for (int a = 0; a < 4; ++a) {
         const double j = s.box_jitter * normal(key, kJitterBase + 4 * c + a);
-        box[a] = std::clamp(static_cast<float>(box[a] + j), 0.0f, 1.0f);
+        const float v = static_cast<float>(box[a] + j);
+        box[a] = a == 0 && s.gray.wraps() ? v - std::floor(v) : std::clamp(v, 0.0f, 1.0f);
       }
     }
     ++count;

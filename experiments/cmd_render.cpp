@@ -41,14 +41,17 @@ void turbo(double x, std::uint8_t rgb[3]) {
     rgb[c] = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(c == 0 ? r : c == 1 ? g : b, 0.0, 1.0)));
 }
 
-// Outline of a normalised box on an RGB image.
+// Outline of a normalised box on an RGB image; columns wrap (boxes across a panorama's seam).
 void draw_box(std::vector<std::uint8_t>& rgb, int w, int h, const engine::NormBox& b,
               const std::uint8_t colour[3]) {
-  const int x0 = std::clamp(static_cast<int>(std::floor((b[0] - b[2] / 2) * w)), 0, w - 1);
-  const int x1 = std::clamp(static_cast<int>(std::ceil((b[0] + b[2] / 2) * w)) - 1, 0, w - 1);
+  const int x0 = static_cast<int>(std::floor((b[0] - b[2] / 2) * w));
+  const int x1 = std::max(x0, static_cast<int>(std::ceil((b[0] + b[2] / 2) * w)) - 1);
   const int y0 = std::clamp(static_cast<int>(std::floor((b[1] - b[3] / 2) * h)), 0, h - 1);
   const int y1 = std::clamp(static_cast<int>(std::ceil((b[1] + b[3] / 2) * h)) - 1, 0, h - 1);
-  auto put = [&](int x, int y) { std::copy(colour, colour + 3, rgb.begin() + 3 * (static_cast<std::size_t>(y) * w + x)); };
+  auto put = [&](int x, int y) {
+    x = (x % w + w) % w;
+    std::copy(colour, colour + 3, rgb.begin() + 3 * (static_cast<std::size_t>(y) * w + x));
+  };
   for (int x = x0; x <= x1; ++x) put(x, y0), put(x, y1);
   for (int y = y0; y <= y1; ++y) put(x0, y), put(x1, y);
 }
@@ -97,7 +100,7 @@ void render_command(const RenderCommand& c) {
   engine::render_drone_ids(m, d, c.agent, ids);
   std::vector<engine::NormBox> truth;
   nlohmann::json truth_json = nlohmann::json::array();
-  for (const auto& b : engine::id_boxes(ids, gw, gh)) {
+  for (const auto& b : engine::id_boxes(ids, gw, gh, s.gray.wraps())) {
     engine::NormBox n;
     engine::normalise_box(b, gw, gh, n.data());
     truth.push_back(n);

@@ -204,7 +204,8 @@ TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
   EXPECT_FALSE(in_fov(m, d, 0, 1));  // N_i(t) keeps its own sector (fov.omega_deg)
 }
 
-// 360 deg: a drone right behind straddles the seam at +-180 deg and shows at both edges.
+// 360 deg: a drone right behind straddles the seam at +-180 deg and shows at both edges; the
+// detector joins the two halves into one box centred on the seam, as wide as the drone.
 TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
   EngineConfig cfg = small_config();
   cfg.sensors.gray = {360, 120, 360.0, "cylindrical"};
@@ -216,10 +217,22 @@ TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
   detect_agent(m, d, 0);
   std::vector<int> ids;
   render_drone_ids(m, d, 0, ids);
-  const int W = cfg.sensors.gray.width, mid = W * (cfg.sensors.gray.height / 2);
+  const int W = cfg.sensors.gray.width, H = cfg.sensors.gray.height, mid = W * (H / 2);
   EXPECT_EQ(ids[mid], 1);          // leftmost column of the middle row
   EXPECT_EQ(ids[mid + W - 1], 1);  // rightmost
-  EXPECT_EQ(d.detection_count[0], 2);
+  ASSERT_EQ(d.detection_count[0], 1);
+  const float* box = d.detections.data();
+  const double seam_px = std::min(double(box[0]), 1.0 - box[0]) * W;
+  EXPECT_LT(seam_px, 1.0);
+  const CameraRays c = gray_camera(m, d, 0);
+  EXPECT_NEAR(box[2] * W, 2 * std::asin(m.cfg.quad.r_body / 3.0) / c.du, 2.0);
+
+  const auto truth = id_boxes(ids, W, H, cfg.sensors.gray.wraps());
+  ASSERT_EQ(truth.size(), 1u);
+  NormBox t;
+  normalise_box(truth[0], W, H, t.data());
+  EXPECT_GT(box_iou({box[0], box[1], box[2], box[3]}, t), 0.99);
+  EXPECT_LT(t[2], 0.1f);  // not the whole width
 }
 
 TEST(Render, PinholeWiderThan170DegIsAConfigError) {
@@ -278,6 +291,17 @@ TEST(Render, DetectorSplitsComponentsAndSortsBySize) {
   normalise_box(comps[2], W, H, n);
   EXPECT_FLOAT_EQ(n[0], 1.0f / W);
   EXPECT_FLOAT_EQ(n[2], 2.0f / W);
+
+  // As a panorama, the 4 px corner block and the 5 px block at the right edge are one drone.
+  const auto wrapped = find_components(img.data(), W, H, 200, 2, true);
+  ASSERT_EQ(wrapped.size(), 2u);
+  EXPECT_EQ(wrapped[1].pixels, 9);
+  EXPECT_EQ(wrapped[1].x0, 9);
+  EXPECT_EQ(wrapped[1].x1, W + 1);
+  normalise_box(wrapped[1], W, H, n);
+  EXPECT_FLOAT_EQ(n[0], 23.0f / 24);  // centre of columns 9..13, mod 12
+  EXPECT_FLOAT_EQ(n[2], 5.0f / W);
+  EXPECT_NEAR(box_iou({n[0], n[1], n[2], n[3]}, {n[0] - 1.0f, n[1], n[2], n[3]}), 1.0, 1e-6);
 }
 
 TEST(Render, NoiseIsSeededAndDropoutRemovesBoxes) {
