@@ -27,7 +27,7 @@ namespace {
 using namespace swarmsim;
 using experiments::StepBench;
 
-enum Frames { kPaper, kSmall };  // 720x540 gray + 224x224 depth, or 160x120 + 64x64
+enum Frames { kPaper, kSmall };  // forest.yaml's 720x360 panorama + 224x224 depth, or 160x80 + 64x64
 
 struct Point {
   std::string policy = "flocking";
@@ -41,14 +41,14 @@ struct Point {
   std::string name() const {
     return policy + (labels ? "+labels" : "") + "/n:" + std::to_string(agents ? agents : 5) +
            (agents ? "grid" : "") + "/E:" + std::to_string(episodes) + "/T:" + std::to_string(threads) +
-           (frames == kPaper ? "/720x540+224" : "/160x120+64");
+           (frames == kPaper ? "/720x360+224" : "/160x80+64");
   }
 };
 
 experiments::Experiment load(const Point& p) {
   std::vector<std::string> set{"sensors.render=always", "sim.stop_on_crash=false"};
   if (p.frames == kSmall)
-    set.insert(set.end(), {"sensors.gray.width=160", "sensors.gray.height=120",
+    set.insert(set.end(), {"sensors.gray.width=160", "sensors.gray.height=80",
                            "sensors.depth.width=64", "sensors.depth.height=64"});
   return experiments::load_experiment(std::string(SWARMSIM_SOURCE_DIR) + "/experiments/forest.yaml", set);
 }
@@ -229,7 +229,7 @@ const bool registered = [] {
   step_point({.policy = "student", .labels = true});
   step_point({.policy = "student", .episodes = 8, .steps = 5});
   step_point({.policy = "student", .threads = 1});
-  benchmark::RegisterBenchmark("Tick/student/n:5/E:1/T:2/720x540+224", BM_EngineTick, Point{.policy = "student"})
+  benchmark::RegisterBenchmark("Tick/student/n:5/E:1/T:2/720x360+224", BM_EngineTick, Point{.policy = "student"})
       ->UseRealTime()->Unit(benchmark::kMillisecond);
   // 2. Scaling: agents per episode (synthetic grid), both frame sizes.
   for (Frames f : {kPaper, kSmall})

@@ -99,16 +99,17 @@ struct CameraConfig {
   int width = 224;          // px
   int height = 224;         // px
   double hfov_deg = 90.0;   // deg, horizontal field of view (pinhole: at most 170)
-  // pinhole | cylindrical (columns at equal azimuth steps: wide views up to 360 deg)
+  // pinhole | cylindrical (columns at equal azimuth steps: wide views up to 360 deg) |
+  // equirectangular (rows at equal elevation steps too: 360 x 180 deg sees straight up and down)
   std::string projection = "pinhole";
   // A full panorama: its first and last columns look in neighbouring directions.
-  bool wraps() const { return projection == "cylindrical" && hfov_deg == 360.0; }
+  bool wraps() const { return projection != "pinhole" && hfov_deg == 360.0; }
   template <class V>
   void visit(V& v) {
     v("width", width, Range{1, 8192});
     v("height", height, Range{1, 8192});
     v("hfov_deg", hfov_deg, Range{1, 360});
-    v("projection", projection, Choices{{"pinhole", "cylindrical"}});
+    v("projection", projection, Choices{{"pinhole", "cylindrical", "equirectangular"}});
   }
 };
 

@@ -17,6 +17,9 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
     if (cam->projection == "pinhole" && cam->hfov_deg > 170)
       throw ConfigError(std::string("sensors.") + name + ".hfov_deg: a pinhole camera sees at most 170 deg; " +
                         "wider views need projection: cylindrical");
+    else if (cam->projection == "equirectangular" && cam->hfov_deg * cam->height > 180.0 * cam->width)
+      throw ConfigError(std::string("sensors.") + name + ".hfov_deg * height / width: an " +
+                        "equirectangular camera sees at most 180 deg vertically");
   Model m;
   m.cfg = cfg;
   m.scene = scene;

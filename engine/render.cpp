@@ -206,8 +206,10 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
     double rel[3], x = 0, y = 0, z = 0;
     for (int k = 0; k < 3; ++k) rel[k] = double(c[k]) - cam.org[k];
     for (int k = 0; k < 3; ++k) x += rel[k] * cam.right[k], y += rel[k] * cam.up[k], z += rel[k] * cam.fwd[k];
-    // t of the sphere's points: depth z, or (cylindrical) the distance rho in the fwd-right plane.
-    const double rho = std::hypot(x, z), t = cam.cylindrical ? rho : z;
+    // t of the sphere's points: depth z, (cylindrical) the distance rho in the fwd-right plane,
+    // or (equirectangular) the distance.
+    const double rho = std::hypot(x, z), dist = std::hypot(rho, y);
+    const double t = cam.equirectangular ? dist : cam.cylindrical ? rho : z;
     if (t + rad <= cam.tnear || t - rad >= cam.tfar) continue;
     DroneInView v{{static_cast<float>(-rel[0]), static_cast<float>(-rel[1]), static_cast<float>(-rel[2])},
                   0, cam.width - 1, 0, cam.height - 1, j};
@@ -221,7 +223,11 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
       } else {
         u0 = std::min((x - rad) / tn, (x - rad) / tf), u1 = std::max((x + rad) / tn, (x + rad) / tf);
       }
-      const double v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
+      double v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
+      if (cam.equirectangular) {  // elevation interval of the sphere's disc
+        const double el = std::atan2(y, rho), half = std::asin(std::min(1.0, rad / dist));
+        v0 = el - half, v1 = el + half;
+      }
       // Pixel centres: u(px) = (px + 0.5) du - u_max, v(py) = v_max - (py + 0.5) dv.
       auto px = [](double p, int size) { return static_cast<int>(std::clamp(p - 0.5, -1.0, double(size))); };
       v.x0 = std::max(v.x0, px(std::floor((u0 + cam.u_max) / cam.du), cam.width));
@@ -283,14 +289,17 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
     rh.ray.id[l] = static_cast<unsigned>(l);
     rh.ray.flags[l] = 0;
   }
-  // dir = column + v up, its two terms tabulated per column and per row (padded to whole
-  // tiles; lanes outside the image are traced invalid).
+  // dir = row_scale column + row_up up, tabulated per column and per row (padded to whole
+  // tiles; lanes outside the image are traced invalid). The scale is 1 but for equirectangular.
   const int nx = cam.width + P::tw, ny = cam.height + P::th;
   std::vector<float> col(3 * static_cast<std::size_t>(nx)), row(3 * static_cast<std::size_t>(ny));
+  std::vector<float> scale(static_cast<std::size_t>(ny));
   for (int px = 0; px < nx; ++px)
     for (int k = 0; k < 3; ++k) col[k * nx + px] = cam.col_fwd(px) * cam.fwd[k] + cam.col_right(px) * cam.right[k];
-  for (int py = 0; py < ny; ++py)
-    for (int k = 0; k < 3; ++k) row[k * ny + py] = cam.v(py) * cam.up[k];
+  for (int py = 0; py < ny; ++py) {
+    scale[py] = cam.row_scale(py);
+    for (int k = 0; k < 3; ++k) row[k * ny + py] = cam.row_up(py) * cam.up[k];
+  }
   // The ground is the plane z = 0: clipping tfar there spares the BVH every node behind it.
   const bool ground = w.ground;
   const float oz = cam.org[2], tnear = cam.tnear, tfar = cam.tfar;
@@ -300,7 +309,7 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
     band.clear();
     for (const auto& v : seen)
       if (v.y1 >= py0 && v.y0 < py0 + P::th) band.push_back(&v);
-    const float *rx = &row[py0], *ry = &row[ny + py0], *rz = &row[2 * ny + py0];
+    const float *rx = &row[py0], *ry = &row[ny + py0], *rz = &row[2 * ny + py0], *rs = &scale[py0];
     for (int px0 = 0; px0 < cam.width; px0 += P::tw) {
       const float *cx = &col[px0], *cy = &col[nx + px0], *cz = &col[2 * nx + px0];
       const bool whole = px0 + P::tw <= cam.width && py0 + P::th <= cam.height;
@@ -311,11 +320,11 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
       for (int y = 0; y < P::th; ++y) {
         for (int x = 0; x < P::tw; ++x) {
           const int l = y * P::tw + x;
-          const float dz = cz[x] + rz[y];
+          const float dz = rs[y] * cz[x] + rz[y];
           const float tg = -oz / dz;  // NaN or inf when parallel: never taken
           const bool on_ground = ground & (tg > tnear) & (tg < tfar);
-          rh.ray.dir_x[l] = cx[x] + rx[y];
-          rh.ray.dir_y[l] = cy[x] + ry[y];
+          rh.ray.dir_x[l] = rs[y] * cx[x] + rx[y];
+          rh.ray.dir_y[l] = rs[y] * cy[x] + ry[y];
           rh.ray.dir_z[l] = dz;
           rh.ray.tfar[l] = on_ground ? tg : tfar;
           rh.hit.geomID[l] = kInvalid;
@@ -374,7 +383,8 @@ CameraRays make_camera(const Model& m, const Data& d, int i, const CameraConfig&
   }
   cam.width = c.width;
   cam.height = c.height;
-  cam.cylindrical = c.projection == "cylindrical";
+  cam.equirectangular = c.projection == "equirectangular";
+  cam.cylindrical = c.projection == "cylindrical" || cam.equirectangular;
   const double half = 0.5 * c.hfov_deg * M_PI / 180.0;
   cam.u_max = static_cast<float>(cam.cylindrical ? half : std::tan(half));
   cam.v_max = cam.u_max * static_cast<float>(c.height) / static_cast<float>(c.width);

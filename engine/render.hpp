@@ -42,6 +42,8 @@ void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& id
 // axis. Cylindrical (wide angle, up to 360 deg): u is the azimuth from fwd, the column is
 // cos u fwd + sin u right, rows are linear in elevation tangent, and t is the distance in the
 // fwd-right plane. The column is never shorter than 1, so t <= distance along the ray.
+// Equirectangular (a full sphere): columns as cylindrical, v is the elevation, the ray is
+// cos v column + sin v up, a unit vector, and t is the distance along it.
 struct CameraRays {
   float org[3];      // m, camera centre
   float fwd[3];      // unit optical axis
@@ -51,7 +53,8 @@ struct CameraRays {
   float v_max = 1;   // u_max * height / width (square pixels; at the horizon when cylindrical)
   int width = 1;     // px
   int height = 1;    // px
-  bool cylindrical = false;
+  bool cylindrical = false;      // columns at equal azimuth steps (also when equirectangular)
+  bool equirectangular = false;  // rows at equal elevation steps, v in rad
   float tnear = 0;   // m along t: skips the agent's own body sphere
   float tfar = 0;    // m along t: max_range for depth, infinity for gray
   float du = 1;      // 2 u_max / width: u step per pixel
@@ -60,6 +63,8 @@ struct CameraRays {
   float v(int py) const { return v_max - (static_cast<float>(py) + 0.5f) * dv; }
   float col_fwd(int px) const { return cylindrical ? std::cos(u(px)) : 1.0f; }
   float col_right(int px) const { return cylindrical ? std::sin(u(px)) : u(px); }
+  float row_scale(int py) const { return equirectangular ? std::cos(v(py)) : 1.0f; }  // of the column
+  float row_up(int py) const { return equirectangular ? std::sin(v(py)) : v(py); }
 };
 CameraRays gray_camera(const Model& m, const Data& d, int i);
 CameraRays depth_camera(const Model& m, const Data& d, int i);

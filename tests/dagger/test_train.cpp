@@ -14,7 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The forest, scaled down: 2 s episodes, 180x135 gray frames, 32x32 depth, a narrow network.
+// The forest, scaled down: 2 s episodes, 180x90 gray frames, 32x32 depth, a narrow network.
 struct Small {
   experiments::Experiment e;
   engine::Model m;
@@ -22,7 +22,7 @@ struct Small {
   Small()
       : e(experiments::load_experiment(
             SWARMSIM_SOURCE_DIR "/experiments/forest.yaml",
-            {"sim.t_max=2", "sensors.gray.width=180", "sensors.gray.height=135",
+            {"sim.t_max=2", "sensors.gray.width=180", "sensors.gray.height=90",
              "sensors.depth.width=32", "sensors.depth.height=32", "student.det_layers=[8, 8]",
              "student.det_fc=16", "student.depth_stem=4", "student.depth_blocks=[8]",
              "student.depth_conv1d=[16, 16]", "student.depth_fc=16", "student.imu_layers=[16, 16]",

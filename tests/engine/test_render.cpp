@@ -42,7 +42,7 @@ void place(const Model& m, Data& d, int j, const Vec3& p, double yaw = 0.0) {
 }
 
 Vec3 ray_dir(const CameraRays& c, int px, int py) {
-  const double a = c.col_fwd(px), b = c.col_right(px), v = c.v(py);
+  const double s = c.row_scale(py), a = s * c.col_fwd(px), b = s * c.col_right(px), v = c.row_up(py);
   return a * Vec3(c.fwd[0], c.fwd[1], c.fwd[2]) + b * Vec3(c.right[0], c.right[1], c.right[2]) +
          v * Vec3(c.up[0], c.up[1], c.up[2]);
 }
@@ -60,10 +60,12 @@ const float* depth_of(const Model& m, const Data& d, int i) {
 
 class RenderProjection : public ::testing::TestWithParam<CameraConfig> {};
 
-// The pinhole depth camera, and a 240 deg cylindrical one whose side columns look backwards.
+// The pinhole depth camera, a 240 deg cylindrical one whose side columns look backwards, and a
+// full-sphere equirectangular one whose bottom rows look straight down.
 INSTANTIATE_TEST_SUITE_P(Render, RenderProjection,
                          ::testing::Values(CameraConfig{96, 96, 90.0, "pinhole"},
-                                           CameraConfig{192, 96, 240.0, "cylindrical"}),
+                                           CameraConfig{192, 96, 240.0, "cylindrical"},
+                                           CameraConfig{384, 192, 360.0, "equirectangular"}),
                          [](const auto& info) { return info.param.projection; });
 
 TEST_P(RenderProjection, DepthMatchesRayPlane) {
@@ -233,6 +235,44 @@ TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
   normalise_box(truth[0], W, H, t.data());
   EXPECT_GT(box_iou({box[0], box[1], box[2], box[3]}, t), 0.99);
   EXPECT_LT(t[2], 0.1f);  // not the whole width
+}
+
+// A drone 0.82 m below the camera and 0.3 m ahead (elevation -70 deg): the cylindrical panorama's
+// rows end at +-46 deg and miss it; the equirectangular one shows it at its elevation, its box
+// 2 asin(r / d) tall and, like the sphere's silhouette, 2 asin(r / rho) wide in azimuth.
+TEST(Render, EquirectangularPanoramaSeesADroneStraightBelow) {
+  EngineConfig cfg = small_config();
+  for (const CameraConfig& gray : {CameraConfig{360, 120, 360.0, "cylindrical"},
+                                   CameraConfig{360, 180, 360.0, "equirectangular"}}) {
+    cfg.sensors.gray = gray;
+    const Model m = compile(cfg, row_scene(2), true);
+    Data d = make_data(m, 1);
+    d.pos[1] = {0.4, 0.0, 4.18};  // the camera sits 0.1 m ahead of the body centre
+    place(m, d, 0, {0.0, 0.0, 5.0});
+    render_agent(m, d, 0);
+    detect_agent(m, d, 0);
+    if (gray.projection == "cylindrical") {
+      EXPECT_EQ(d.detection_count[0], 0);
+      continue;
+    }
+    ASSERT_EQ(d.detection_count[0], 1);
+    const float* box = d.detections.data();
+    const CameraRays c = gray_camera(m, d, 0);
+    const Vec3 q = in_camera(c, d.pos[1]);
+    const double dist = q.norm(), rho = std::hypot(q.x(), q.z()), el = std::asin(q.y() / dist);
+    const double r = cfg.quad.r_body;
+    EXPECT_NEAR(el, -70 * M_PI / 180, 0.01);
+    EXPECT_NEAR(box[0] * c.width, c.width / 2.0, 1.0);
+    EXPECT_NEAR(box[1] * c.height, (c.v_max - el) / c.dv, 1.0);
+    EXPECT_NEAR(box[2] * c.width, 2 * std::asin(r / rho) / c.du, 2.0);
+    EXPECT_NEAR(box[3] * c.height, 2 * std::asin(r / dist) / c.dv, 2.0);
+  }
+}
+
+TEST(Render, EquirectangularTallerThan180DegIsAConfigError) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.gray = {360, 181, 360.0, "equirectangular"};
+  EXPECT_THROW(compile(cfg, row_scene(1), true), ConfigError);
 }
 
 TEST(Render, PinholeWiderThan170DegIsAConfigError) {

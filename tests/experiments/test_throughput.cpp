@@ -13,7 +13,7 @@ using namespace swarmsim;
 experiments::Experiment small_forest() {
   return experiments::load_experiment(
       std::string(SWARMSIM_SOURCE_DIR) + "/experiments/forest.yaml",
-      {"sensors.render=always", "sensors.gray.width=48", "sensors.gray.height=36", "sensors.depth.width=32",
+      {"sensors.render=always", "sensors.gray.width=48", "sensors.gray.height=24", "sensors.depth.width=32",
        "sensors.depth.height=32"});
 }
 
