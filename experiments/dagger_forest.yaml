@@ -2,7 +2,7 @@
 #   swarmsim train experiments/dagger_forest.yaml --out runs/dagger_forest
 # then: swarmsim eval experiments/forest.yaml --policy student:runs/dagger_forest/student.weights
 experiment: forest.yaml
-# Frames as in the experiment (gray 720x240, depth 224x224 that the student pools to 32x32).
+# Frames as in the experiment (gray 720x360 panorama; depth 224x224, pooled to 32x32).
 set:
   - sim.t_max=110       # s, collection episodes end at success or here
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19)

@@ -5,7 +5,7 @@
 #   swarmsim train experiments/dagger_street.yaml --refit runs/dagger_street --out runs/street_refit \
 #       --param takeover_weight=10 --param epochs=30
 experiment: street.yaml
-# Frames as in the experiment (gray 720x240, depth 224x224 that the student pools to 32x32).
+# Frames as in the experiment (gray 720x360 panorama; depth 224x224, pooled to 32x32).
 set:
   - sim.t_max=60       # s, collection episodes end at success or here
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19)
