@@ -1,6 +1,9 @@
 # DAgger for the forest student (issue 6, paper section 2.3 and Algorithm 1).
 #   swarmsim train experiments/dagger_forest.yaml --out runs/dagger_forest
 # then: swarmsim eval experiments/forest.yaml --policy student:runs/dagger_forest/student.weights
+# policies/models/forest.weights is a refit of this run's data with an L2 loss:
+#   swarmsim train experiments/dagger_forest.yaml --refit runs/dagger_forest --out runs/forest_refit \
+#       --set student.train.loss=l2
 experiment: forest.yaml
 # Frames as in the experiment (gray 720x360 panorama; depth 224x224, pooled to 32x32).
 set:
