@@ -223,10 +223,12 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
       } else {
         u0 = std::min((x - rad) / tn, (x - rad) / tf), u1 = std::max((x + rad) / tn, (x + rad) / tf);
       }
-      double v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
+      double v0, v1;
       if (cam.equirectangular) {  // elevation interval of the sphere's disc
         const double el = std::atan2(y, rho), half = std::asin(std::min(1.0, rad / dist));
         v0 = el - half, v1 = el + half;
+      } else {
+        v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
       }
       // Pixel centres: u(px) = (px + 0.5) du - u_max, v(py) = v_max - (py + 0.5) dv.
       auto px = [](double p, int size) { return static_cast<int>(std::clamp(p - 0.5, -1.0, double(size))); };

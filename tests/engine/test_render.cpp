@@ -224,6 +224,8 @@ TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
   EXPECT_EQ(ids[mid + W - 1], 1);  // rightmost
   ASSERT_EQ(d.detection_count[0], 1);
   const float* box = d.detections.data();
+  ASSERT_GE(box[0], 0.0f);
+  ASSERT_LT(box[0], 1.0f);  // the centre wraps too
   const double seam_px = std::min(double(box[0]), 1.0 - box[0]) * W;
   EXPECT_LT(seam_px, 1.0);
   const CameraRays c = gray_camera(m, d, 0);
@@ -234,6 +236,7 @@ TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
   NormBox t;
   normalise_box(truth[0], W, H, t.data());
   EXPECT_GT(box_iou({box[0], box[1], box[2], box[3]}, t), 0.99);
+  EXPECT_LT(t[0], 1.0f);
   EXPECT_LT(t[2], 0.1f);  // not the whole width
 }
 
