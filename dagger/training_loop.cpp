@@ -50,6 +50,7 @@ fs::path weights_file(const std::string& out, int round) {
 
 struct Checkpoint {
   int rounds_done = 0;       // rounds 0 .. rounds_done - 1 are complete
+  int weights_round = 0;     // the round whose training made `weights` (0: none yet)
   std::string weights;       // latest weights file ("" before the first training round)
   std::string digest;        // its weights_digest
 };
@@ -57,6 +58,7 @@ struct Checkpoint {
 void write_checkpoint(const std::string& out, const Checkpoint& c) {
   YAML::Emitter e;
   e << YAML::BeginMap << YAML::Key << "rounds_done" << YAML::Value << c.rounds_done
+    << YAML::Key << "weights_round" << YAML::Value << c.weights_round
     << YAML::Key << "weights" << YAML::Value << c.weights << YAML::Key << "weights_digest"
     << YAML::Value << c.digest << YAML::EndMap;
   write_atomic(fs::path(out) / "checkpoint.yaml", std::string(e.c_str()) + "\n");
@@ -67,12 +69,41 @@ Checkpoint read_checkpoint(const std::string& file) {
   Checkpoint c;
   try {
     c.rounds_done = n["rounds_done"].as<int>();
+    // Checkpoints of earlier versions lack the key; their weights are always the last round's.
+    c.weights_round = n["weights_round"] ? n["weights_round"].as<int>() : std::max(0, c.rounds_done - 1);
     c.weights = n["weights"].as<std::string>();
     c.digest = n["weights_digest"].as<std::string>();
   } catch (const YAML::Exception& e) {
     throw ConfigError(file + ": not a checkpoint written by swarmsim train (" + e.what() + ")");
   }
   return c;
+}
+
+// The `iterations` a run in `dagger_file` was started with. Resuming may raise it (extending the
+// run) but change nothing else of the DAgger file.
+int resumed_iterations(const fs::path& dagger_file, const TrainSetup& s) {
+  const std::string text = read_text(dagger_file);
+  if (text == s.dagger_yaml) return s.dagger.iterations;
+  auto started = engine::read_config<DaggerConfig>(engine::load_yaml_file(dagger_file.string()), dagger_file.string());
+  const int iterations = started.iterations;
+  started.iterations = s.dagger.iterations;
+  if (engine::write_config(started) != s.dagger_yaml || s.dagger.iterations < iterations)
+    throw ConfigError(dagger_file.string() + ": the run was started with another configuration; resume with "
+                      "the same files and --set options (only a larger `iterations` may extend it)");
+  return iterations;
+}
+
+// Makes a run started with `started_with` iterations one of more (s.dagger.iterations): the
+// rounds run so far are the same in both. A finished run's last round trained on everything and
+// collected nothing; in the longer run that round also collects, so its training is kept.
+// Checkpoint first, then the DAgger file: interrupted between the two, the run resumes as before.
+void extend_run(const std::string& out, int started_with, const std::string& dagger_yaml, Checkpoint& ckpt) {
+  const int rounds_done = std::min(ckpt.rounds_done, started_with + 1);
+  if (rounds_done != ckpt.rounds_done) {
+    ckpt.rounds_done = rounds_done;
+    write_checkpoint(out, ckpt);
+  }
+  write_atomic(fs::path(out) / "dagger.yaml", dagger_yaml);
 }
 
 TakeoverWeighting takeover_weighting(const TrainSetup& s) {
@@ -112,12 +143,13 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
     if (!resume)
       throw ConfigError(out + ": already holds a training run (checkpoint.yaml); pass --resume or use another --out");
     ckpt = read_checkpoint(ckpt_file.string());
-    for (const auto& [name, text] : {std::pair{"config.yaml", s.experiment_yaml}, {"dagger.yaml", s.dagger_yaml}})
-      if (read_text(dir / name) != text)
-        throw ConfigError((dir / name).string() + ": the run was started with another configuration; "
-                          "resume with the same files and --set options");
-    if (ckpt.rounds_done < 0 || ckpt.rounds_done > rounds)
+    if (read_text(dir / "config.yaml") != s.experiment_yaml)
+      throw ConfigError((dir / "config.yaml").string() + ": the run was started with another experiment "
+                        "configuration; resume with the same files and --set options");
+    const int started_with = resumed_iterations(dir / "dagger.yaml", s);
+    if (ckpt.rounds_done < 0 || ckpt.rounds_done > started_with + 2 || ckpt.weights_round > ckpt.rounds_done)
       throw ConfigError(ckpt_file.string() + ": rounds_done out of range");
+    if (started_with != dc.iterations) extend_run(out, started_with, s.dagger_yaml, ckpt);
   } else {
     write_atomic(dir / "config.yaml", s.experiment_yaml);
     write_atomic(dir / "dagger.yaml", s.dagger_yaml);
@@ -144,7 +176,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
     RoundReport rep;
     rep.round = r;
     rep.rounds = rounds;
-    if (r >= 1) {
+    if (r >= 1 && r > ckpt.weights_round) {
       const auto t0 = Clock::now();
       policies::Trainer trainer = make_trainer(s, weights);
       rep.train = trainer.fit(aggregate, s.threads);
@@ -155,6 +187,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
       const fs::path wf = weights_file(out, r);
       policies::save_weights(wf.string(), *weights);
       ckpt.weights = fs::relative(wf, dir).string();
+      ckpt.weights_round = r;
       ckpt.digest = weights_digest(*weights);
       rep.io_s += since(t1);
     }

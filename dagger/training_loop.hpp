@@ -3,7 +3,9 @@
 //   round r = 1..N     train on D = iter_0 .. iter_{r-1}, then collect iteration r with that student
 //   round N + 1        train on everything: the final student (DIR/student.weights)
 // After every round DIR/checkpoint.yaml (written atomically) names the rounds done and the
-// weights file; --resume continues after the last complete round. Nothing else needs saving:
+// weights file; --resume continues after the last complete round, and with a larger
+// `iterations` extends the run, finished or not, to what a run started with that many would have
+// done (the rounds so far are the same in both). Nothing else needs saving:
 // every random draw is keyed by (seed, iteration, episode, agent, tick), and the Trainer restarts
 // Adam at every fit() (its moments are not part of a checkpoint by design), so a resumed run
 // repeats exactly what an uninterrupted one would have done.
@@ -46,7 +48,7 @@ using ProgressFn = std::function<void(const RoundReport&)>;
 
 // Runs the rounds into `out` (or continues them with `resume`); returns the final weights.
 // Throws engine::ConfigError when `out` already holds a run and resume is false, when a resumed
-// run's configuration differs, or when a dataset or checkpoint file is unreadable.
+// run's configuration differs (other than a larger `iterations`), or when a dataset or checkpoint file is unreadable.
 policies::Weights train_dagger(const TrainSetup& setup, const std::string& out, bool resume,
                                const ProgressFn& progress = {});
 

@@ -107,7 +107,8 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--out", c->out, "output folder (datasets, checkpoints, student.weights)")->required();
   cmd->add_option("--set", c->overrides, "override an experiment key: dotted.key=value (repeatable)");
   cmd->add_option("--param", c->params, "override a key of the DAgger file: key=value (repeatable)");
-  cmd->add_flag("--resume", c->resume, "continue the run in --out after its last complete round");
+  cmd->add_flag("--resume", c->resume, "continue the run in --out after its last complete round; with a larger "
+                "--param iterations=N, extend it (finished or not) by more DAgger rounds");
   cmd->add_option("--refit", c->refit,
                   "no collection: train one fresh student on the datasets of the earlier run in this folder");
   cmd->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);

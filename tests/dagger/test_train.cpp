@@ -120,6 +120,25 @@ TEST(Train, EndToEndLossDecreasesResumeAndThreadsGiveTheSameWeights) {
                engine::ConfigError);
   s.setup.dagger.takeover_weight = 1;
 
+  // A finished run extended by one more iteration equals a run started with two; its last
+  // round's training is kept, so the extension trains twice and collects once.
+  s.setup.dagger.iterations = 2;
+  s.setup.dagger_yaml = engine::write_config(s.setup.dagger);
+  const std::string two = weights_digest(train_dagger(s.setup, fresh_dir("train_two").string(), false));
+  std::vector<RoundReport> extended;
+  EXPECT_EQ(weights_digest(train_dagger(s.setup, full.string(), true,
+                                        [&](const RoundReport& r) { extended.push_back(r); })),
+            two);
+  ASSERT_EQ(extended.size(), 2u);
+  EXPECT_TRUE(extended[0].collected && !extended[0].trained);
+  EXPECT_TRUE(extended[1].trained && !extended[1].collected);
+  EXPECT_EQ(load_sequences(full.string(), 2).size(), 20u);
+  EXPECT_NE(two, digest);
+  // ... but a run is never shortened.
+  s.setup.dagger.iterations = 1;
+  s.setup.dagger_yaml = engine::write_config(s.setup.dagger);
+  EXPECT_THROW(train_dagger(s.setup, full.string(), true), engine::ConfigError);
+
   // Resuming with another configuration is refused.
   s.setup.dagger.epochs = 3;
   s.setup.dagger_yaml = engine::write_config(s.setup.dagger);
