@@ -6,8 +6,8 @@ policy: flocking
 sim:
   t_max: 150.0
 # N_i(t) of eq. (1) is the 120 deg sector ahead (fov.omega_deg; d_g and phi_order average over
-# it). The expert's separation (eq. 4) and safety rows (eq. 8) cover every drone within R, beside
-# beside, behind, above and below it too (expert.separation_neighbours and safety_neighbours:
+# it). The expert's separation (eq. 4) and safety rows (eq. 8) cover every drone within R, beside,
+# behind, above and below it too (expert.separation_neighbours and safety_neighbours:
 # range), so the gray camera the student detects drones on is the full sphere, an
 # equirectangular 360 x 180 deg panorama at 0.5 deg per pixel. Students with a 120 deg camera
 # flew into drones beside them, with 240 deg into drones cutting in from behind at the turns, with
