@@ -15,10 +15,10 @@ Linear::Linear(int in_, int out_, ParamAllocator& a)
     : in(in_), out(out_), w(a.take(std::size_t(in_) * out_)), b(a.take(out_)) {}
 
 template <class T>
-void Linear::forward(const T* p, const Mat<T>& x, Mat<T>& y) const {
+void Linear::forward(const T* p, const Mat<T>& x, Mat<T>& y, Product mode) const {
   CMapMat<T> W(p + w, out, in);
   y.resize(out, x.cols());
-  y.noalias() = W * x;
+  multiply<T>(W, x, y, false, mode);
   y.colwise() += CMapVec<T>(p + b, out);
 }
 
@@ -73,13 +73,13 @@ ImageShape Conv2D::output(const ImageShape& s) const { return conv_output(s, out
 
 template <class T>
 void Conv2D::forward(const T* p, const Mat<T>& x, const ImageShape& s, int frames, Mat<T>& cols,
-                     Mat<T>& y) const {
+                     Mat<T>& y, Product mode) const {
   cols.setZero(kernel * kernel * in, std::size_t(frames) * output(s).height * output(s).width);
   for_each_tap(s, output(s), kernel, stride, frames, [&](std::size_t pixel, std::size_t col, int tap) {
     cols.block(tap * in, col, in, 1) = x.col(pixel);
   });
   y.resize(out, cols.cols());
-  y.noalias() = CMapMat<T>(p + w, out, kernel * kernel * in) * cols;
+  multiply<T>(CMapMat<T>(p + w, out, kernel * kernel * in), cols, y, false, mode);
   y.colwise() += CMapVec<T>(p + b, out);
 }
 
@@ -145,7 +145,7 @@ static void tap_range(int positions, int shift, int& o0, int& o1) {
 }
 
 template <class T>
-void Conv1D::forward(const T* p, const Mat<T>& x, int sequences, Mat<T>& y) const {
+void Conv1D::forward(const T* p, const Mat<T>& x, int sequences, Mat<T>& y, Product mode) const {
   const int positions = static_cast<int>(x.cols() / sequences);
   CMapMat<T> W(p + w, out, kernel * in);
   y.resize(out, x.cols());
@@ -156,8 +156,8 @@ void Conv1D::forward(const T* p, const Mat<T>& x, int sequences, Mat<T>& y) cons
     tap_range(positions, shift, o0, o1);
     if (o1 <= o0) continue;
     const Eigen::Index n = Eigen::Index(o1 - o0) * sequences;
-    y.middleCols(Eigen::Index(o0) * sequences, n).noalias() +=
-        W.middleCols(j * in, in) * x.middleCols(Eigen::Index(o0 + shift) * sequences, n);
+    multiply<T>(W.middleCols(j * in, in), x.middleCols(Eigen::Index(o0 + shift) * sequences, n),
+                y.middleCols(Eigen::Index(o0) * sequences, n), true, mode);
   }
 }
 
@@ -187,7 +187,7 @@ void Conv1D::backward(const T* p, T* g, const Mat<T>& x, int sequences, const Ma
 template <class T>
 void Conv1D::step(const T* p, const Mat<T>& stacked, Mat<T>& y) const {
   y.resize(out, stacked.cols());
-  y.noalias() = CMapMat<T>(p + w, out, kernel * in) * stacked;
+  multiply<T>(CMapMat<T>(p + w, out, kernel * in), stacked, y, false, Product::kPerColumn);
   y.colwise() += CMapVec<T>(p + b, out);
 }
 
@@ -295,7 +295,7 @@ void unflatten_positions(const Mat<T>& y, int positions, Mat<T>& x) {
 
 // ---- instantiations ----
 #define SWARMSIM_NN_LAYERS(T)                                                                    \
-  template void Linear::forward<T>(const T*, const Mat<T>&, Mat<T>&) const;                      \
+  template void Linear::forward<T>(const T*, const Mat<T>&, Mat<T>&, Product) const;             \
   template void Linear::backward<T>(const T*, T*, const Mat<T>&, const Mat<T>&, Mat<T>*) const;  \
   template void leaky_relu<T>(Mat<T>&, T);                                                       \
   template void leaky_relu_backward<T>(const Mat<T>&, T, Mat<T>&);                               \
@@ -304,14 +304,14 @@ void unflatten_positions(const Mat<T>& y, int positions, Mat<T>& x) {
   template void tanh_forward<T>(Mat<T>&);                                                        \
   template void tanh_backward<T>(const Mat<T>&, Mat<T>&);                                        \
   template void Conv2D::forward<T>(const T*, const Mat<T>&, const ImageShape&, int, Mat<T>&,     \
-                                   Mat<T>&) const;                                               \
+                                   Mat<T>&, Product) const;                                      \
   template void Conv2D::backward<T>(const T*, T*, const Mat<T>&, const ImageShape&, int,         \
                                     const Mat<T>&, Mat<T>*) const;                               \
   template void DepthwiseConv2D::forward<T>(const T*, const Mat<T>&, const ImageShape&, int,     \
                                             Mat<T>&) const;                                      \
   template void DepthwiseConv2D::backward<T>(const T*, T*, const Mat<T>&, const ImageShape&, int, \
                                              const Mat<T>&, Mat<T>*) const;                      \
-  template void Conv1D::forward<T>(const T*, const Mat<T>&, int, Mat<T>&) const;                 \
+  template void Conv1D::forward<T>(const T*, const Mat<T>&, int, Mat<T>&, Product) const;        \
   template void Conv1D::backward<T>(const T*, T*, const Mat<T>&, int, const Mat<T>&, Mat<T>*)    \
       const;                                                                                     \
   template void Conv1D::step<T>(const T*, const Mat<T>&, Mat<T>&) const;                         \

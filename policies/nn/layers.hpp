@@ -6,6 +6,7 @@
 // Templated on the scalar: float for speed, double for the finite-difference tests.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <type_traits>
 #include <vector>
@@ -22,6 +23,40 @@ template <class T>
 using CMapMat = Eigen::Map<const Mat<T>>;
 template <class T>
 using RowVec = Eigen::Matrix<T, 1, Eigen::Dynamic>;
+
+// How a layer multiplies a batch. kBatched: one GEMM over the whole batch, whose summation
+// order Eigen picks from the batch's shape (training: the config fixes the batch shapes).
+// kPerColumn: each output column depends on its own input column alone, bit for bit, whatever
+// the batch size and the column's place in it (inference: an agent's command must not depend on
+// how many agents share the batch). Eigen sums a product's last few columns, and a one-column
+// product, in another order than the rest, so kPerColumn multiplies panels of kProductPanel
+// columns, the last one zero-padded: a 100-agent batch costs what one GEMM does, a 1-agent batch
+// about 5 times as much (bench_student: 0.5-0.7 ms instead of 0.1-0.14).
+enum class Product { kBatched, kPerColumn };
+inline constexpr Eigen::Index kProductPanel = 16;
+
+// y = W x, or y += W x when `accumulate`.
+template <class T, class WXpr, class XXpr, class YXpr>
+void multiply(const WXpr& W, const XXpr& x, YXpr&& y, bool accumulate, Product mode) {
+  if (mode == Product::kBatched) {
+    if (accumulate) y.noalias() += W * x;
+    else y.noalias() = W * x;
+    return;
+  }
+  Mat<T> padded, panel(W.rows(), kProductPanel);
+  for (Eigen::Index c = 0; c < x.cols(); c += kProductPanel) {
+    const Eigen::Index n = std::min(kProductPanel, x.cols() - c);
+    if (n == kProductPanel) {
+      panel.noalias() = W * x.middleCols(c, n);
+    } else {
+      padded.setZero(x.rows(), kProductPanel);
+      padded.leftCols(n) = x.middleCols(c, n);
+      panel.noalias() = W * padded;
+    }
+    if (accumulate) y.middleCols(c, n) += panel.leftCols(n);
+    else y.middleCols(c, n) = panel.leftCols(n);
+  }
+}
 
 // Hands out consecutive ranges of the flat parameter vector while a network is built.
 struct ParamAllocator {
@@ -40,7 +75,7 @@ struct Linear {
   Linear() = default;
   Linear(int in_, int out_, ParamAllocator& a);
   template <class T>
-  void forward(const T* p, const Mat<T>& x, Mat<T>& y) const;
+  void forward(const T* p, const Mat<T>& x, Mat<T>& y, Product mode = Product::kBatched) const;
   // Accumulates dW, db into g; writes dx when non-null.
   template <class T>
   void backward(const T* p, T* g, const Mat<T>& x, const Mat<T>& dy, std::type_identity_t<Mat<T>>* dx) const;
@@ -98,7 +133,7 @@ struct Conv2D {
   ImageShape output(const ImageShape& s) const;
   template <class T>
   void forward(const T* p, const Mat<T>& x, const ImageShape& s, int frames, Mat<T>& cols,
-               Mat<T>& y) const;  // cols: the im2col matrix, kept for backward
+               Mat<T>& y, Product mode = Product::kBatched) const;  // cols: im2col, kept for backward
   template <class T>
   void backward(const T* p, T* g, const Mat<T>& cols, const ImageShape& s, int frames,
                 const Mat<T>& dy, std::type_identity_t<Mat<T>>* dx) const;
@@ -130,11 +165,13 @@ struct Conv1D {
   Conv1D() = default;
   Conv1D(int in_, int out_, int kernel_, int dilation_, bool causal, ParamAllocator& a);
   template <class T>
-  void forward(const T* p, const Mat<T>& x, int sequences, Mat<T>& y) const;
+  void forward(const T* p, const Mat<T>& x, int sequences, Mat<T>& y,
+               Product mode = Product::kBatched) const;
   template <class T>
   void backward(const T* p, T* g, const Mat<T>& x, int sequences, const Mat<T>& dy,
                 std::type_identity_t<Mat<T>>* dx) const;
   // One causal output per column from stacked taps: rows [j*in, (j+1)*in) hold tap j's input.
+  // Inference only, so Product::kPerColumn.
   template <class T>
   void step(const T* p, const Mat<T>& stacked, Mat<T>& y) const;
   std::size_t fan_in() const { return static_cast<std::size_t>(kernel * in); }

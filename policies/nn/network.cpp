@@ -22,10 +22,10 @@ using CMapVec = Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>;
 // Runs an MLP of Linear + LeakyReLU layers, keeping every output.
 template <class T>
 void mlp_forward(const T* p, const std::vector<Linear>& layers, const Mat<T>& x, T slope,
-                 std::vector<Mat<T>>& outs) {
+                 std::vector<Mat<T>>& outs, Product mode) {
   outs.resize(layers.size());
   for (std::size_t i = 0; i < layers.size(); ++i) {
-    layers[i].forward(p, i == 0 ? x : outs[i - 1], outs[i]);
+    layers[i].forward(p, i == 0 ? x : outs[i - 1], outs[i], mode);
     leaky_relu(outs[i], slope);
   }
 }
@@ -174,38 +174,38 @@ void Network::init(std::uint64_t seed, T* p) const {
 }
 
 template <class T>
-void Network::encode(const T* p, const Inputs<T>& in, Tape<T>& t) const {
+void Network::encode(const T* p, const Inputs<T>& in, Tape<T>& t, Product mode) const {
   const T slope = T(cfg_.leaky_slope);
   const int n = in.columns;
   // Detections: shared layers on every valid box, pooled over each frame's boxes.
-  mlp_forward(p, det_, in.boxes, slope, t.det);
+  mlp_forward(p, det_, in.boxes, slope, t.det, mode);
   segment_pool(det_pool_, det_.empty() ? in.boxes : t.det.back(), in.box_offsets, t.det_pool);
-  det_fc_.forward(p, t.det_pool, t.det_out);
+  det_fc_.forward(p, t.det_pool, t.det_out, mode);
   leaky_relu(t.det_out, slope);
   // Depth.
-  stem_.forward(p, in.depth, depth_in_, n, t.stem_cols, t.stem);
+  stem_.forward(p, in.depth, depth_in_, n, t.stem_cols, t.stem, mode);
   leaky_relu(t.stem, slope);
   t.dw.resize(dw_.size());
   t.pw.resize(dw_.size());
   for (std::size_t i = 0; i < dw_.size(); ++i) {
     dw_[i].forward(p, i == 0 ? t.stem : t.pw[i - 1], dw_shape_[i], n, t.dw[i]);
     leaky_relu(t.dw[i], slope);
-    pw_[i].forward(p, t.dw[i], t.pw[i]);
+    pw_[i].forward(p, t.dw[i], t.pw[i], mode);
     leaky_relu(t.pw[i], slope);
   }
   const ImageShape& last = dw_shape_.back();
   t.conv1d.resize(conv1d_.size() + 1);
   image_to_width_sequence(dw_.empty() ? t.stem : t.pw.back(), last, n, t.conv1d[0]);
   for (std::size_t i = 0; i < conv1d_.size(); ++i) {
-    conv1d_[i].forward(p, t.conv1d[i], n, t.conv1d[i + 1]);
+    conv1d_[i].forward(p, t.conv1d[i], n, t.conv1d[i + 1], mode);
     leaky_relu(t.conv1d[i + 1], slope);
   }
   flatten_positions(t.conv1d.back(), last.width, t.depth_flat);
-  depth_fc_.forward(p, t.depth_flat, t.depth_out);
+  depth_fc_.forward(p, t.depth_flat, t.depth_out, mode);
   leaky_relu(t.depth_out, slope);
   // IMU.
-  mlp_forward(p, imu_, in.imu, slope, t.imu);
-  imu_fc_.forward(p, imu_.empty() ? in.imu : t.imu.back(), t.imu_out);
+  mlp_forward(p, imu_, in.imu, slope, t.imu, mode);
+  imu_fc_.forward(p, imu_.empty() ? in.imu : t.imu.back(), t.imu_out, mode);
   leaky_relu(t.imu_out, slope);
   t.features.resize(feature_size(), n);
   t.features << t.det_out, t.depth_out, t.imu_out;
@@ -257,7 +257,7 @@ void Network::encode_backward(const T* p, T* g, const Inputs<T>& in, Tape<T>& t,
 }
 
 template <class T>
-void Network::block_post(const T* p, int i, const Mat<T>& x, Tape<T>& t) const {
+void Network::block_post(const T* p, int i, const Mat<T>& x, Tape<T>& t, Product mode) const {
   auto& b = t.tcn[i];
   Mat<T> y;
   tcn_norm_[i].forward(p, b.z, b.xhat, b.inv_std, y);
@@ -266,7 +266,7 @@ void Network::block_post(const T* p, int i, const Mat<T>& x, Tape<T>& t) const {
   if (b.mask.size() > 0) y.array() *= b.mask.array();
   if (tcn_has_res_[i]) {
     Mat<T> res;
-    tcn_res_[i].forward(p, x, res);
+    tcn_res_[i].forward(p, x, res, mode);
     b.y = y + res;
   } else {
     b.y = y + x;
@@ -274,16 +274,16 @@ void Network::block_post(const T* p, int i, const Mat<T>& x, Tape<T>& t) const {
 }
 
 template <class T>
-void Network::head_forward(const T* p, const Mat<T>& h, Tape<T>& t) const {
-  mlp_forward(p, head_, h, T(cfg_.leaky_slope), t.head);
-  out_.forward(p, head_.empty() ? h : t.head.back(), t.out);
+void Network::head_forward(const T* p, const Mat<T>& h, Tape<T>& t, Product mode) const {
+  mlp_forward(p, head_, h, T(cfg_.leaky_slope), t.head, mode);
+  out_.forward(p, head_.empty() ? h : t.head.back(), t.out, mode);
   tanh_forward(t.out);
   t.out *= T(v_max_);
 }
 
 template <class T>
 void Network::forward(const T* p, const Batch<T>& b, Tape<T>& t) const {
-  encode(p, b.in, t);
+  encode(p, b.in, t, Product::kBatched);
   t.tcn.resize(tcn_conv_.size());
   const double keep = 1.0 - cfg_.dropout;
   for (std::size_t i = 0; i < tcn_conv_.size(); ++i) {
@@ -304,9 +304,9 @@ void Network::forward(const T* p, const Batch<T>& b, Tape<T>& t) const {
     } else {
       blk.mask.resize(0, 0);
     }
-    block_post(p, int(i), x, t);
+    block_post(p, int(i), x, t, Product::kBatched);
   }
-  head_forward(p, t.tcn.back().y, t);
+  head_forward(p, t.tcn.back().y, t, Product::kBatched);
 }
 
 template <class T>
@@ -341,7 +341,7 @@ void Network::backward(const T* p, T* g, const Batch<T>& b, Tape<T>& t, const Ma
 template <class T>
 void Network::step(const T* p, const Inputs<T>& in, std::span<T* const> history,
                    std::span<const int> tick, Tape<T>& t) const {
-  encode(p, in, t);
+  encode(p, in, t, Product::kPerColumn);
   t.tcn.resize(tcn_conv_.size());
   const int n = in.columns;
   for (std::size_t i = 0; i < tcn_conv_.size(); ++i) {
@@ -361,9 +361,9 @@ void Network::step(const T* p, const Inputs<T>& in, std::span<T* const> history,
     }
     conv.step(p, stacked, t.tcn[i].z);
     t.tcn[i].mask.resize(0, 0);
-    block_post(p, int(i), x, t);
+    block_post(p, int(i), x, t, Product::kPerColumn);
   }
-  head_forward(p, t.tcn.back().y, t);
+  head_forward(p, t.tcn.back().y, t, Product::kPerColumn);
 }
 
 #define SWARMSIM_NN_NETWORK(T)                                                                    \

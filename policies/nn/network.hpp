@@ -92,6 +92,7 @@ class Network {
 
   // Inference, one tick per agent: history[c] is agent c's ring of past TCN inputs
   // (history_size() values, zeroed at the start of an episode), tick[c] its ticks so far.
+  // An agent's output does not depend on the other columns (Product::kPerColumn).
   std::size_t history_size() const { return history_size_; }
   template <class T>
   void step(const T* p, const Inputs<T>& in, std::span<T* const> history,
@@ -99,13 +100,13 @@ class Network {
 
  private:
   template <class T>
-  void encode(const T* p, const Inputs<T>& in, Tape<T>& t) const;
+  void encode(const T* p, const Inputs<T>& in, Tape<T>& t, Product mode) const;
   template <class T>
   void encode_backward(const T* p, T* g, const Inputs<T>& in, Tape<T>& t, const Mat<T>& df) const;
   template <class T>
-  void block_post(const T* p, int i, const Mat<T>& x, Tape<T>& t) const;  // LN, ReLU, +res
+  void block_post(const T* p, int i, const Mat<T>& x, Tape<T>& t, Product mode) const;  // LN, ReLU, +res
   template <class T>
-  void head_forward(const T* p, const Mat<T>& h, Tape<T>& t) const;
+  void head_forward(const T* p, const Mat<T>& h, Tape<T>& t, Product mode) const;
 
   struct InitSpec {
     std::size_t offset, count, fan_in;

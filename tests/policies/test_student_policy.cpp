@@ -1,6 +1,7 @@
 // The student Policy: batched over episodes, per-slot histories, equal to the training path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "engine/data.hpp"
@@ -12,6 +13,24 @@
 namespace swarmsim::policies {
 namespace {
 
+// Tick t of every agent's track into d's frames: raw depth at twice the student's resolution,
+// every pixel of a 2x2 block equal to the pooled value, so min-pooling recovers it.
+void feed_tick(const StudentConfig& cfg, const std::vector<Sequence>& track, int t, int K, engine::Data& d) {
+  const int h = cfg.depth_height, w = cfg.depth_width, raw = 4 * h * w;
+  d.depth.assign(std::size_t(d.n) * raw, 0.0f);
+  d.detections.assign(std::size_t(d.n) * K * 4, 0.0f);
+  d.detection_count.assign(d.n, 0);
+  for (int i = 0; i < d.n; ++i) {
+    const Sequence& s = track[i];
+    for (int y = 0; y < 2 * h; ++y)
+      for (int x = 0; x < 2 * w; ++x)
+        d.depth[std::size_t(i) * raw + y * 2 * w + x] = s.depth[(t * h + y / 2) * w + x / 2];
+    std::copy_n(s.detections.data() + t * K * 4, K * 4, d.detections.data() + i * K * 4);
+    d.detection_count[i] = s.detection_count[t];
+    std::copy_n(s.imu.data() + t * engine::kImuSize, engine::kImuSize, d.imu.data() + i * engine::kImuSize);
+  }
+}
+
 // Two episodes of different sizes fed tick by tick to one StudentPolicy give, per agent, the
 // same actions as Trainer::predict on that agent's whole track.
 TEST(StudentPolicy, MatchesWholeSequencePrediction) {
@@ -22,7 +41,7 @@ TEST(StudentPolicy, MatchesWholeSequencePrediction) {
   m.cfg.sensors.depth.height = 16;  // pooled 2x2 to the student's 8x8
   m.cfg.sensors.depth.width = 16;
   m.cfg.sensors.max_detections = 3;
-  const int K = 3, ticks = 13, raw = 16 * 16, pixels = 8 * 8;
+  const int K = 3, ticks = 13, pixels = 8 * 8;
   std::vector<engine::Data> eps;
   std::vector<std::vector<Sequence>> tracks(2);
   for (int e = 0; e < 2; ++e) {
@@ -40,20 +59,7 @@ TEST(StudentPolicy, MatchesWholeSequencePrediction) {
   policy.begin(m, ptrs);
   for (int t = 0; t < ticks; ++t) {
     for (int e = 0; e < 2; ++e) {
-      engine::Data& d = eps[e];
-      d.depth.assign(std::size_t(d.n) * raw, 0.0f);
-      d.detections.assign(std::size_t(d.n) * K * 4, 0.0f);
-      d.detection_count.assign(d.n, 0);
-      for (int i = 0; i < d.n; ++i) {
-        const Sequence& s = tracks[e][i];
-        // Every raw pixel of a 2x2 block equals the pooled value, so min-pooling recovers it.
-        for (int y = 0; y < 16; ++y)
-          for (int x = 0; x < 16; ++x)
-            d.depth[std::size_t(i) * raw + y * 16 + x] = s.depth[t * pixels + (y / 2) * 8 + x / 2];
-        std::copy_n(s.detections.data() + t * K * 4, K * 4, d.detections.data() + i * K * 4);
-        d.detection_count[i] = s.detection_count[t];
-        std::copy_n(s.imu.data() + t * engine::kImuSize, engine::kImuSize, d.imu.data() + i * engine::kImuSize);
-      }
+      feed_tick(cfg, tracks[e], t, K, eps[e]);
     }
     policy.act(m, ptrs);
     for (int e = 0; e < 2; ++e)
@@ -75,6 +81,46 @@ TEST(StudentPolicy, MatchesWholeSequencePrediction) {
                   std::span(s.imu).subspan(last * engine::kImuSize, engine::kImuSize), engine::Vec3::Zero());
   const std::vector<float> again = trainer.predict(first);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(eps[0].action[0][k], again[k], 1e-5);
+}
+
+// An agent's command is the same, bit for bit, whether its episode is stepped alone or batched
+// with others, so an episode of a 20-episode eval replays exactly on its own (swarmsim render).
+TEST(StudentPolicy, AnAgentsCommandDoesNotDependOnTheBatch) {
+  const StudentConfig cfg;  // the experiments' architecture, large enough for Eigen's blocked GEMM
+  const Weights weights = Trainer(cfg, 3.0).weights();
+  engine::Model m;
+  m.cfg.sensors.depth.height = 2 * cfg.depth_height;
+  m.cfg.sensors.depth.width = 2 * cfg.depth_width;
+  m.cfg.sensors.max_detections = 8;
+  m.n_agents = 5;
+  const int episodes = 7, ticks = 3, K = 8;
+  std::vector<std::vector<Sequence>> tracks(episodes);
+  for (int e = 0; e < episodes; ++e)
+    for (int i = 0; i < m.n_agents; ++i) tracks[e].push_back(testing::random_sequence(cfg, ticks, 100 * e + i, K));
+  // Actions of the listed episodes stepped together: per episode, ticks x agents.
+  auto run = [&](const std::vector<int>& batch) {
+    std::vector<engine::Data> eps;
+    for (std::size_t b = 0; b < batch.size(); ++b) {
+      eps.emplace_back(m);
+      eps.back().slot = int(b);
+    }
+    std::vector<engine::Data*> ptrs;
+    for (auto& d : eps) ptrs.push_back(&d);
+    StudentPolicy policy(weights);
+    policy.begin(m, ptrs);
+    std::vector<std::vector<engine::Vec3>> actions(batch.size());
+    for (int t = 0; t < ticks; ++t) {
+      for (std::size_t b = 0; b < batch.size(); ++b) feed_tick(cfg, tracks[batch[b]], t, K, eps[b]);
+      policy.act(m, ptrs);
+      for (std::size_t b = 0; b < batch.size(); ++b)
+        for (int i = 0; i < m.n_agents; ++i) actions[b].push_back(eps[b].action[i]);
+    }
+    return actions;
+  };
+  std::vector<int> all(episodes);
+  for (int e = 0; e < episodes; ++e) all[e] = e;
+  const auto together = run(all);
+  for (int e = 0; e < episodes; ++e) EXPECT_EQ(run({e})[0], together[e]) << "episode " << e;
 }
 
 TEST(StudentPolicy, RejectsFramesSmallerThanItsInput) {
