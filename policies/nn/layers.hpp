@@ -30,8 +30,8 @@ using RowVec = Eigen::Matrix<T, 1, Eigen::Dynamic>;
 // the batch size and the column's place in it (inference: an agent's command must not depend on
 // how many agents share the batch). Eigen sums a product's last few columns, and a one-column
 // product, in another order than the rest, so kPerColumn multiplies panels of kProductPanel
-// columns, the last one zero-padded: a 100-agent batch costs what one GEMM does, a 1-agent batch
-// about 5 times as much (bench_student: 0.5-0.7 ms instead of 0.1-0.14).
+// columns, the last one zero-padded. bench_student, idle: 81 us per agent-step at batch 100
+// (one GEMM: 72), 168 at batch 5 (83), 629 at batch 1 (100).
 enum class Product { kBatched, kPerColumn };
 inline constexpr Eigen::Index kProductPanel = 16;
 
