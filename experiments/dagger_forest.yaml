@@ -2,7 +2,7 @@
 #   swarmsim train experiments/dagger_forest.yaml --out runs/dagger_forest
 # then: swarmsim eval experiments/forest.yaml --policy student:runs/dagger_forest/student.weights
 # policies/models/forest.weights is this file's run, made with --param iterations=5 and then
-# extended by `--resume` to the 8 here (experiments/README.md, "DAgger students"). The loss is
+# extended by `--resume` to 8 and to the 9 here (experiments/README.md, "DAgger students"). The loss is
 # L2: on the same data an L1 student did worse in the forest (1/20 against 7/20).
 experiment: forest.yaml
 # Frames as in the experiment (gray 720x360 panorama; depth 224x224, pooled to 32x32).
@@ -10,7 +10,7 @@ set:
   - sim.t_max=110       # s, collection episodes end at success or here
   - student.train.loss=l2
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19)
-iterations: 8           # DAgger collection rounds with the student after the expert rollouts
+iterations: 9           # DAgger collection rounds with the student after the expert rollouts
 initial_episodes: 8    # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
 episodes: 8            # episodes per DAgger iteration
 parallel_episodes: 8
