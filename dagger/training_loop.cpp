@@ -81,7 +81,7 @@ Checkpoint read_checkpoint(const std::string& file) {
 
 // The `iterations` a run in `dagger_file` was started with. Resuming may raise it (extending the
 // run) but change nothing else of the DAgger file.
-int resumed_iterations(const fs::path& dagger_file, const TrainSetup& s) {
+int started_iterations(const fs::path& dagger_file, const TrainSetup& s) {
   const std::string text = read_text(dagger_file);
   if (text == s.dagger_yaml) return s.dagger.iterations;
   auto started = engine::read_config<DaggerConfig>(engine::load_yaml_file(dagger_file.string()), dagger_file.string());
@@ -146,7 +146,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
     if (read_text(dir / "config.yaml") != s.experiment_yaml)
       throw ConfigError((dir / "config.yaml").string() + ": the run was started with another experiment "
                         "configuration; resume with the same files and --set options");
-    const int started_with = resumed_iterations(dir / "dagger.yaml", s);
+    const int started_with = started_iterations(dir / "dagger.yaml", s);
     if (ckpt.rounds_done < 0 || ckpt.rounds_done > started_with + 2 || ckpt.weights_round > ckpt.rounds_done)
       throw ConfigError(ckpt_file.string() + ": rounds_done out of range");
     if (started_with != dc.iterations) extend_run(out, started_with, s.dagger_yaml, ckpt);
