@@ -110,11 +110,12 @@ TakeoverWeighting takeover_weighting(const TrainSetup& s) {
   return {s.dagger.takeover_weight, int(std::lround(s.dagger.takeover_lead / s.model->cfg.sim.dt_control))};
 }
 
-policies::Trainer make_trainer(const TrainSetup& s, const std::optional<policies::Weights>& last) {
+// Training continues from `start` when given (its architecture, this setup's training settings).
+policies::Trainer make_trainer(const TrainSetup& s, const policies::Weights* start) {
   policies::StudentConfig cfg = s.student;
   cfg.train.epochs = s.dagger.epochs;
-  if (s.dagger.warm_start && last) {
-    policies::Weights w = *last;
+  if (start) {
+    policies::Weights w = *start;
     w.config.train = cfg.train;
     return policies::Trainer(std::move(w));
   }
@@ -178,7 +179,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
     rep.rounds = rounds;
     if (r >= 1 && r > ckpt.weights_round) {
       const auto t0 = Clock::now();
-      policies::Trainer trainer = make_trainer(s, weights);
+      policies::Trainer trainer = make_trainer(s, dc.warm_start && weights ? &*weights : nullptr);
       rep.train = trainer.fit(aggregate, s.threads);
       rep.trained = true;
       weights = trainer.weights();
@@ -236,8 +237,8 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
   return *weights;
 }
 
-policies::Weights refit_student(const TrainSetup& s, const std::string& data_dir,
-                                const std::string& out, RefitReport* report) {
+policies::Weights refit_student(const TrainSetup& s, const std::string& data_dir, const std::string& out,
+                                const policies::Weights* start, RefitReport* report) {
   const fs::path dir(out);
   if (fs::exists(dir / "student.weights"))
     throw ConfigError(out + ": already holds a student (student.weights); use another --out");
@@ -248,7 +249,7 @@ policies::Weights refit_student(const TrainSetup& s, const std::string& data_dir
   fs::create_directories(dir);
   write_atomic(dir / "config.yaml", s.experiment_yaml);
   write_atomic(dir / "dagger.yaml", s.dagger_yaml);
-  policies::Trainer trainer = make_trainer(s, std::nullopt);
+  policies::Trainer trainer = make_trainer(s, start);
   RefitReport rep;
   rep.iterations = last + 1;
   for (const auto& q : data) rep.aggregate += q.ticks;

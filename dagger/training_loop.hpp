@@ -52,17 +52,17 @@ using ProgressFn = std::function<void(const RoundReport&)>;
 policies::Weights train_dagger(const TrainSetup& setup, const std::string& out, bool resume,
                                const ProgressFn& progress = {});
 
-// One fresh student trained on every dataset of an earlier run in `data_dir` (iter_0, iter_1, ...
-// as far as they go) with this setup's training settings, no collection: to compare losses,
-// weightings or architectures on the same data. Writes OUT/student.weights, OUT/config.yaml and
+// A student trained on every dataset of an earlier run in `data_dir` (iter_0, iter_1, ... as far
+// as they go) with this setup's training settings, no collection: to compare losses, weightings or
+// architectures on the same data. Fresh weights, or fine-tuned from `start` when given. Writes OUT/student.weights, OUT/config.yaml and
 // OUT/dagger.yaml; `out` must not hold a run yet.
 struct RefitReport {
   int iterations = 0;              // dataset files trained on
   long long aggregate = 0;         // agent-steps in them
   policies::TrainReport train;
 };
-policies::Weights refit_student(const TrainSetup& setup, const std::string& data_dir,
-                                const std::string& out, RefitReport* report = nullptr);
+policies::Weights refit_student(const TrainSetup& setup, const std::string& data_dir, const std::string& out,
+                                const policies::Weights* start = nullptr, RefitReport* report = nullptr);
 
 // XXH3-128 of the parameters and normalisation, 32 hex digits (the reproducibility check).
 std::string weights_digest(const policies::Weights& w);

@@ -1,4 +1,4 @@
-// swarmsim train DAGGER.yaml --out DIR [--resume | --refit RUN]: DAgger (paper Algorithm 1, dagger/).
+// swarmsim train DAGGER.yaml --out DIR [--resume | --refit RUN [--init W]]: DAgger (paper Algorithm 1, dagger/).
 #include <omp.h>
 
 #include <algorithm>
@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "dagger/training_loop.hpp"
 #include "experiments/commands.hpp"
@@ -24,6 +25,7 @@ struct TrainCommand {
   std::string out;
   bool resume = false;
   std::string refit;                     // --refit: an earlier run whose datasets to train on
+  std::string init;                      // --init: weights the refit starts from (else fresh)
   int threads = 0;
 };
 
@@ -77,6 +79,9 @@ void run_train(const TrainCommand& c) {
   setup.dagger_yaml = engine::write_config(dc);
   setup.threads = omp_get_max_threads();
   if (!c.refit.empty() && c.resume) throw engine::ConfigError("--refit and --resume exclude each other");
+  if (!c.init.empty() && c.refit.empty()) throw engine::ConfigError("--init needs --refit");
+  std::optional<policies::Weights> start;
+  if (!c.init.empty()) start = policies::load_weights(c.init, &setup.student);
   const auto t0 = std::chrono::steady_clock::now();
   std::ofstream log;
   const auto w = [&] {
@@ -88,9 +93,10 @@ void run_train(const TrainCommand& c) {
         log << line << "\n" << std::flush;
       });
     dagger::RefitReport r;
-    policies::Weights refit = dagger::refit_student(setup, c.refit, c.out, &r);
-    std::fprintf(stderr, "[train] refit on %d dataset files of %s: %s\n", r.iterations, c.refit.c_str(),
-                 fit_summary(r.train, r.aggregate, r.train.seconds).c_str());
+    policies::Weights refit = dagger::refit_student(setup, c.refit, c.out, start ? &*start : nullptr, &r);
+    const std::string from = start ? " from " + c.init + " (" + dagger::weights_digest(*start) + ")" : "";
+    std::fprintf(stderr, "[train] refit on %d dataset files of %s%s: %s\n", r.iterations, c.refit.c_str(),
+                 from.c_str(), fit_summary(r.train, r.aggregate, r.train.seconds).c_str());
     return refit;
   }();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -111,6 +117,7 @@ void add_train_command(CLI::App& app) {
                 "--param iterations=N, extend it (finished or not) by more DAgger rounds");
   cmd->add_option("--refit", c->refit,
                   "no collection: train one fresh student on the datasets of the earlier run in this folder");
+  cmd->add_option("--init", c->init, "with --refit: fine-tune these student weights instead of starting fresh");
   cmd->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->callback([c] { run_train(*c); });
 }

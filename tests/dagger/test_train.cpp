@@ -105,7 +105,7 @@ TEST(Train, EndToEndLossDecreasesResumeAndThreadsGiveTheSameWeights) {
   s.setup.dagger.takeover_weight = 5;
   RefitReport refit;
   const fs::path re = fresh_dir("train_refit");
-  const policies::Weights w_refit = refit_student(s.setup, full.string(), re.string(), &refit);
+  const policies::Weights w_refit = refit_student(s.setup, full.string(), re.string(), nullptr, &refit);
   EXPECT_EQ(refit.iterations, 2);
   EXPECT_EQ(refit.aggregate, 3 * 5 * 20);
   EXPECT_LT(refit.train.train_loss.back(), 0.8 * refit.train.train_loss.front());
@@ -116,6 +116,16 @@ TEST(Train, EndToEndLossDecreasesResumeAndThreadsGiveTheSameWeights) {
   EXPECT_EQ(weights_digest(w_refit), weights_digest(fresh.weights()));
   EXPECT_EQ(weights_digest(policies::load_weights((re / "student.weights").string())), weights_digest(w_refit));
   EXPECT_THROW(refit_student(s.setup, full.string(), re.string()), engine::ConfigError);  // never overwrites
+  // Given a start, the refit fine-tunes it: training continues from the run's final student.
+  RefitReport tuned;
+  const policies::Weights w_tuned =
+      refit_student(s.setup, full.string(), fresh_dir("train_refit_start").string(), &w, &tuned);
+  policies::Weights start = w;
+  start.config.train = cfg.train;
+  policies::Trainer continued(std::move(start));
+  continued.fit(load_sequences(full.string(), 1, {5, 0}), 2);
+  EXPECT_EQ(weights_digest(w_tuned), weights_digest(continued.weights()));
+  EXPECT_LT(tuned.train.train_loss.front(), refit.train.train_loss.front());
   EXPECT_THROW(refit_student(s.setup, (full / "nothing").string(), fresh_dir("train_refit_none").string()),
                engine::ConfigError);
   s.setup.dagger.takeover_weight = 1;
