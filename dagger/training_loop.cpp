@@ -180,7 +180,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
     if (r >= 1 && r > ckpt.weights_round) {
       const auto t0 = Clock::now();
       policies::Trainer trainer = make_trainer(s, dc.warm_start && weights ? &*weights : nullptr);
-      rep.train = trainer.fit(aggregate, s.threads);
+      rep.train = trainer.fit(aggregate, s.threads, s.after_epoch);
       rep.trained = true;
       weights = trainer.weights();
       rep.train_s = since(t0);
@@ -253,7 +253,7 @@ policies::Weights refit_student(const TrainSetup& s, const std::string& data_dir
   RefitReport rep;
   rep.iterations = last + 1;
   for (const auto& q : data) rep.aggregate += q.ticks;
-  rep.train = trainer.fit(data, s.threads);
+  rep.train = trainer.fit(data, s.threads, s.after_epoch);
   policies::save_weights((dir / "student.weights").string(), trainer.weights());
   if (report) *report = rep;
   return trainer.weights();

@@ -32,6 +32,7 @@ struct TrainSetup {
   std::string experiment_yaml;  // resolved experiment (DIR/config.yaml)
   std::string dagger_yaml;      // resolved DAgger file (DIR/dagger.yaml)
   int threads = 1;              // training threads (the result does not depend on it)
+  policies::EpochFn after_epoch;  // progress inside each training (optional)
 };
 
 struct RoundReport {

@@ -78,6 +78,10 @@ void run_train(const TrainCommand& c) {
   setup.experiment_yaml = resolved_yaml(e);
   setup.dagger_yaml = engine::write_config(dc);
   setup.threads = omp_get_max_threads();
+  setup.after_epoch = [epochs = dc.epochs](const policies::TrainReport& t) {
+    std::fprintf(stderr, "[train]   epoch %d/%d: loss %.4f (val %.4f) %.0f s\n", t.epochs, epochs, t.train_loss.back(),
+                 t.val_loss.back(), t.seconds);
+  };
   if (!c.refit.empty() && c.resume) throw engine::ConfigError("--refit and --resume exclude each other");
   if (!c.init.empty() && c.refit.empty()) throw engine::ConfigError("--init needs --refit");
   std::optional<policies::Weights> start;

@@ -166,7 +166,7 @@ std::vector<float> Trainer::predict(const Sequence& s) const {
   return std::vector<float>(tape.out.data(), tape.out.data() + tape.out.size());
 }
 
-TrainReport Trainer::fit(std::span<const Sequence> data, int threads) {
+TrainReport Trainer::fit(std::span<const Sequence> data, int threads, const EpochFn& after_epoch) {
   const TrainConfig& tc = w_.config.train;
   threads = std::max(1, threads);
   std::vector<int> train_ids, val_ids;
@@ -244,16 +244,17 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads) {
     const double val = val_chunks.empty() ? rep.train_loss.back() : mean_loss(data, val_chunks, threads);
     rep.val_loss.push_back(val);
     rep.epochs = epoch + 1;
-    if (val < best_loss) {
+    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const bool improved = val < best_loss;
+    if (improved) {
       best_loss = val;
       best = w_.params;
       rep.best_epoch = epoch;
       since_best = 0;
-    } else if (++since_best >= tc.patience) {
-      break;
     }
+    if (after_epoch) after_epoch(rep);
+    if (!improved && ++since_best >= tc.patience) break;
   }
-  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   w_.params = std::move(best);
   return rep;
 }

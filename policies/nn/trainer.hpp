@@ -6,6 +6,7 @@
 // task order, so the weights after training are bit-identical for any thread count.
 #pragma once
 
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct TrainReport {
   long long samples = 0;            // loss-carrying agent-steps trained on
   double seconds = 0;               // wall time of the training epochs
 };
+// Called after every epoch with the report so far (a progress line on long trainings).
+using EpochFn = std::function<void(const TrainReport&)>;
 
 class Trainer {
  public:
@@ -41,7 +44,7 @@ class Trainer {
   // Trains on `data` (validation split by TrainConfig::val_fraction, per sequence); keeps the
   // weights of the best validation epoch. `threads` OpenMP threads; the result does not depend
   // on it.
-  TrainReport fit(std::span<const Sequence> data, int threads);
+  TrainReport fit(std::span<const Sequence> data, int threads, const EpochFn& after_epoch = {});
   // Mean loss per agent-step (weighted by Sequence::weight) with dropout off.
   double evaluate(std::span<const Sequence> data, int threads) const;
   // Network outputs (ticks * 3, m/s) of one whole sequence, dropout off.

@@ -68,6 +68,23 @@ TEST(NnTrainer, SameWeightsForOneAndTwoThreads) {
   EXPECT_NE(one.weights().params, Trainer(cfg, 2.0).weights().params);  // it did train
 }
 
+TEST(NnTrainer, ReportsEveryEpochAsItEnds) {
+  StudentConfig cfg = tiny_config();
+  cfg.train.epochs = 3;
+  cfg.train.patience = 3;
+  const auto data = dataset(cfg, 6, 20, 3);
+  Trainer trainer(cfg, 2.0);
+  std::vector<TrainReport> seen;
+  const TrainReport rep = trainer.fit(data, 2, [&](const TrainReport& r) { seen.push_back(r); });
+  ASSERT_EQ(seen.size(), 3u);
+  for (int e = 0; e < 3; ++e) {
+    EXPECT_EQ(seen[e].epochs, e + 1);
+    EXPECT_EQ(seen[e].val_loss.size(), std::size_t(e + 1));
+  }
+  EXPECT_EQ(seen.back().train_loss, rep.train_loss);
+  EXPECT_EQ(seen.back().best_epoch, rep.best_epoch);
+}
+
 TEST(NnTrainer, ChunkedTrainingSeesWholeWindows) {
   // A chunk's loss ticks carry window-1 ticks of context, so the loss over chunks equals the
   // loss of whole sequences evaluated at once.
