@@ -249,6 +249,11 @@ policies::Weights refit_student(const TrainSetup& s, const std::string& data_dir
   fs::create_directories(dir);
   write_atomic(dir / "config.yaml", s.experiment_yaml);
   write_atomic(dir / "dagger.yaml", s.dagger_yaml);
+  YAML::Emitter e;  // what the student was trained on and from
+  e << YAML::BeginMap << YAML::Key << "data" << YAML::Value << data_dir << YAML::Key << "dataset_files"
+    << YAML::Value << last + 1 << YAML::Key << "start_digest" << YAML::Value
+    << (start ? weights_digest(*start) : std::string("fresh")) << YAML::EndMap;
+  write_atomic(dir / "refit.yaml", std::string(e.c_str()) + "\n");
   policies::Trainer trainer = make_trainer(s, start);
   RefitReport rep;
   rep.iterations = last + 1;

@@ -55,8 +55,9 @@ policies::Weights train_dagger(const TrainSetup& setup, const std::string& out, 
 
 // A student trained on every dataset of an earlier run in `data_dir` (iter_0, iter_1, ... as far
 // as they go) with this setup's training settings, no collection: to compare losses, weightings or
-// architectures on the same data. Fresh weights, or fine-tuned from `start` when given. Writes OUT/student.weights, OUT/config.yaml and
-// OUT/dagger.yaml; `out` must not hold a run yet.
+// architectures on the same data. Fresh weights, or fine-tuned from `start` when given. Writes
+// OUT/student.weights, OUT/config.yaml, OUT/dagger.yaml and OUT/refit.yaml (the data folder, its
+// file count, the start's digest or "fresh"); `out` must not hold a run yet.
 struct RefitReport {
   int iterations = 0;              // dataset files trained on
   long long aggregate = 0;         // agent-steps in them

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "dagger/dataset.hpp"
 #include "dagger/training_loop.hpp"
 #include "experiments/experiment.hpp"
@@ -118,13 +120,15 @@ TEST(Train, EndToEndLossDecreasesResumeAndThreadsGiveTheSameWeights) {
   EXPECT_THROW(refit_student(s.setup, full.string(), re.string()), engine::ConfigError);  // never overwrites
   // Given a start, the refit fine-tunes it: training continues from the run's final student.
   RefitReport tuned;
-  const policies::Weights w_tuned =
-      refit_student(s.setup, full.string(), fresh_dir("train_refit_start").string(), &w, &tuned);
+  const fs::path tuned_dir = fresh_dir("train_refit_start");
+  const policies::Weights w_tuned = refit_student(s.setup, full.string(), tuned_dir.string(), &w, &tuned);
   policies::Weights start = w;
   start.config.train = cfg.train;
   policies::Trainer continued(std::move(start));
   continued.fit(load_sequences(full.string(), 1, {5, 0}), 2);
   EXPECT_EQ(weights_digest(w_tuned), weights_digest(continued.weights()));
+  EXPECT_EQ(YAML::LoadFile((re / "refit.yaml").string())["start_digest"].as<std::string>(), "fresh");
+  EXPECT_EQ(YAML::LoadFile((tuned_dir / "refit.yaml").string())["start_digest"].as<std::string>(), digest);
   EXPECT_LT(tuned.train.train_loss.front(), refit.train.train_loss.front());
   EXPECT_THROW(refit_student(s.setup, (full / "nothing").string(), fresh_dir("train_refit_none").string()),
                engine::ConfigError);
