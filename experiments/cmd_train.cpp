@@ -120,7 +120,7 @@ void add_train_command(CLI::App& app) {
   cmd->add_flag("--resume", c->resume, "continue the run in --out after its last complete round; with a larger "
                 "--param iterations=N, extend it (finished or not) by more DAgger rounds");
   cmd->add_option("--refit", c->refit,
-                  "no collection: train one fresh student on the datasets of the earlier run in this folder");
+                  "no collection: train a student (fresh, or from --init) on the datasets of the earlier run in this folder");
   cmd->add_option("--init", c->init, "with --refit: fine-tune these student weights instead of starting fresh");
   cmd->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->callback([c] { run_train(*c); });
