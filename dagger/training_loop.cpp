@@ -183,6 +183,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
       rep.train = trainer.fit(aggregate, s.threads, s.after_epoch);
       rep.trained = true;
       weights = trainer.weights();
+      weights->frames = policies::frames_of(s.model->cfg.sensors);
       rep.train_s = since(t0);
       const auto t1 = Clock::now();
       const fs::path wf = weights_file(out, r);
@@ -259,9 +260,11 @@ policies::Weights refit_student(const TrainSetup& s, const std::string& data_dir
   rep.iterations = last + 1;
   for (const auto& q : data) rep.aggregate += q.ticks;
   rep.train = trainer.fit(data, s.threads, s.after_epoch);
-  policies::save_weights((dir / "student.weights").string(), trainer.weights());
+  policies::Weights w = trainer.weights();
+  w.frames = policies::frames_of(s.model->cfg.sensors);
+  policies::save_weights((dir / "student.weights").string(), w);
   if (report) *report = rep;
-  return trainer.weights();
+  return w;
 }
 
 }  // namespace swarmsim::dagger

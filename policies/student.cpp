@@ -8,11 +8,13 @@
 namespace swarmsim::policies {
 
 StudentPolicy::StudentPolicy(const std::string& weights_path)
-    : StudentPolicy(load_weights(weights_path)) {}
+    : StudentPolicy(load_weights(weights_path), weights_path) {}
 
-StudentPolicy::StudentPolicy(Weights w) : w_(std::move(w)), net_(w_.config, w_.v_max) {}
+StudentPolicy::StudentPolicy(Weights w, std::string source)
+    : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.v_max) {}
 
 void StudentPolicy::begin(const engine::Model& m, std::span<engine::Data* const> episodes) {
+  if (w_.frames) check_frames(*w_.frames, m.cfg.sensors, source_);
   const auto& cam = m.cfg.sensors.depth;
   if (cam.height < w_.config.depth_height || cam.width < w_.config.depth_width)
     throw engine::ConfigError("sensors.depth: " + std::to_string(cam.width) + "x" +

@@ -13,9 +13,10 @@ namespace swarmsim::policies {
 
 class StudentPolicy : public Policy {
  public:
-  // Throws engine::ConfigError naming the file when it cannot be used.
+  // Throws engine::ConfigError naming the file when it cannot be used. begin() refuses an
+  // experiment whose cameras differ from the ones recorded in the weights.
   explicit StudentPolicy(const std::string& weights_path);
-  explicit StudentPolicy(Weights w);
+  explicit StudentPolicy(Weights w, std::string source = "in-memory weights");
 
   std::string name() const override { return "student"; }
   bool reads_frames() const override { return true; }
@@ -28,6 +29,7 @@ class StudentPolicy : public Policy {
 
  private:
   Weights w_;
+  std::string source_;  // where the weights came from, for error messages
   nn::Network net_;
   std::vector<std::vector<float>> history_;  // [slot] (n * history_size) past TCN inputs
   std::vector<int> ticks_;                   // [slot] ticks acted so far

@@ -40,12 +40,28 @@ struct Reader {
     at += sizeof(T);
     return v;
   }
+  // A u64 length, then that many bytes.
+  std::string get_block() {
+    const auto n = get<std::uint64_t>();
+    need(n);
+    at += n;
+    return bytes.substr(at - n, n);
+  }
   void get_floats(float* v, std::size_t n) {
     if (n > (end - at) / sizeof(float)) need(n * sizeof(float));
     std::memcpy(v, bytes.data() + at, n * sizeof(float));
     at += n * sizeof(float);
   }
 };
+
+template <class T>
+T parse_block(const std::string& yaml, const std::string& path, const std::string& what) {
+  try {
+    return engine::read_config<T>(YAML::Load(yaml), path + " (embedded " + what + ")");
+  } catch (const YAML::Exception& e) {
+    throw engine::ConfigError(path + ": unreadable embedded " + what + ": " + e.what());
+  }
+}
 
 constexpr std::size_t kStatsFloats = 2 * nn::kBoxSize + 2 + 2 * engine::kImuSize;
 
@@ -80,6 +96,21 @@ YAML::Node architecture(const StudentConfig& c) {
 
 }  // namespace
 
+Frames frames_of(const engine::SensorConfig& s) { return {s.gray, s.depth}; }
+
+void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source) {
+  const YAML::Node want = YAML::Load(engine::write_config(trained));
+  const YAML::Node have = YAML::Load(engine::write_config(frames_of(experiment)));
+  for (const char* camera : {"gray", "depth"})
+    for (auto it = want[camera].begin(); it != want[camera].end(); ++it) {
+      const std::string key = it->first.as<std::string>();
+      const std::string a = it->second.as<std::string>(), b = have[camera][key].as<std::string>();
+      if (a != b)
+        throw engine::ConfigError("sensors." + std::string(camera) + "." + key + ": the experiment renders " +
+                                  b + ", the student (" + source + ") was trained on " + a);
+    }
+}
+
 void save_weights(const std::string& path, const Weights& w) {
   const nn::Network net(w.config, w.v_max);
   if (w.params.size() != net.size())
@@ -87,9 +118,11 @@ void save_weights(const std::string& path, const Weights& w) {
                               " parameters for an architecture of " + std::to_string(net.size()));
   std::string out(kWeightsMagic, sizeof(kWeightsMagic));
   put(out, kWeightsVersion);
-  const std::string yaml = engine::write_config(w.config);
-  put(out, std::uint64_t(yaml.size()));
-  out += yaml;
+  for (const std::string& yaml : {engine::write_config(w.config),
+                                  w.frames ? engine::write_config(*w.frames) : std::string()}) {
+    put(out, std::uint64_t(yaml.size()));
+    out += yaml;
+  }
   put(out, w.v_max);
   float stats[kStatsFloats];
   pack_stats(w.stats, stats);
@@ -117,9 +150,9 @@ Weights load_weights(const std::string& path, const StudentConfig* expect) {
     throw engine::ConfigError(path + ": not a student weight file (bad magic)");
   Reader r{bytes, path, sizeof(kWeightsMagic), bytes.size()};
   const auto version = r.get<std::uint32_t>();
-  if (version != kWeightsVersion)
+  if (version != 1 && version != kWeightsVersion)
     throw engine::ConfigError(path + ": student weight file version " + std::to_string(version) +
-                              ", this build reads version " + std::to_string(kWeightsVersion));
+                              ", this build reads versions 1 to " + std::to_string(kWeightsVersion));
   if (bytes.size() < r.at + 8) throw engine::ConfigError(path + ": truncated student weight file");
   r.end = bytes.size() - 8;  // the checksum trails everything it covers
   std::uint64_t stored;
@@ -128,14 +161,10 @@ Weights load_weights(const std::string& path, const StudentConfig* expect) {
     throw engine::ConfigError(path + ": student weight file is corrupt or truncated (checksum mismatch)");
 
   Weights w;
-  const auto yaml_size = r.get<std::uint64_t>();
-  r.need(yaml_size);
-  const std::string yaml = bytes.substr(r.at, yaml_size);
-  r.at += yaml_size;
-  try {
-    w.config = engine::read_config<StudentConfig>(YAML::Load(yaml), path + " (embedded student config)");
-  } catch (const YAML::Exception& e) {
-    throw engine::ConfigError(path + ": unreadable embedded student config: " + e.what());
+  w.config = parse_block<StudentConfig>(r.get_block(), path, "student config");
+  if (version >= 2) {
+    const std::string frames = r.get_block();
+    if (!frames.empty()) w.frames = parse_block<Frames>(frames, path, "frames record");
   }
   w.v_max = r.get<double>();
   float stats[kStatsFloats];

@@ -1,13 +1,18 @@
 // Student weight files: a versioned little-endian binary that carries everything needed to
 // rebuild the network (architecture, v_max, input normalisation), then the parameters and an
-// XXH3-64 checksum. Layout (version 1):
-//   "SWSTUDNT" | u32 version | u64 n, n bytes of StudentConfig YAML | f64 v_max |
+// XXH3-64 checksum. Layout (version 2):
+//   "SWSTUDNT" | u32 version | u64 n, n bytes of StudentConfig YAML |
+//   u64 n, n bytes of Frames YAML (n = 0: not recorded) | f64 v_max |
 //   f32 x 46 InputStats (box mean 4, box std 4, depth mean, depth std, imu mean 18, imu std 18) |
 //   u64 n, n x f32 parameters (order of nn::Network's allocation) | u64 XXH3-64 of all before.
+// Version 1 files (no Frames block) still load, with the frames not recorded.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "engine/config.hpp"
 
 #include "policies/nn/sample.hpp"
 #include "policies/student_config.hpp"
@@ -15,13 +20,29 @@
 namespace swarmsim::policies {
 
 inline constexpr char kWeightsMagic[8] = {'S', 'W', 'S', 'T', 'U', 'D', 'N', 'T'};
-inline constexpr std::uint32_t kWeightsVersion = 1;
+inline constexpr std::uint32_t kWeightsVersion = 2;
+
+// The cameras a student was trained on: its boxes and depth only mean the same under them.
+struct Frames {
+  engine::CameraConfig gray;
+  engine::CameraConfig depth;
+  template <class V>
+  void visit(V& v) {
+    v("gray", gray);
+    v("depth", depth);
+  }
+};
+Frames frames_of(const engine::SensorConfig& s);
+// Throws engine::ConfigError naming `source` and the first sensors key where `experiment`
+// renders other frames than the student was trained on.
+void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source);
 
 struct Weights {
   StudentConfig config;       // architecture (and the training settings it was made with)
   double v_max = 3.0;         // m/s, output scale of tanh
   InputStats stats;
   std::vector<float> params;  // (nn::Network(config, v_max).size())
+  std::optional<Frames> frames;  // the cameras of its training data (absent in version 1 files)
 };
 
 // Writes atomically (temporary file + rename); throws engine::ConfigError naming the file.

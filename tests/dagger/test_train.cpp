@@ -8,6 +8,7 @@
 
 #include "dagger/dataset.hpp"
 #include "dagger/training_loop.hpp"
+#include "engine/config_io.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/runner.hpp"
 
@@ -79,7 +80,10 @@ TEST(Train, EndToEndLossDecreasesResumeAndThreadsGiveTheSameWeights) {
   EXPECT_TRUE(fs::exists(full / "config.yaml"));
   EXPECT_EQ(load_sequences(full.string(), 1).size(), 15u);
   const std::string digest = weights_digest(w);
-  EXPECT_EQ(digest, weights_digest(policies::load_weights((full / "student.weights").string())));
+  const policies::Weights saved = policies::load_weights((full / "student.weights").string());
+  EXPECT_EQ(digest, weights_digest(saved));
+  ASSERT_TRUE(saved.frames);  // the cameras it was trained on, checked by every later eval
+  EXPECT_EQ(engine::write_config(*saved.frames), engine::write_config(policies::frames_of(s.m.cfg.sensors)));
 
   // A second start into the same folder must not clobber it.
   EXPECT_THROW(train_dagger(s.setup, full.string(), false), engine::ConfigError);
@@ -117,6 +121,7 @@ TEST(Train, EndToEndLossDecreasesResumeAndThreadsGiveTheSameWeights) {
   fresh.fit(load_sequences(full.string(), 1, {5, 0}), 2);
   EXPECT_EQ(weights_digest(w_refit), weights_digest(fresh.weights()));
   EXPECT_EQ(weights_digest(policies::load_weights((re / "student.weights").string())), weights_digest(w_refit));
+  EXPECT_TRUE(policies::load_weights((re / "student.weights").string()).frames);
   EXPECT_THROW(refit_student(s.setup, full.string(), re.string()), engine::ConfigError);  // never overwrites
   // Given a start, the refit fine-tunes it: training continues from the run's final student.
   RefitReport tuned;

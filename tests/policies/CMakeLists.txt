@@ -5,7 +5,7 @@
 swarmsim_test(test_student
   SOURCES test_nn_layers.cpp test_nn_network.cpp test_nn_trainer.cpp test_weights.cpp
           test_student_policy.cpp
-  LIBS swarmsim_student)
+  LIBS swarmsim_student PkgConfig::XXHASH)
 
 # The same network in PyTorch (policies/tools/torch_crosscheck.py): outputs and gradients on the
 # same weights and inputs. SKIPPED (exit 77) when torch is not importable.

@@ -132,5 +132,28 @@ TEST(StudentPolicy, RejectsFramesSmallerThanItsInput) {
   EXPECT_THROW(policy.begin(m, none), engine::ConfigError);
 }
 
+// Weights that record their training cameras refuse an experiment rendering other frames: a
+// forward depth camera read by a student trained on a depth panorama pools without error.
+TEST(StudentPolicy, RefusesCamerasOtherThanItsTrainingOnes) {
+  engine::Model m;
+  m.cfg.sensors.depth.height = 64;
+  m.cfg.sensors.depth.width = 64;
+  Weights w = Trainer(testing::tiny_config(), 2.0).weights();
+  w.frames = frames_of(m.cfg.sensors);
+  std::vector<engine::Data*> none;
+  EXPECT_NO_THROW(StudentPolicy(w, "w.bin").begin(m, none));
+  m.cfg.sensors.depth.projection = "equirectangular";
+  try {
+    StudentPolicy(w, "w.bin").begin(m, none);
+    FAIL() << "accepted a student trained on other frames";
+  } catch (const engine::ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "sensors.depth.projection: the experiment renders equirectangular, the student (w.bin) "
+                 "was trained on pinhole");
+  }
+  w.frames.reset();  // version 1 files carry no record: nothing to compare
+  EXPECT_NO_THROW(StudentPolicy(w, "w.bin").begin(m, none));
+}
+
 }  // namespace
 }  // namespace swarmsim::policies

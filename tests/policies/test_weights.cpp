@@ -2,11 +2,13 @@
 // rejected with a ConfigError naming the file.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <unistd.h>
+#include <xxhash.h>
 
 #include "engine/config_io.hpp"
 #include "policies/nn/trainer.hpp"
@@ -54,8 +56,41 @@ TEST_F(WeightsFile, RoundTripsExactly) {
   EXPECT_EQ(r.stats, w.stats);
   EXPECT_EQ(r.v_max, w.v_max);
   EXPECT_EQ(engine::write_config(r.config), engine::write_config(w.config));
+  EXPECT_FALSE(r.frames);
   const StudentConfig same = testing::tiny_config();
   EXPECT_NO_THROW(load_weights(path, &same));
+}
+
+TEST_F(WeightsFile, RoundTripsTheTrainingFrames) {
+  engine::SensorConfig sensors;
+  sensors.depth.projection = "equirectangular";
+  sensors.depth.hfov_deg = 360;
+  sensors.gray.width = 333;
+  w.frames = frames_of(sensors);
+  save_weights(path, w);
+  const Weights r = load_weights(path);
+  ASSERT_TRUE(r.frames);
+  EXPECT_EQ(engine::write_config(*r.frames), engine::write_config(*w.frames));
+  EXPECT_EQ(r.params, w.params);
+}
+
+// A version 1 file is a version 2 file without the frames block.
+TEST_F(WeightsFile, ReadsVersionOneFiles) {
+  std::string b = bytes();
+  std::uint64_t yaml_size;
+  std::memcpy(&yaml_size, b.data() + 12, 8);
+  const std::size_t frames_at = 20 + yaml_size;
+  ASSERT_EQ(b.substr(frames_at, 8), std::string(8, '\0'));
+  b.erase(frames_at, 8);
+  b[8] = 1;
+  b.resize(b.size() - 8);
+  const std::uint64_t sum = XXH3_64bits(b.data(), b.size());
+  b.append(reinterpret_cast<const char*>(&sum), 8);
+  write(b);
+  const Weights r = load_weights(path);
+  EXPECT_EQ(r.params, w.params);
+  EXPECT_EQ(r.stats, w.stats);
+  EXPECT_FALSE(r.frames);
 }
 
 TEST_F(WeightsFile, RejectsMissingFile) {
@@ -81,9 +116,9 @@ TEST_F(WeightsFile, RejectsTruncatedFile) {
 TEST_F(WeightsFile, RejectsForeignFileAndOtherVersion) {
   write("this is not a weight file at all");
   expect_error("bad magic");
-  const std::string v = std::string(kWeightsMagic, 8) + std::string("\x02\x00\x00\x00", 4) + std::string(64, '\0');
+  const std::string v = std::string(kWeightsMagic, 8) + std::string("\x03\x00\x00\x00", 4) + std::string(64, '\0');
   write(v);
-  expect_error("version 2");
+  expect_error("version 3");
 }
 
 TEST_F(WeightsFile, RejectsMismatchedArchitecture) {
