@@ -28,12 +28,15 @@ def read_weights(path):
     b = open(path, "rb").read()
     assert b[:8] == b"SWSTUDNT", "bad magic"
     (version,) = struct.unpack_from("<I", b, 8)
-    assert version == 1, f"version {version}"
+    assert version in (1, 2), f"version {version}"
     at = 12
     (n,) = struct.unpack_from("<Q", b, at)
     at += 8
     cfg = yaml.safe_load(b[at:at + n].decode())
     at += n
+    if version == 2:  # the training cameras' YAML, not needed to rebuild the network
+        (n,) = struct.unpack_from("<Q", b, at)
+        at += 8 + n
     (v_max,) = struct.unpack_from("<d", b, at)
     at += 8
     stats = np.frombuffer(b, "<f4", 2 * 4 + 2 + 2 * IMU, at).astype(np.float64)
