@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 #include <xxhash.h>
 
@@ -94,6 +95,22 @@ YAML::Node architecture(const StudentConfig& c) {
   return n;
 }
 
+struct Difference {
+  std::string key, have, want;
+};
+
+// The first key of `want` whose value (as YAML) differs in `have`.
+std::optional<Difference> first_difference(const YAML::Node& have, const YAML::Node& want) {
+  for (auto it = want.begin(); it != want.end(); ++it) {
+    const std::string key = it->first.as<std::string>();
+    YAML::Emitter a, b;
+    a << have[key];
+    b << it->second;
+    if (std::string(a.c_str()) != b.c_str()) return Difference{key, a.c_str(), b.c_str()};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 Frames frames_of(const engine::SensorConfig& s) { return {s.gray, s.depth}; }
@@ -102,13 +119,9 @@ void check_frames(const Frames& trained, const engine::SensorConfig& experiment,
   const YAML::Node want = YAML::Load(engine::write_config(trained));
   const YAML::Node have = YAML::Load(engine::write_config(frames_of(experiment)));
   for (const char* camera : {"gray", "depth"})
-    for (auto it = want[camera].begin(); it != want[camera].end(); ++it) {
-      const std::string key = it->first.as<std::string>();
-      const std::string a = it->second.as<std::string>(), b = have[camera][key].as<std::string>();
-      if (a != b)
-        throw engine::ConfigError("sensors." + std::string(camera) + "." + key + ": the experiment renders " +
-                                  b + ", the student (" + source + ") was trained on " + a);
-    }
+    if (const auto d = first_difference(have[camera], want[camera]))
+      throw engine::ConfigError("sensors." + std::string(camera) + "." + d->key + ": the experiment renders " +
+                                d->have + ", the student (" + source + ") was trained on " + d->want);
 }
 
 void save_weights(const std::string& path, const Weights& w) {
@@ -179,18 +192,10 @@ Weights load_weights(const std::string& path, const StudentConfig* expect) {
   r.get_floats(w.params.data(), n);
   if (r.at != r.end) throw engine::ConfigError(path + ": trailing bytes in student weight file");
 
-  if (expect) {
-    const YAML::Node mine = architecture(w.config), want = architecture(*expect);
-    for (auto it = want.begin(); it != want.end(); ++it) {
-      const std::string key = it->first.as<std::string>();
-      YAML::Emitter a, b;
-      a << mine[key];
-      b << it->second;
-      if (std::string(a.c_str()) != b.c_str())
-        throw engine::ConfigError(path + ": architecture mismatch at student." + key + ": file has " +
-                                  a.c_str() + ", config has " + b.c_str());
-    }
-  }
+  if (expect)
+    if (const auto d = first_difference(architecture(w.config), architecture(*expect)))
+      throw engine::ConfigError(path + ": architecture mismatch at student." + d->key + ": file has " + d->have +
+                                ", config has " + d->want);
   return w;
 }
 

@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "engine/config.hpp"
-
 #include "policies/nn/sample.hpp"
 #include "policies/student_config.hpp"
 

@@ -30,7 +30,7 @@ double learning_rate(const TrainConfig& c, int epoch) {
 }  // namespace
 
 Trainer::Trainer(const StudentConfig& cfg, double v_max)
-    : w_{cfg, v_max, {}, {}}, net_(cfg, v_max) {
+    : w_{cfg, v_max, {}, {}, {}}, net_(cfg, v_max) {
   w_.params = init_params(net_, cfg.train.seed);
 }
 

@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   std::vector<Sequence> seqs;
   for (int s = 0; s < S; ++s) seqs.push_back(testing::random_sequence(cfg, T, 60 + s, K));
 
-  Weights w{cfg, 2.5, fit_stats(seqs), {}};
+  Weights w{cfg, 2.5, fit_stats(seqs), {}, {}};
   const nn::Network net(cfg, w.v_max);
   w.params.resize(net.size());
   net.init(9, w.params.data());
