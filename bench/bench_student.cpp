@@ -50,9 +50,9 @@ void BM_StudentStep(benchmark::State& state) {
   const policies::Sequence obs = synthetic(cfg, batch, 7);
   const policies::InputStats stats;
   policies::nn::Inputs<float> in;
-  policies::reset_inputs(in, batch, batch * kBoxes, pixels);
+  policies::reset_inputs(in, batch, batch * kBoxes, policies::nn::kBoxSize, pixels);
   for (int c = 0; c < batch; ++c)
-    policies::fill_column(in, stats, c, obs.detections.data() + c * 8 * 4, kBoxes,
+    policies::fill_column(in, stats, policies::BoxFeatures{}, c, obs.detections.data() + c * 8 * 4, kBoxes,
                           obs.depth.data() + c * pixels, pixels, obs.imu.data() + c * engine::kImuSize);
   std::vector<std::vector<float>> history(batch, std::vector<float>(net.history_size(), 0.0f));
   std::vector<float*> rings;

@@ -110,16 +110,19 @@ TakeoverWeighting takeover_weighting(const TrainSetup& s) {
   return {s.dagger.takeover_weight, int(std::lround(s.dagger.takeover_lead / s.model->cfg.sim.dt_control))};
 }
 
-// Training continues from `start` when given (its architecture, this setup's training settings).
+// Training continues from `start` when given (its architecture, this setup's training settings);
+// either way the student records this experiment's cameras, the ones of its data.
 policies::Trainer make_trainer(const TrainSetup& s, const policies::Weights* start) {
   policies::StudentConfig cfg = s.student;
   cfg.train.epochs = s.dagger.epochs;
+  const policies::Frames frames = policies::frames_of(s.model->cfg.sensors);
   if (start) {
     policies::Weights w = *start;
     w.config.train = cfg.train;
+    w.frames = frames;
     return policies::Trainer(std::move(w));
   }
-  return policies::Trainer(cfg, s.model->cfg.limits.v_max);
+  return policies::Trainer(cfg, s.model->cfg.limits.v_max, frames);
 }
 
 }  // namespace
@@ -127,7 +130,7 @@ policies::Trainer make_trainer(const TrainSetup& s, const policies::Weights* sta
 std::string weights_digest(const policies::Weights& w) {
   engine::Digest d;
   d.update(w.params);
-  d.update(&w.stats, sizeof w.stats);
+  d.update(policies::pack_stats(w.stats));  // the bytes of the former fixed-size struct: digests hold
   return d.hex();
 }
 
@@ -183,7 +186,6 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
       rep.train = trainer.fit(aggregate, s.threads, s.after_epoch);
       rep.trained = true;
       weights = trainer.weights();
-      weights->frames = policies::frames_of(s.model->cfg.sensors);
       rep.train_s = since(t0);
       const auto t1 = Clock::now();
       const fs::path wf = weights_file(out, r);
@@ -260,8 +262,7 @@ policies::Weights refit_student(const TrainSetup& s, const std::string& data_dir
   rep.iterations = last + 1;
   for (const auto& q : data) rep.aggregate += q.ticks;
   rep.train = trainer.fit(data, s.threads, s.after_epoch);
-  policies::Weights w = trainer.weights();
-  w.frames = policies::frames_of(s.model->cfg.sensors);
+  const policies::Weights& w = trainer.weights();
   policies::save_weights((dir / "student.weights").string(), w);
   if (report) *report = rep;
   return w;

@@ -2,6 +2,7 @@
 // Every default is here and nowhere else; the resolved values are written next to results.
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include "engine/config_io.hpp"
@@ -104,6 +105,12 @@ struct CameraConfig {
   std::string projection = "pinhole";
   // A full panorama: its first and last columns look in neighbouring directions.
   bool wraps() const { return projection != "pinhole" && hfov_deg == 360.0; }
+  // Half-width of the image in u: tan(hfov / 2) for a pinhole, else hfov / 2 in rad (azimuth).
+  double u_max() const {
+    const double half = 0.5 * hfov_deg * M_PI / 180.0;
+    return projection == "pinhole" ? std::tan(half) : half;
+  }
+  double v_max() const { return u_max() * height / width; }  // square pixels
   template <class V>
   void visit(V& v) {
     v("width", width, Range{1, 8192});

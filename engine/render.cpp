@@ -387,8 +387,7 @@ CameraRays make_camera(const Model& m, const Data& d, int i, const CameraConfig&
   cam.height = c.height;
   cam.equirectangular = c.projection == "equirectangular";
   cam.cylindrical = c.projection == "cylindrical" || cam.equirectangular;
-  const double half = 0.5 * c.hfov_deg * M_PI / 180.0;
-  cam.u_max = static_cast<float>(cam.cylindrical ? half : std::tan(half));
+  cam.u_max = static_cast<float>(c.u_max());
   cam.v_max = cam.u_max * static_cast<float>(c.height) / static_cast<float>(c.width);
   cam.du = 2.0f * cam.u_max / static_cast<float>(c.width);
   cam.dv = 2.0f * cam.v_max / static_cast<float>(c.height);

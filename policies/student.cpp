@@ -13,8 +13,10 @@ StudentPolicy::StudentPolicy(const std::string& weights_path)
 StudentPolicy::StudentPolicy(Weights w, std::string source)
     : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.v_max) {}
 
+
 void StudentPolicy::begin(const engine::Model& m, std::span<engine::Data* const> episodes) {
   if (w_.frames) check_frames(*w_.frames, m.cfg.sensors, source_);
+  features_ = BoxFeatures(w_.config, &m.cfg.sensors.gray);  // the recorded camera, checked above
   const auto& cam = m.cfg.sensors.depth;
   if (cam.height < w_.config.depth_height || cam.width < w_.config.depth_width)
     throw engine::ConfigError("sensors.depth: " + std::to_string(cam.width) + "x" +
@@ -40,7 +42,7 @@ void StudentPolicy::act(const engine::Model& m, std::span<engine::Data* const> l
     columns += d->n;
     for (int i = 0; i < d->n; ++i) boxes += d->detection_count[i];
   }
-  reset_inputs(in_, columns, boxes, pixels);
+  reset_inputs(in_, columns, boxes, features_.size(), pixels);
   pooled_.resize(pixels);
   rings_.resize(columns);
   col_ticks_.resize(columns);
@@ -50,7 +52,7 @@ void StudentPolicy::act(const engine::Model& m, std::span<engine::Data* const> l
     for (int i = 0; i < d->n; ++i, ++c) {
       pool_depth(d->depth.data() + std::size_t(i) * raw_h * raw_w, raw_h, raw_w, w_.config,
                  pooled_.data());
-      fill_column(in_, w_.stats, c, d->detections.data() + std::size_t(i) * K * nn::kBoxSize,
+      fill_column(in_, w_.stats, features_, c, d->detections.data() + std::size_t(i) * K * nn::kBoxSize,
                   std::min(d->detection_count[i], K), pooled_.data(), pixels,
                   d->imu.data() + std::size_t(i) * engine::kImuSize);
       rings_[c] = hist + std::size_t(i) * net_.history_size();

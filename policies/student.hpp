@@ -31,6 +31,7 @@ class StudentPolicy : public Policy {
   Weights w_;
   std::string source_;  // where the weights came from, for error messages
   nn::Network net_;
+  BoxFeatures features_;  // how the detection branch reads boxes on the experiment's gray camera
   std::vector<std::vector<float>> history_;  // [slot] (n * history_size) past TCN inputs
   std::vector<int> ticks_;                   // [slot] ticks acted so far
   nn::Inputs<float> in_;

@@ -55,12 +55,16 @@ struct TrainConfig {
 };
 
 // Network sizes. Input shapes: depth is pooled from the raw frame to depth_height x depth_width;
-// detections are up to K boxes of 4 numbers; the IMU vector has engine::kImuSize entries.
+// detections are up to K boxes of 4 numbers (det_features: 4 or 5 features each, see
+// BoxFeatures in policies/nn/sample.hpp); the IMU vector has engine::kImuSize entries.
 struct StudentConfig {
   int depth_height = 32;            // px, depth frame after pooling (the raw frame is pooled down)
   int depth_width = 32;             // px
   std::string depth_pool = "min";   // min keeps the nearest obstacle of a block; mean averages
   double leaky_slope = 0.01;        // LeakyReLU negative slope in the branches and the head
+  // box: the detector's [x, y, size_x, size_y]; bearing: the box centre's unit direction and its
+  // angular extent, continuous across a panorama's seam (x jumps from 1 to 0 right behind).
+  std::string det_features = "box";
   std::vector<int> det_layers{32, 64, 128, 128};  // per-box shared layers
   std::string det_pool = "mean";    // mean | sum | max of the per-box features over a frame's boxes
   int det_fc = 128;                 // detection branch output features
@@ -84,6 +88,7 @@ struct StudentConfig {
     v("depth_width", depth_width, Range{8, 1024});
     v("depth_pool", depth_pool, Choices{{"min", "mean"}});
     v("leaky_slope", leaky_slope, Range{0, 1});
+    v("det_features", det_features, Choices{{"box", "bearing"}});
     v("det_layers", det_layers, Range{1, 4096});
     v("det_pool", det_pool, Choices{{"mean", "sum", "max"}});
     v("det_fc", det_fc, Range{1, 4096});

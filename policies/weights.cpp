@@ -64,20 +64,11 @@ T parse_block(const std::string& yaml, const std::string& path, const std::strin
   }
 }
 
-constexpr std::size_t kStatsFloats = 2 * nn::kBoxSize + 2 + 2 * engine::kImuSize;
+// Box mean and std, depth mean and std, IMU mean and std.
+std::size_t stats_floats(const StudentConfig& c) { return 2 * std::size_t(nn::box_features(c)) + 2 + 2 * engine::kImuSize; }
 
-void pack_stats(const InputStats& s, float* f) {
-  std::size_t k = 0;
-  for (float v : s.box_mean) f[k++] = v;
-  for (float v : s.box_std) f[k++] = v;
-  f[k++] = s.depth_mean;
-  f[k++] = s.depth_std;
-  for (float v : s.imu_mean) f[k++] = v;
-  for (float v : s.imu_std) f[k++] = v;
-}
-
-InputStats unpack_stats(const float* f) {
-  InputStats s;
+InputStats unpack_stats(const StudentConfig& c, const float* f) {
+  InputStats s(nn::box_features(c));
   std::size_t k = 0;
   for (float& v : s.box_mean) v = f[k++];
   for (float& v : s.box_std) v = f[k++];
@@ -113,6 +104,16 @@ std::optional<Difference> first_difference(const YAML::Node& have, const YAML::N
 
 }  // namespace
 
+std::vector<float> pack_stats(const InputStats& s) {
+  std::vector<float> f(s.box_mean.begin(), s.box_mean.end());
+  f.insert(f.end(), s.box_std.begin(), s.box_std.end());
+  f.push_back(s.depth_mean);
+  f.push_back(s.depth_std);
+  f.insert(f.end(), s.imu_mean.begin(), s.imu_mean.end());
+  f.insert(f.end(), s.imu_std.begin(), s.imu_std.end());
+  return f;
+}
+
 Frames frames_of(const engine::SensorConfig& s) { return {s.gray, s.depth}; }
 
 void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source) {
@@ -137,9 +138,12 @@ void save_weights(const std::string& path, const Weights& w) {
     out += yaml;
   }
   put(out, w.v_max);
-  float stats[kStatsFloats];
-  pack_stats(w.stats, stats);
-  put_floats(out, stats, kStatsFloats);
+  const std::vector<float> stats = pack_stats(w.stats);
+  if (stats.size() != stats_floats(w.config))
+    throw engine::ConfigError(path + ": refusing to save input statistics of " +
+                              std::to_string(w.stats.box_mean.size()) + " box features for student.det_features " +
+                              w.config.det_features);
+  put_floats(out, stats.data(), stats.size());
   put(out, std::uint64_t(w.params.size()));
   put_floats(out, w.params.data(), w.params.size());
   put(out, std::uint64_t(XXH3_64bits(out.data(), out.size())));
@@ -180,9 +184,9 @@ Weights load_weights(const std::string& path, const StudentConfig* expect) {
     if (!frames.empty()) w.frames = parse_block<Frames>(frames, path, "frames record");
   }
   w.v_max = r.get<double>();
-  float stats[kStatsFloats];
-  r.get_floats(stats, kStatsFloats);
-  w.stats = unpack_stats(stats);
+  std::vector<float> stats(stats_floats(w.config));
+  r.get_floats(stats.data(), stats.size());
+  w.stats = unpack_stats(w.config, stats.data());
   const auto n = r.get<std::uint64_t>();
   const nn::Network net(w.config, w.v_max);
   if (n != net.size())

@@ -3,7 +3,8 @@
 // XXH3-64 checksum. Layout (version 2):
 //   "SWSTUDNT" | u32 version | u64 n, n bytes of StudentConfig YAML |
 //   u64 n, n bytes of Frames YAML (n = 0: not recorded) | f64 v_max |
-//   f32 x 46 InputStats (box mean 4, box std 4, depth mean, depth std, imu mean 18, imu std 18) |
+//   f32 x (2F + 38) InputStats (box mean F, box std F, depth mean, depth std, imu mean 18,
+//   imu std 18; F = nn::box_features(config), 4 unless det_features is bearing) |
 //   u64 n, n x f32 parameters (order of nn::Network's allocation) | u64 XXH3-64 of all before.
 // Version 1 files (no Frames block) still load, with the frames not recorded.
 #pragma once
@@ -43,6 +44,9 @@ struct Weights {
   std::vector<float> params;  // (nn::Network(config, v_max).size())
   std::optional<Frames> frames;  // the cameras of its training data (absent in version 1 files)
 };
+
+// The statistics as the file stores them: box mean, box std, depth mean, depth std, IMU mean, IMU std.
+std::vector<float> pack_stats(const InputStats& s);
 
 // Writes atomically (temporary file + rename); throws engine::ConfigError naming the file.
 void save_weights(const std::string& path, const Weights& w);

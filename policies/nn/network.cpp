@@ -68,9 +68,9 @@ Network::Network(const StudentConfig& cfg, double v_max) : cfg_(cfg), v_max_(v_m
   const double he = std::sqrt(2.0);  // He gain for (leaky) ReLU layers
   auto linear_init = [&](const Linear& l, double gain) { add_init(l.w, l.fan_in() * l.out, l.fan_in(), gain); };
 
-  det_ = make_mlp(kBoxSize, cfg.det_layers, a);
+  det_ = make_mlp(box_features(cfg), cfg.det_layers, a);
   det_pool_ = cfg.det_pool == "sum" ? Pool::kSum : cfg.det_pool == "max" ? Pool::kMax : Pool::kMean;
-  det_fc_ = Linear(det_.empty() ? kBoxSize : det_.back().out, cfg.det_fc, a);
+  det_fc_ = Linear(det_.empty() ? box_features(cfg) : det_.back().out, cfg.det_fc, a);
 
   depth_in_ = {1, cfg.depth_height, cfg.depth_width};
   stem_ = Conv2D(1, cfg.depth_stem, 3, 2, a);

@@ -18,7 +18,12 @@
 
 namespace swarmsim::policies::nn {
 
-inline constexpr int kBoxSize = 4;  // [x, y, size_x, size_y]
+inline constexpr int kBoxSize = 4;  // [x, y, size_x, size_y], a detector box
+inline constexpr int kBearingFeatures = 5;  // direction (3) and extent (2) of a box
+// Features per box the detection branch reads (student.det_features).
+inline int box_features(const StudentConfig& cfg) {
+  return cfg.det_features == "bearing" ? kBearingFeatures : kBoxSize;
+}
 inline constexpr int kActionSize = 3;
 
 // Normalised inputs for `columns` agent-ticks. In a training batch the columns are time-major
@@ -26,7 +31,7 @@ inline constexpr int kActionSize = 3;
 template <class T>
 struct Inputs {
   int columns = 0;
-  Mat<T> boxes;                  // (4 x total boxes) valid boxes of every column, in column order
+  Mat<T> boxes;                  // (box features x total boxes) valid boxes of every column, in column order
   std::vector<int> box_offsets;  // (columns + 1) boxes of column c: [box_offsets[c], [c+1])
   Mat<T> depth;                  // (1 x columns * h * w) pooled depth frames, row-major each
   Mat<T> imu;                    // (kImuSize x columns)

@@ -10,7 +10,7 @@ namespace swarmsim::policies {
 
 void Sequence::push_back(std::span<const float> boxes, int count, std::span<const float> depth_pooled,
                          std::span<const float> imu_tick, const engine::Vec3& action) {
-  detections.insert(detections.end(), boxes.begin(), boxes.begin() + std::size_t(max_boxes) * 4);
+  detections.insert(detections.end(), boxes.begin(), boxes.begin() + std::size_t(max_boxes) * nn::kBoxSize);
   detection_count.push_back(count);
   depth.insert(depth.end(), depth_pooled.begin(), depth_pooled.end());
   imu.insert(imu.end(), imu_tick.begin(), imu_tick.begin() + engine::kImuSize);
@@ -35,22 +35,54 @@ struct Moments {
 };
 }  // namespace
 
-InputStats fit_stats(std::span<const Sequence> data) {
-  std::array<Moments, nn::kBoxSize> box;
+BoxFeatures::BoxFeatures(const StudentConfig& cfg, const engine::CameraConfig* gray)
+    : bearing_(cfg.det_features == "bearing") {
+  if (!bearing_) return;
+  if (!gray)
+    throw engine::ConfigError("student.det_features: bearing needs the gray camera the boxes were "
+                              "detected on, and none is known here");
+  cylindrical_ = gray->projection != "pinhole";
+  equirectangular_ = gray->projection == "equirectangular";
+  u_max_ = gray->u_max();
+  v_max_ = gray->v_max();
+}
+
+void BoxFeatures::encode(const float* box, float* out) const {
+  if (!bearing_) {
+    std::copy(box, box + nn::kBoxSize, out);
+    return;
+  }
+  const double u = (2.0 * box[0] - 1.0) * u_max_, v = (1.0 - 2.0 * box[1]) * v_max_;
+  // The ray through the box centre, as engine::CameraRays builds it (forward, right, up).
+  const double col_f = cylindrical_ ? std::cos(u) : 1.0, col_r = cylindrical_ ? std::sin(u) : u;
+  const double scale = equirectangular_ ? std::cos(v) : 1.0, up = equirectangular_ ? std::sin(v) : v;
+  const double f = scale * col_f, r = scale * col_r, norm = std::sqrt(f * f + r * r + up * up);
+  out[0] = float(f / norm);
+  out[1] = float(r / norm);
+  out[2] = float(up / norm);
+  out[3] = float(2.0 * box[2] * u_max_);
+  out[4] = float(2.0 * box[3] * v_max_);
+}
+
+InputStats fit_stats(std::span<const Sequence> data, const BoxFeatures& features) {
+  const int F = features.size();
+  std::vector<Moments> box(static_cast<std::size_t>(F));
   std::array<Moments, engine::kImuSize> imu;
   Moments depth;
+  std::vector<float> f(static_cast<std::size_t>(F));
   for (const Sequence& s : data)
     for (int t = 0; t < s.ticks; ++t) {
-      for (int b = 0; b < s.detection_count[t]; ++b)
-        for (int k = 0; k < nn::kBoxSize; ++k)
-          box[k].add(s.detections[(std::size_t(t) * s.max_boxes + b) * nn::kBoxSize + k]);
+      for (int b = 0; b < s.detection_count[t]; ++b) {
+        features.encode(&s.detections[(std::size_t(t) * s.max_boxes + b) * nn::kBoxSize], f.data());
+        for (int k = 0; k < F; ++k) box[k].add(f[k]);
+      }
       for (int k = 0; k < engine::kImuSize; ++k)
         imu[k].add(s.imu[std::size_t(t) * engine::kImuSize + k]);
     }
   for (const Sequence& s : data)
     for (float v : s.depth) depth.add(v);
-  InputStats st;
-  for (int k = 0; k < nn::kBoxSize; ++k) box[k].write(st.box_mean[k], st.box_std[k]);
+  InputStats st(F);
+  for (int k = 0; k < F; ++k) box[k].write(st.box_mean[k], st.box_std[k]);
   for (int k = 0; k < engine::kImuSize; ++k) imu[k].write(st.imu_mean[k], st.imu_std[k]);
   depth.write(st.depth_mean, st.depth_std);
   return st;
@@ -79,33 +111,36 @@ void pool_depth(const float* raw, int height, int width, const StudentConfig& cf
 }
 
 template <class T>
-void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int depth_pixels) {
+void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int box_features, int depth_pixels) {
   in.columns = columns;
-  in.boxes.resize(nn::kBoxSize, boxes);
+  in.boxes.resize(box_features, boxes);
   in.box_offsets.assign(std::size_t(columns) + 1, 0);
   in.depth.resize(1, Eigen::Index(columns) * depth_pixels);
   in.imu.resize(engine::kImuSize, columns);
 }
 
 template <class T>
-void fill_column(nn::Inputs<T>& in, const InputStats& st, int column, const float* boxes,
-                 int count, const float* depth_pooled, int depth_pixels, const float* imu) {
-  const int b0 = in.box_offsets[column];
+void fill_column(nn::Inputs<T>& in, const InputStats& st, const BoxFeatures& features, int column,
+                 const float* boxes, int count, const float* depth_pooled, int depth_pixels,
+                 const float* imu) {
+  const int b0 = in.box_offsets[column], F = features.size();
   in.box_offsets[column + 1] = b0 + count;
-  for (int b = 0; b < count; ++b)
-    for (int k = 0; k < nn::kBoxSize; ++k)
-      in.boxes(k, b0 + b) = T((boxes[b * nn::kBoxSize + k] - st.box_mean[k]) / st.box_std[k]);
+  float f[nn::kBearingFeatures];  // the larger encoding
+  for (int b = 0; b < count; ++b) {
+    features.encode(boxes + b * nn::kBoxSize, f);
+    for (int k = 0; k < F; ++k) in.boxes(k, b0 + b) = T((f[k] - st.box_mean[k]) / st.box_std[k]);
+  }
   T* d = in.depth.data() + std::size_t(column) * depth_pixels;
   for (int k = 0; k < depth_pixels; ++k) d[k] = T((depth_pooled[k] - st.depth_mean) / st.depth_std);
   for (int k = 0; k < engine::kImuSize; ++k)
     in.imu(k, column) = T((imu[k] - st.imu_mean[k]) / st.imu_std[k]);
 }
 
-template void reset_inputs<float>(nn::Inputs<float>&, int, int, int);
-template void reset_inputs<double>(nn::Inputs<double>&, int, int, int);
-template void fill_column<float>(nn::Inputs<float>&, const InputStats&, int, const float*, int,
-                                 const float*, int, const float*);
-template void fill_column<double>(nn::Inputs<double>&, const InputStats&, int, const float*, int,
-                                  const float*, int, const float*);
+template void reset_inputs<float>(nn::Inputs<float>&, int, int, int, int);
+template void reset_inputs<double>(nn::Inputs<double>&, int, int, int, int);
+template void fill_column<float>(nn::Inputs<float>&, const InputStats&, const BoxFeatures&, int,
+                                 const float*, int, const float*, int, const float*);
+template void fill_column<double>(nn::Inputs<double>&, const InputStats&, const BoxFeatures&, int,
+                                  const float*, int, const float*, int, const float*);
 
 }  // namespace swarmsim::policies

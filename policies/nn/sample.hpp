@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/config.hpp"
 #include "engine/data.hpp"
 #include "policies/nn/network.hpp"
 #include "policies/student_config.hpp"
@@ -31,18 +32,41 @@ struct Sequence {
                  std::span<const float> imu_tick, const engine::Vec3& action);
 };
 
+// What the detection branch reads of a box (StudentConfig::det_features). "box": the detector's
+// [x, y, size_x, size_y]. "bearing": the unit direction of the box centre in the camera frame
+// (forward, right, up) and the box's extent in u and v (rad on a panorama; see
+// engine::CameraRays), so a drone right behind or overhead moves the features smoothly.
+class BoxFeatures {
+ public:
+  BoxFeatures() = default;  // "box"
+  // `gray` is the camera the boxes were detected on; "bearing" throws engine::ConfigError without.
+  BoxFeatures(const StudentConfig& cfg, const engine::CameraConfig* gray);
+  int size() const { return bearing_ ? nn::kBearingFeatures : nn::kBoxSize; }
+  // One raw box [x, y, size_x, size_y] to size() features.
+  void encode(const float* box, float* out) const;
+
+ private:
+  bool bearing_ = false;
+  bool cylindrical_ = false;      // columns at equal azimuth steps
+  bool equirectangular_ = false;  // rows at equal elevation steps too
+  double u_max_ = 1, v_max_ = 1;  // half-extent of the image in u and v
+};
+
 // Per-feature affine normalisation x -> (x - mean) / std, fitted on training data.
 struct InputStats {
-  std::array<float, nn::kBoxSize> box_mean{}, box_std{1, 1, 1, 1};
+  explicit InputStats(int box_features = nn::kBoxSize)
+      : box_mean(std::size_t(box_features), 0.0f), box_std(std::size_t(box_features), 1.0f) {
+    imu_std.fill(1);
+  }
+  std::vector<float> box_mean, box_std;  // (box features)
   float depth_mean = 0, depth_std = 1;
   std::array<float, engine::kImuSize> imu_mean{}, imu_std{};
-  InputStats() { imu_std.fill(1); }
   bool operator==(const InputStats&) const = default;
 };
 
-// Mean and standard deviation over every tick (boxes: over valid boxes) of `data`, summed in
-// sequence order; a constant feature gets std 1.
-InputStats fit_stats(std::span<const Sequence> data);
+// Mean and standard deviation over every tick (boxes: over the valid boxes' features) of `data`,
+// summed in sequence order; a constant feature gets std 1.
+InputStats fit_stats(std::span<const Sequence> data, const BoxFeatures& features = {});
 
 // Pools a raw h x w depth frame (row-major, metres) to cfg.depth_height x cfg.depth_width by
 // min or mean over equal-as-possible blocks. Throws engine::ConfigError if the frame is smaller.
@@ -50,9 +74,10 @@ void pool_depth(const float* raw, int height, int width, const StudentConfig& cf
 
 // Sizes `in` for `columns` columns with `boxes` valid boxes in total; then fill columns in order.
 template <class T>
-void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int depth_pixels);
+void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int box_features, int depth_pixels);
 template <class T>
-void fill_column(nn::Inputs<T>& in, const InputStats& st, int column, const float* boxes,
-                 int count, const float* depth_pooled, int depth_pixels, const float* imu);
+void fill_column(nn::Inputs<T>& in, const InputStats& st, const BoxFeatures& features, int column,
+                 const float* boxes, int count, const float* depth_pooled, int depth_pixels,
+                 const float* imu);
 
 }  // namespace swarmsim::policies

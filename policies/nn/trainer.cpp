@@ -29,12 +29,18 @@ double learning_rate(const TrainConfig& c, int epoch) {
 
 }  // namespace
 
-Trainer::Trainer(const StudentConfig& cfg, double v_max)
-    : w_{cfg, v_max, {}, {}, {}}, net_(cfg, v_max) {
+Trainer::Trainer(const StudentConfig& cfg, double v_max, std::optional<Frames> frames)
+    : w_{cfg, v_max, InputStats(nn::box_features(cfg)), {}, std::move(frames)},
+      net_(cfg, v_max),
+      features_(cfg, w_.frames ? &w_.frames->gray : nullptr) {
   w_.params = init_params(net_, cfg.train.seed);
 }
 
-Trainer::Trainer(Weights w) : w_(std::move(w)), net_(w_.config, w_.v_max), stats_fitted_(true) {}
+Trainer::Trainer(Weights w)
+    : w_(std::move(w)),
+      net_(w_.config, w_.v_max),
+      features_(w_.config, w_.frames ? &w_.frames->gray : nullptr),
+      stats_fitted_(true) {}
 
 std::vector<Trainer::Chunk> Trainer::chunks(std::span<const Sequence> data,
                                             std::span<const int> seqs) const {
@@ -65,7 +71,7 @@ void Trainer::make_batch(std::span<const Sequence> data, std::span<const Chunk> 
   b.dropout_epoch = std::uint64_t(epoch);
   b.seq_id.resize(S);
   b.tick0.resize(S);
-  reset_inputs(b.in, T * S, boxes, pixels);
+  reset_inputs(b.in, T * S, boxes, features_.size(), pixels);
   for (int s = 0; s < S; ++s) {
     b.seq_id[s] = std::uint64_t(task[s].seq);
     b.tick0[s] = task[s].start - task[s].context;
@@ -76,12 +82,13 @@ void Trainer::make_batch(std::span<const Sequence> data, std::span<const Chunk> 
       const Sequence& q = data[c.seq];
       const int tick = c.start - c.context + t;
       if (t < c.context + c.ticks)
-        fill_column(b.in, w_.stats, t * S + s,
+        fill_column(b.in, w_.stats, features_, t * S + s,
                     q.detections.data() + std::size_t(tick) * q.max_boxes * nn::kBoxSize,
                     q.detection_count[tick], q.depth.data() + std::size_t(tick) * pixels, pixels,
                     q.imu.data() + std::size_t(tick) * engine::kImuSize);
       else
-        fill_column(b.in, w_.stats, t * S + s, zeros.data(), 0, zeros.data(), pixels, zeros.data());
+        fill_column(b.in, w_.stats, features_, t * S + s, zeros.data(), 0, zeros.data(), pixels,
+                    zeros.data());
     }
 }
 
@@ -179,7 +186,7 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads, const Epoc
   if (!stats_fitted_) {
     std::vector<Sequence> train_data;
     for (int i : train_ids) train_data.push_back(data[i]);
-    w_.stats = fit_stats(train_data);
+    w_.stats = fit_stats(train_data, features_);
     stats_fitted_ = true;
   }
   const std::vector<Chunk> train_chunks = chunks(data, train_ids), val_chunks = chunks(data, val_ids);

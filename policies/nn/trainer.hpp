@@ -7,6 +7,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -37,8 +38,9 @@ class Trainer {
   };
 
   // Fresh network: parameters initialised from cfg.train.seed, stats fitted at the first fit().
-  Trainer(const StudentConfig& cfg, double v_max);
-  // Continues from saved weights (keeps their normalisation).
+  // `frames`: the cameras of the data (needed by det_features bearing), kept in weights().
+  Trainer(const StudentConfig& cfg, double v_max, std::optional<Frames> frames = std::nullopt);
+  // Continues from saved weights (keeps their normalisation and frames).
   explicit Trainer(Weights w);
 
   // Trains on `data` (validation split by TrainConfig::val_fraction, per sequence); keeps the
@@ -64,6 +66,7 @@ class Trainer {
 
   Weights w_;
   nn::Network net_;
+  BoxFeatures features_;
   bool stats_fitted_ = false;
 };
 

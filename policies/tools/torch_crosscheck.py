@@ -34,6 +34,8 @@ def read_weights(path):
     at += 8
     cfg = yaml.safe_load(b[at:at + n].decode())
     at += n
+    # Bearing features are computed from the boxes in C++ (BoxFeatures); this check feeds raw boxes.
+    assert cfg.get("det_features", "box") == "box", "only det_features: box students are cross-checked"
     if version == 2:  # the training cameras' YAML, not needed to rebuild the network
         (n,) = struct.unpack_from("<Q", b, at)
         at += 8 + n

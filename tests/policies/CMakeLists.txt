@@ -3,7 +3,7 @@
 
 # The student network (issue 5).
 swarmsim_test(test_student
-  SOURCES test_nn_layers.cpp test_nn_network.cpp test_nn_trainer.cpp test_weights.cpp
+  SOURCES test_nn_layers.cpp test_nn_network.cpp test_nn_sample.cpp test_nn_trainer.cpp test_weights.cpp
           test_student_policy.cpp
   LIBS swarmsim_student PkgConfig::XXHASH)
 

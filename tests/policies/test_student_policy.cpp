@@ -32,15 +32,19 @@ void feed_tick(const StudentConfig& cfg, const std::vector<Sequence>& track, int
 }
 
 // Two episodes of different sizes fed tick by tick to one StudentPolicy give, per agent, the
-// same actions as Trainer::predict on that agent's whole track.
-TEST(StudentPolicy, MatchesWholeSequencePrediction) {
+// same actions as Trainer::predict on that agent's whole track, for either way of reading boxes.
+class StudentPolicyFeatures : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(StudentPolicyFeatures, MatchesWholeSequencePrediction) {
   StudentConfig cfg = testing::tiny_config();
   cfg.train.epochs = 2;
-  Trainer trainer(cfg, 2.0);
+  cfg.det_features = GetParam();
   engine::Model m;
+  m.cfg.sensors.gray = {720, 360, 360.0, "equirectangular"};
   m.cfg.sensors.depth.height = 16;  // pooled 2x2 to the student's 8x8
   m.cfg.sensors.depth.width = 16;
   m.cfg.sensors.max_detections = 3;
+  Trainer trainer(cfg, 2.0, frames_of(m.cfg.sensors));
   const int K = 3, ticks = 13, pixels = 8 * 8;
   std::vector<engine::Data> eps;
   std::vector<std::vector<Sequence>> tracks(2);
@@ -82,6 +86,8 @@ TEST(StudentPolicy, MatchesWholeSequencePrediction) {
   const std::vector<float> again = trainer.predict(first);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(eps[0].action[0][k], again[k], 1e-5);
 }
+
+INSTANTIATE_TEST_SUITE_P(DetFeatures, StudentPolicyFeatures, ::testing::Values("box", "bearing"));
 
 // An agent's command is the same, bit for bit, whether its episode is stepped alone or batched
 // with others, so an episode of a 20-episode eval replays exactly on its own (swarmsim render).

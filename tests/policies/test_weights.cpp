@@ -74,6 +74,22 @@ TEST_F(WeightsFile, RoundTripsTheTrainingFrames) {
   EXPECT_EQ(r.params, w.params);
 }
 
+// With boxes read as bearings the file holds 5 box means and stds, and the parameters of the
+// wider first detection layer.
+TEST_F(WeightsFile, RoundTripsBearingFeatures) {
+  StudentConfig cfg = testing::tiny_config();
+  cfg.det_features = "bearing";
+  Weights b = Trainer(cfg, 2.5, frames_of(engine::SensorConfig{})).weights();
+  ASSERT_EQ(b.stats.box_mean.size(), 5u);
+  EXPECT_GT(b.params.size(), w.params.size());
+  b.stats.box_std[4] = 0.375f;
+  save_weights(path, b);
+  const Weights r = load_weights(path);
+  EXPECT_EQ(r.stats, b.stats);
+  EXPECT_EQ(r.params, b.params);
+  EXPECT_EQ(r.config.det_features, "bearing");
+}
+
 // A version 1 file is a version 2 file without the frames block.
 TEST_F(WeightsFile, ReadsVersionOneFiles) {
   std::string b = bytes();
