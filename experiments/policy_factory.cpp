@@ -6,13 +6,21 @@
 
 namespace swarmsim::experiments {
 
-std::unique_ptr<policies::Policy> make_policy(const Experiment& e, const std::string& spec) {
+namespace {
+std::unique_ptr<policies::Policy> construct(const Experiment& e, const std::string& spec) {
   if (spec == "goal") return std::make_unique<policies::GoalPolicy>(e.goal);
   if (spec == "flocking") return std::make_unique<policies::FlockingPolicy>(e.flocking);
   if (spec == "expert") return std::make_unique<expert::ExpertPolicy>(e.expert);
   if (spec.rfind("student:", 0) == 0) return std::make_unique<policies::StudentPolicy>(spec.substr(8));
   throw engine::ConfigError("--policy '" + spec +
                             "': expected goal, flocking, expert or student:WEIGHTS");
+}
+}  // namespace
+
+std::unique_ptr<policies::Policy> make_policy(const Experiment& e, const std::string& spec) {
+  auto policy = construct(e, spec);
+  policy->check(e.engine);  // before a caller writes anything
+  return policy;
 }
 
 }  // namespace swarmsim::experiments

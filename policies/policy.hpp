@@ -15,6 +15,9 @@ class Policy {
   virtual std::string name() const = 0;
   // True when the policy reads d.gray / d.depth / d.detections (the model then renders them).
   virtual bool reads_frames() const { return false; }
+  // Throws engine::ConfigError when the policy cannot run on `cfg` (callers check before they
+  // write anything); begin() checks again.
+  virtual void check(const engine::EngineConfig& cfg) const {}
   // Called once before the first tick with every episode of the batch; per-episode state is
   // keyed by Data::slot.
   virtual void begin(const engine::Model& m, std::span<engine::Data* const> episodes) {}

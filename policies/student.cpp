@@ -14,15 +14,19 @@ StudentPolicy::StudentPolicy(Weights w, std::string source)
     : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.v_max) {}
 
 
-void StudentPolicy::begin(const engine::Model& m, std::span<engine::Data* const> episodes) {
-  if (w_.frames) check_frames(*w_.frames, m.cfg.sensors, source_);
-  features_ = BoxFeatures(w_.config, &m.cfg.sensors.gray);  // the recorded camera, checked above
-  const auto& cam = m.cfg.sensors.depth;
+void StudentPolicy::check(const engine::EngineConfig& cfg) const {
+  if (w_.frames) check_frames(*w_.frames, cfg.sensors, source_);
+  const auto& cam = cfg.sensors.depth;
   if (cam.height < w_.config.depth_height || cam.width < w_.config.depth_width)
     throw engine::ConfigError("sensors.depth: " + std::to_string(cam.width) + "x" +
                               std::to_string(cam.height) + " frames are smaller than the student's " +
                               std::to_string(w_.config.depth_width) + "x" +
                               std::to_string(w_.config.depth_height) + " input");
+}
+
+void StudentPolicy::begin(const engine::Model& m, std::span<engine::Data* const> episodes) {
+  check(m.cfg);
+  features_ = BoxFeatures(w_.config, &m.cfg.sensors.gray);  // the recorded camera, checked above
   for (const engine::Data* d : episodes) {
     if (d->slot >= int(history_.size())) {
       history_.resize(d->slot + 1);

@@ -20,6 +20,8 @@ class StudentPolicy : public Policy {
 
   std::string name() const override { return "student"; }
   bool reads_frames() const override { return true; }
+  // The cameras it was trained on, and depth frames at least as large as its input.
+  void check(const engine::EngineConfig& cfg) const override;
   void begin(const engine::Model& m, std::span<engine::Data* const> episodes) override;
   // Actions are the network's (tanh * v_max of the weight file); engine::limit_command applies
   // the experiment's v_max / a_max afterwards.

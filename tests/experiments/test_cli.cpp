@@ -111,6 +111,18 @@ TEST(Cli, BadInputExitsTwoWithFileAndKeyAndKeepsEarlierResults) {
   EXPECT_EQ(read(out / "metrics.json"), before);
 }
 
+// A student refuses cameras it was not trained on before anything is written.
+TEST(Cli, StudentOnOtherCamerasExitsTwoAndWritesNothing) {
+  const fs::path out = temp_dir("cameras") / "eval";
+  const std::string weights = kSrc + "/policies/models/forest.weights";
+  const auto r = swarmsim("eval " + kSrc + "/experiments/forest.yaml --policy student:" + weights +
+                          " --set sensors.depth.width=256 --episodes 1 --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("sensors.depth.width: the experiment renders 256"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(weights), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(Experiment, OverridesApplyInOrderAndFlagsWin) {
   const auto e = load_experiment(kSrc + "/experiments/forest.yaml",
                                  {"limits.v_max=4", "limits.v_max=5", "seed=3", "flocking.k_rep=1.25"});
