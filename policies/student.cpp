@@ -13,7 +13,6 @@ StudentPolicy::StudentPolicy(const std::string& weights_path)
 StudentPolicy::StudentPolicy(Weights w, std::string source)
     : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.v_max) {}
 
-
 void StudentPolicy::check(const engine::EngineConfig& cfg) const {
   if (w_.frames) check_frames(*w_.frames, cfg.sensors, source_);
   const auto& cam = cfg.sensors.depth;

@@ -152,5 +152,13 @@ TEST_F(WeightsFile, RefusesToSaveWrongParameterCount) {
   EXPECT_THROW(save_weights(path, bad), engine::ConfigError);
 }
 
+// Statistics of 5 box features under a "box" config would make a file no reader can parse.
+TEST_F(WeightsFile, RefusesToSaveStatsOfAnotherFeatureCount) {
+  Weights bad = w;
+  bad.stats = InputStats(nn::kBearingFeatures);
+  EXPECT_THROW(save_weights(path, bad), engine::ConfigError);
+  EXPECT_EQ(load_weights(path).params, w.params);  // the earlier file is untouched
+}
+
 }  // namespace
 }  // namespace swarmsim::policies
