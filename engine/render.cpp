@@ -495,6 +495,15 @@ void move_drones(const Model& m, Data& d) {
     for (int k = 0; k < 3; ++k) c[3 * j + k] = static_cast<float>(d.pos[j][k]);
 }
 
+Vec3 image_direction(const CameraConfig& c, double x, double y) {
+  const bool cylindrical = c.projection != "pinhole", equirectangular = c.projection == "equirectangular";
+  const double u = (2.0 * x - 1.0) * c.u_max(), v = (1.0 - 2.0 * y) * c.v_max();
+  const double col_f = cylindrical ? std::cos(u) : 1.0, col_r = cylindrical ? std::sin(u) : u;
+  const double scale = equirectangular ? std::cos(v) : 1.0, up = equirectangular ? std::sin(v) : v;
+  const double f = scale * col_f, r = scale * col_r, norm = std::sqrt(f * f + r * r + up * up);
+  return Vec3(f / norm, r / norm, up / norm);
+}
+
 CameraRays gray_camera(const Model& m, const Data& d, int i) {
   return make_camera(m, d, i, m.cfg.sensors.gray, std::numeric_limits<float>::infinity());
 }

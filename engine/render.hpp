@@ -66,6 +66,9 @@ struct CameraRays {
   float row_scale(int py) const { return equirectangular ? std::cos(v(py)) : 1.0f; }  // of the column
   float row_up(int py) const { return equirectangular ? std::sin(v(py)) : v(py); }
 };
+// The unit direction (forward, right, up) in the camera frame of `c` through the continuous image
+// point (x, y), both in [0, 1] from the top-left corner: the ray CameraRays gives the pixel there.
+Vec3 image_direction(const CameraConfig& c, double x, double y);
 CameraRays gray_camera(const Model& m, const Data& d, int i);
 CameraRays depth_camera(const Model& m, const Data& d, int i);
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/config_io.hpp"
+#include "engine/render.hpp"
 
 namespace swarmsim::policies {
 
@@ -41,10 +42,7 @@ BoxFeatures::BoxFeatures(const StudentConfig& cfg, const engine::CameraConfig* g
   if (!gray)
     throw engine::ConfigError("student.det_features: bearing needs the gray camera the boxes were "
                               "detected on, and none is known here");
-  cylindrical_ = gray->projection != "pinhole";
-  equirectangular_ = gray->projection == "equirectangular";
-  u_max_ = gray->u_max();
-  v_max_ = gray->v_max();
+  gray_ = *gray;
 }
 
 void BoxFeatures::encode(const float* box, float* out) const {
@@ -52,16 +50,10 @@ void BoxFeatures::encode(const float* box, float* out) const {
     std::copy(box, box + nn::kBoxSize, out);
     return;
   }
-  const double u = (2.0 * box[0] - 1.0) * u_max_, v = (1.0 - 2.0 * box[1]) * v_max_;
-  // The ray through the box centre, as engine::CameraRays builds it (forward, right, up).
-  const double col_f = cylindrical_ ? std::cos(u) : 1.0, col_r = cylindrical_ ? std::sin(u) : u;
-  const double scale = equirectangular_ ? std::cos(v) : 1.0, up = equirectangular_ ? std::sin(v) : v;
-  const double f = scale * col_f, r = scale * col_r, norm = std::sqrt(f * f + r * r + up * up);
-  out[0] = float(f / norm);
-  out[1] = float(r / norm);
-  out[2] = float(up / norm);
-  out[3] = float(2.0 * box[2] * u_max_);
-  out[4] = float(2.0 * box[3] * v_max_);
+  const engine::Vec3 ray = engine::image_direction(gray_, box[0], box[1]);
+  for (int k = 0; k < 3; ++k) out[k] = float(ray[k]);
+  out[3] = float(2.0 * box[2] * gray_.u_max());
+  out[4] = float(2.0 * box[3] * gray_.v_max());
 }
 
 InputStats fit_stats(std::span<const Sequence> data, const BoxFeatures& features) {

@@ -47,9 +47,7 @@ class BoxFeatures {
 
  private:
   bool bearing_ = false;
-  bool cylindrical_ = false;      // columns at equal azimuth steps
-  bool equirectangular_ = false;  // rows at equal elevation steps too
-  double u_max_ = 1, v_max_ = 1;  // half-extent of the image in u and v
+  engine::CameraConfig gray_;  // bearing: the camera the boxes were detected on
 };
 
 // Per-feature affine normalisation x -> (x - mean) / std, fitted on training data.
