@@ -90,14 +90,19 @@ struct Difference {
   std::string key, have, want;
 };
 
-// The first key of `want` whose value (as YAML) differs in `have`.
-std::optional<Difference> first_difference(const YAML::Node& have, const YAML::Node& want) {
+// The first key of `want` (dotted below nested maps) whose value (as YAML) differs in `have`.
+std::optional<Difference> first_difference(const YAML::Node& have, const YAML::Node& want,
+                                           const std::string& prefix = "") {
   for (auto it = want.begin(); it != want.end(); ++it) {
     const std::string key = it->first.as<std::string>();
+    if (it->second.IsMap()) {
+      if (auto d = first_difference(have[key], it->second, prefix + key + ".")) return d;
+      continue;
+    }
     YAML::Emitter a, b;
     a << have[key];
     b << it->second;
-    if (std::string(a.c_str()) != b.c_str()) return Difference{key, a.c_str(), b.c_str()};
+    if (std::string(a.c_str()) != b.c_str()) return Difference{prefix + key, a.c_str(), b.c_str()};
   }
   return std::nullopt;
 }
@@ -114,15 +119,16 @@ std::vector<float> pack_stats(const InputStats& s) {
   return f;
 }
 
-Frames frames_of(const engine::SensorConfig& s) { return {s.gray, s.depth}; }
+Frames frames_of(const engine::SensorConfig& s) {
+  return {s.gray, s.depth, s.max_range, s.max_detections, s.min_box_pixels, s.mount, s.mount_pitch_deg};
+}
 
 void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source) {
   const YAML::Node want = YAML::Load(engine::write_config(trained));
   const YAML::Node have = YAML::Load(engine::write_config(frames_of(experiment)));
-  for (const char* camera : {"gray", "depth"})
-    if (const auto d = first_difference(have[camera], want[camera]))
-      throw engine::ConfigError("sensors." + std::string(camera) + "." + d->key + ": the experiment renders " +
-                                d->have + ", the student (" + source + ") was trained on " + d->want);
+  if (const auto d = first_difference(have, want))
+    throw engine::ConfigError("sensors." + d->key + ": the experiment renders " + d->have + ", the student (" +
+                              source + ") was trained on " + d->want);
 }
 
 void save_weights(const std::string& path, const Weights& w) {

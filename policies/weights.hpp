@@ -22,19 +22,33 @@ namespace swarmsim::policies {
 inline constexpr char kWeightsMagic[8] = {'S', 'W', 'S', 'T', 'U', 'D', 'N', 'T'};
 inline constexpr std::uint32_t kWeightsVersion = 2;
 
-// The cameras a student was trained on: its boxes and depth only mean the same under them.
+// What a student's inputs were rendered and detected with: its boxes and depth only mean the same
+// under these. Files written before the sensor keys were recorded hold only the cameras; their
+// other keys read as the defaults, the settings every student of those files was trained with.
+// The noise keys are not recorded: evaluating a student under noise it was not trained on is a
+// study one may want.
 struct Frames {
   engine::CameraConfig gray;
   engine::CameraConfig depth;
+  double max_range = engine::SensorConfig{}.max_range;           // m, the depth clip
+  int max_detections = engine::SensorConfig{}.max_detections;    // K, boxes per frame
+  int min_box_pixels = engine::SensorConfig{}.min_box_pixels;    // px, smallest box detected
+  engine::Triple mount = engine::SensorConfig{}.mount;           // m, camera offset, body frame
+  double mount_pitch_deg = engine::SensorConfig{}.mount_pitch_deg;  // deg
   template <class V>
   void visit(V& v) {
     v("gray", gray);
     v("depth", depth);
+    v("max_range", max_range);
+    v("max_detections", max_detections);
+    v("min_box_pixels", min_box_pixels);
+    v("mount", mount);
+    v("mount_pitch_deg", mount_pitch_deg);
   }
 };
 Frames frames_of(const engine::SensorConfig& s);
-// Throws engine::ConfigError naming `source` and the first sensors key where `experiment`
-// renders other frames than the student was trained on.
+// Throws engine::ConfigError naming `source` and the first sensors key of Frames where
+// `experiment` differs from what the student was trained on.
 void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source);
 
 struct Weights {

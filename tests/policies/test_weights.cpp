@@ -160,5 +160,31 @@ TEST_F(WeightsFile, RefusesToSaveStatsOfAnotherFeatureCount) {
   EXPECT_EQ(load_weights(path).params, w.params);  // the earlier file is untouched
 }
 
+// The committed students were saved before the sensor keys were recorded: they read as trained
+// with the default sensors, which they were, and refuse an experiment that clips depth elsewhere
+// or mounts the cameras otherwise.
+TEST(FramesRecord, CommittedStudentsCheckTheSensorKeysToo) {
+  const std::string file = std::string(SWARMSIM_SOURCE_DIR) + "/policies/models/forest.weights";
+  const Weights w = load_weights(file);
+  ASSERT_TRUE(w.frames);
+  engine::SensorConfig s;
+  s.gray = w.frames->gray;
+  s.depth = w.frames->depth;
+  EXPECT_NO_THROW(check_frames(*w.frames, s, file));
+  s.max_range = 10;
+  try {
+    check_frames(*w.frames, s, "f.weights");
+    FAIL() << "accepted another depth clip";
+  } catch (const engine::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "sensors.max_range: the experiment renders 10, the student (f.weights) was trained on 20");
+  }
+  s.max_range = w.frames->max_range;
+  s.mount[2] = 0.05;
+  EXPECT_THROW(check_frames(*w.frames, s, file), engine::ConfigError);
+  s.mount = w.frames->mount;
+  s.depth_noise = 0.05;  // noise is not part of the record
+  EXPECT_NO_THROW(check_frames(*w.frames, s, file));
+}
+
 }  // namespace
 }  // namespace swarmsim::policies
