@@ -127,8 +127,8 @@ void check_frames(const Frames& trained, const engine::SensorConfig& experiment,
   const YAML::Node want = YAML::Load(engine::write_config(trained));
   const YAML::Node have = YAML::Load(engine::write_config(frames_of(experiment)));
   if (const auto d = first_difference(have, want))
-    throw engine::ConfigError("sensors." + d->key + ": the experiment renders " + d->have + ", the student (" +
-                              source + ") was trained on " + d->want);
+    throw engine::ConfigError("sensors." + d->key + ": the experiment has " + d->have + ", the student (" +
+                              source + ") was trained with " + d->want);
 }
 
 void save_weights(const std::string& path, const Weights& w) {

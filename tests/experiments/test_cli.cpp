@@ -118,7 +118,7 @@ TEST(Cli, StudentOnOtherCamerasExitsTwoAndWritesNothing) {
   const auto r = swarmsim("eval " + kSrc + "/experiments/forest.yaml --policy student:" + weights +
                           " --set sensors.depth.width=256 --episodes 1 --out " + out.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("sensors.depth.width: the experiment renders 256"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("sensors.depth.width: the experiment has 256"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(weights), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
 }

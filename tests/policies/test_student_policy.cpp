@@ -154,8 +154,8 @@ TEST(StudentPolicy, RefusesCamerasOtherThanItsTrainingOnes) {
     FAIL() << "accepted a student trained on other frames";
   } catch (const engine::ConfigError& e) {
     EXPECT_STREQ(e.what(),
-                 "sensors.depth.projection: the experiment renders equirectangular, the student (w.bin) "
-                 "was trained on pinhole");
+                 "sensors.depth.projection: the experiment has equirectangular, the student (w.bin) "
+                 "was trained with pinhole");
   }
   w.frames.reset();  // version 1 files carry no record: nothing to compare
   EXPECT_NO_THROW(StudentPolicy(w, "w.bin").begin(m, none));

@@ -176,7 +176,7 @@ TEST(FramesRecord, CommittedStudentsCheckTheSensorKeysToo) {
     check_frames(*w.frames, s, "f.weights");
     FAIL() << "accepted another depth clip";
   } catch (const engine::ConfigError& e) {
-    EXPECT_STREQ(e.what(), "sensors.max_range: the experiment renders 10, the student (f.weights) was trained on 20");
+    EXPECT_STREQ(e.what(), "sensors.max_range: the experiment has 10, the student (f.weights) was trained with 20");
   }
   s.max_range = w.frames->max_range;
   s.mount[2] = 0.05;
