@@ -9,6 +9,11 @@ if(SWARMSIM_WITH_MPI)
   add_test(NAME mpi_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:swarmsim>
            ${SWARMSIM_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep)
   set_tests_properties(mpi_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  if(SWARMSIM_SANITIZE)
+    # Open MPI keeps allocations past MPI_Finalize in plugins it has unloaded by the time
+    # LeakSanitizer reports, so they cannot be suppressed by name; ASan's other checks stay on.
+    set_tests_properties(mpi_sweep PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()
 if(Python3_EXECUTABLE)
   add_test(NAME plot_py COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh $<TARGET_FILE:swarmsim>
