@@ -120,7 +120,13 @@ std::vector<float> pack_stats(const InputStats& s) {
 }
 
 Frames frames_of(const engine::SensorConfig& s) {
-  return {s.gray, s.depth, s.max_range, s.max_detections, s.min_box_pixels, s.mount, s.mount_pitch_deg};
+  return {.gray = s.gray,
+          .depth = s.depth,
+          .max_range = s.max_range,
+          .max_detections = s.max_detections,
+          .min_box_pixels = s.min_box_pixels,
+          .mount = s.mount,
+          .mount_pitch_deg = s.mount_pitch_deg};
 }
 
 void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source) {
