@@ -17,6 +17,7 @@ enum class Stream : std::uint32_t {
   kDropout = 5,    // network dropout during training
   kShuffle = 6,    // minibatch order
   kScene = 7,      // random forest generator
+  kMirror = 8,     // which training chunks are mirrored (student.train.mirror)
   kUser = 100,     // first stream free for later stages
 };
 

@@ -31,6 +31,10 @@ struct TrainConfig {
   int task_chunks = 4;              // chunks per gradient task: the fixed reduction unit
   double val_fraction = 0.1;        // share of sequences held out for validation
   int patience = 5;                 // epochs without validation improvement before stopping
+  // Probability that a training chunk is seen mirrored left to right in an epoch (inputs and
+  // label, see mirror_observation): the expert and the scenes are symmetric, so this doubles the
+  // layouts the student learns from. Validation chunks are never mirrored.
+  double mirror = 0;
   std::uint64_t seed = 1;           // keys dropout masks and minibatch order
   template <class V>
   void visit(V& v) {
@@ -50,6 +54,7 @@ struct TrainConfig {
     v("task_chunks", task_chunks, Range{1, 1e6});
     v("val_fraction", val_fraction, Range{0, 0.9});
     v("patience", patience, Range{1, 1e6});
+    v("mirror", mirror, Range{0, 1});
     v("seed", seed);
   }
 };

@@ -56,6 +56,24 @@ void BoxFeatures::encode(const float* box, float* out) const {
   out[4] = float(2.0 * box[3] * gray_.v_max());
 }
 
+void mirror_observation(const float* boxes, int count, const float* depth, int height, int width,
+                        const float* imu, float* boxes_out, float* depth_out, float* imu_out) {
+  for (int b = 0; b < count; ++b) {
+    const float* in = boxes + b * nn::kBoxSize;
+    float* out = boxes_out + b * nn::kBoxSize;
+    out[0] = 1.0f - in[0];
+    std::copy(in + 1, in + nn::kBoxSize, out + 1);
+  }
+  for (int r = 0; r < height; ++r)
+    std::reverse_copy(depth + std::size_t(r) * width, depth + std::size_t(r + 1) * width,
+                      depth_out + std::size_t(r) * width);
+  // Sign of each IMU entry under y -> -y: v (3), a (3), R row-major (9, entry (r, c) gets
+  // s_r * s_c), waypoint direction (3); see engine::kImuSize.
+  static constexpr float kSign[engine::kImuSize] = {1, -1, 1,  1, -1, 1,  1, -1, 1, -1, 1, -1, 1, -1, 1,
+                                                    1, -1, 1};
+  for (int k = 0; k < engine::kImuSize; ++k) imu_out[k] = kSign[k] * imu[k];
+}
+
 InputStats fit_stats(std::span<const Sequence> data, const BoxFeatures& features) {
   const int F = features.size();
   std::vector<Moments> box(static_cast<std::size_t>(F));

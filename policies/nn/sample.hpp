@@ -50,6 +50,20 @@ class BoxFeatures {
   engine::CameraConfig gray_;  // bearing: the camera the boxes were detected on
 };
 
+// The same agent-step in the world mirrored across its x-z plane (world y -> -y): every camera
+// is symmetric about its optical axis and mounted in the body's x-z plane, so the mirrored
+// drone sees each frame flipped left to right. Boxes [x, y, size_x, size_y] get x -> 1 - x; the
+// pooled depth frame (height x width) has its columns reversed; the world-frame IMU vector (v, a,
+// waypoint direction) has y negated and R becomes S R S with S = diag(1, -1, 1). The expert's
+// command mirrors as `mirror_action`. Applying either twice gives the input back.
+void mirror_observation(const float* boxes, int count, const float* depth, int height, int width,
+                        const float* imu, float* boxes_out, float* depth_out, float* imu_out);
+inline void mirror_action(const float* action, float* out) {
+  out[0] = action[0];
+  out[1] = -action[1];
+  out[2] = action[2];
+}
+
 // Per-feature affine normalisation x -> (x - mean) / std, fitted on training data.
 struct InputStats {
   explicit InputStats(int box_features = nn::kBoxSize)

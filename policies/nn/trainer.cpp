@@ -62,8 +62,10 @@ void Trainer::make_batch(std::span<const Sequence> data, std::span<const Chunk> 
   }
   const int pixels = w_.config.depth_height * w_.config.depth_width;
   // Padding after a chunk's end: causal layers never let it reach the loss ticks.
-  static thread_local std::vector<float> zeros;
+  static thread_local std::vector<float> zeros, boxes_m, depth_m, imu_m;
   zeros.assign(std::max(pixels, engine::kImuSize), 0.0f);
+  depth_m.resize(pixels);
+  imu_m.resize(engine::kImuSize);
   b.sequences = S;
   b.ticks = T;
   b.train = train;
@@ -81,12 +83,21 @@ void Trainer::make_batch(std::span<const Sequence> data, std::span<const Chunk> 
       const Chunk& c = task[s];
       const Sequence& q = data[c.seq];
       const int tick = c.start - c.context + t;
-      if (t < c.context + c.ticks)
-        fill_column(b.in, w_.stats, features_, t * S + s,
-                    q.detections.data() + std::size_t(tick) * q.max_boxes * nn::kBoxSize,
-                    q.detection_count[tick], q.depth.data() + std::size_t(tick) * pixels, pixels,
-                    q.imu.data() + std::size_t(tick) * engine::kImuSize);
-      else
+      if (t < c.context + c.ticks) {
+        const float* boxes = q.detections.data() + std::size_t(tick) * q.max_boxes * nn::kBoxSize;
+        const float* depth = q.depth.data() + std::size_t(tick) * pixels;
+        const float* imu = q.imu.data() + std::size_t(tick) * engine::kImuSize;
+        const int count = q.detection_count[tick];
+        if (c.mirrored) {
+          boxes_m.resize(std::size_t(count) * nn::kBoxSize);
+          mirror_observation(boxes, count, depth, w_.config.depth_height, w_.config.depth_width, imu,
+                             boxes_m.data(), depth_m.data(), imu_m.data());
+          boxes = boxes_m.data();
+          depth = depth_m.data();
+          imu = imu_m.data();
+        }
+        fill_column(b.in, w_.stats, features_, t * S + s, boxes, count, depth, pixels, imu);
+      } else
         fill_column(b.in, w_.stats, features_, t * S + s, zeros.data(), 0, zeros.data(), pixels,
                     zeros.data());
     }
@@ -106,7 +117,12 @@ double Trainer::task_loss(std::span<const Sequence> data, std::span<const Chunk>
     for (int t = c.context; t < c.context + c.ticks; ++t) {
       const int col = t * S + s;
       const int tick = c.start - c.context + t;
-      const float* label = data[c.seq].actions.data() + std::size_t(tick) * 3;
+      float label[3];
+      const float* action = data[c.seq].actions.data() + std::size_t(tick) * 3;
+      if (c.mirrored)
+        mirror_action(action, label);
+      else
+        std::copy(action, action + 3, label);
       const double w = data[c.seq].weight_at(tick);
       for (int k = 0; k < nn::kActionSize; ++k) {
         const double diff = double(tape.out(k, col)) - label[k];
@@ -183,6 +199,10 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads, const Epoc
   }
   if (train_ids.empty()) std::swap(train_ids, val_ids);
   if (train_ids.empty()) throw engine::ConfigError("student training: no sequences to train on");
+  if (tc.mirror > 0 && w_.frames && w_.frames->mount[1] != 0)
+    throw engine::ConfigError("student.train.mirror: the cameras are mounted " + std::to_string(w_.frames->mount[1]) +
+                              " m to the side (sensors.mount), so a mirrored frame is not what the mirrored "
+                              "drone would see; set mirror to 0");
   if (!stats_fitted_) {
     std::vector<Sequence> train_data;
     for (int i : train_ids) train_data.push_back(data[i]);
@@ -209,7 +229,13 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads, const Epoc
       keyed[i] = {engine::uniform({tc.seed, std::uint64_t(i), std::uint64_t(epoch), engine::Stream::kShuffle}), i};
     std::sort(keyed.begin(), keyed.end());
     std::vector<Chunk> order(train_chunks.size());
-    for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = train_chunks[keyed[i].second];
+    for (std::size_t i = 0; i < keyed.size(); ++i) {
+      const int id = keyed[i].second;
+      order[i] = train_chunks[id];
+      // Drawn only when enabled: mirror 0 trains exactly as before the option existed.
+      order[i].mirrored = tc.mirror > 0 &&
+          engine::uniform({tc.seed, std::uint64_t(id), std::uint64_t(epoch), engine::Stream::kMirror}) < tc.mirror;
+    }
 
     const double lr = learning_rate(tc, epoch);
     double epoch_loss = 0;

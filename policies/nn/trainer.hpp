@@ -32,9 +32,11 @@ using EpochFn = std::function<void(const TrainReport&)>;
 
 class Trainer {
  public:
-  // A piece of a sequence: loss on ticks [start, start + ticks), inputs from start - context.
+  // A piece of a sequence: loss on ticks [start, start + ticks), inputs from start - context;
+  // `mirrored`: inputs and labels as seen in the mirrored world (mirror_observation).
   struct Chunk {
     int seq, start, ticks, context;
+    bool mirrored = false;
   };
 
   // Fresh network: parameters initialised from cfg.train.seed, stats fitted at the first fit().

@@ -1,10 +1,14 @@
 // How the student reads a detector box (BoxFeatures): as the detector gives it, or as the
-// direction of the ray through its centre, the renderer's own ray (engine::CameraRays).
+// direction of the ray through its centre, the renderer's own ray (engine::CameraRays); and
+// the mirrored agent-step training augments with (mirror_observation).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "engine/config_io.hpp"
+#include "engine/perception.hpp"
 #include "engine/render.hpp"
 #include "policies/nn/sample.hpp"
 
@@ -85,6 +89,92 @@ TEST(BoxFeatures, BearingIsContinuousAcrossThePanoramaSeam) {
 TEST(BoxFeatures, BearingNeedsTheCamera) {
   EXPECT_THROW(BoxFeatures(bearing_config(), nullptr), engine::ConfigError);
   EXPECT_NO_THROW(BoxFeatures(StudentConfig{}, nullptr));
+}
+
+TEST(MirrorObservation, TwiceIsTheIdentity) {
+  const int count = 2, h = 2, w = 3;
+  const float boxes[count * nn::kBoxSize] = {0.1f, 0.4f, 0.05f, 0.06f, 0.97f, 0.5f, 0.2f, 0.1f};
+  const float depth[h * w] = {1, 2, 3, 4, 5, 6};
+  float imu[engine::kImuSize];
+  for (int k = 0; k < engine::kImuSize; ++k) imu[k] = float(k + 1);
+  float b1[count * nn::kBoxSize], d1[h * w], i1[engine::kImuSize];
+  float b2[count * nn::kBoxSize], d2[h * w], i2[engine::kImuSize];
+  mirror_observation(boxes, count, depth, h, w, imu, b1, d1, i1);
+  EXPECT_FLOAT_EQ(b1[0], 0.9f);
+  EXPECT_FLOAT_EQ(b1[1], 0.4f);
+  EXPECT_EQ(std::vector<float>(d1, d1 + h * w), (std::vector<float>{3, 2, 1, 6, 5, 4}));
+  EXPECT_EQ(i1[1], -2.0f);   // v_y
+  EXPECT_EQ(i1[6], 7.0f);    // R_xx
+  EXPECT_EQ(i1[7], -8.0f);   // R_xy
+  EXPECT_EQ(i1[10], 11.0f);  // R_yy
+  mirror_observation(b1, count, d1, h, w, i1, b2, d2, i2);
+  for (int k = 0; k < count * nn::kBoxSize; ++k) EXPECT_FLOAT_EQ(b2[k], boxes[k]);
+  for (int k = 0; k < h * w; ++k) EXPECT_EQ(d2[k], depth[k]);
+  for (int k = 0; k < engine::kImuSize; ++k) EXPECT_EQ(i2[k], imu[k]);
+}
+
+// Two trees, two neighbours (one behind, across the panorama's seam) and a tilted drone, then
+// the same world with every y negated: the mirrored drone's frames, boxes and IMU vector are
+// mirror_observation of the original's, as the experiments' cameras render them.
+TEST(MirrorObservation, IsWhatTheDroneSeesInTheMirroredWorld) {
+  engine::EngineConfig cfg;
+  cfg.sensors.render = "always";
+  cfg.sensors.gray = {360, 180, 360.0, "equirectangular"};
+  cfg.sensors.depth = {112, 112, 90.0, "pinhole"};
+  cfg.sensors.mount_pitch_deg = 10.0;
+  cfg.sim.start_jitter = 0.0;
+  StudentConfig student;
+  student.depth_height = student.depth_width = 16;
+  struct View {
+    std::vector<float> boxes, depth, imu;
+    int count = 0;
+  };
+  const auto view = [&](double sign) {
+    engine::Scene scene;
+    scene.name = "mirror";
+    scene.cylinders = {{6.0, sign * 1.5, 0.6, 10.0, 1}, {9.0, sign * -4.0, 0.9, 10.0, 1}};
+    scene.starts = {{0, 0, 5}, {0, 3, 5}, {0, 6, 5}};
+    scene.waypoints = {{40.0, sign * 12.0, 5.0}};
+    const engine::Model m = engine::compile(cfg, scene, true);
+    engine::Data d = engine::make_data(m, 1);
+    d.pos = {{0.0, sign * 0.7, 5.0}, {4.0, sign * 2.2, 5.6}, {-2.5, sign * -0.1, 4.7}};
+    d.vel[0] = {1.5, sign * 0.8, -0.2};
+    d.acc[0] = {0.3, sign * -0.5, 9.9};
+    d.heading[0] = sign * 0.4;
+    d.att[0] = engine::Quat(Eigen::AngleAxisd(sign * 0.4, engine::Vec3::UnitZ()) *
+                            Eigen::AngleAxisd(0.15, engine::Vec3::UnitY()) *
+                            Eigen::AngleAxisd(sign * 0.1, engine::Vec3::UnitX()));
+    engine::move_drones(m, d);
+    engine::render_agent(m, d, 0);
+    engine::detect_agent(m, d, 0);
+    engine::imu_sample(m, d, 0);
+    View v;
+    v.count = d.detection_count[0];
+    v.boxes.assign(d.detections.begin(), d.detections.begin() + v.count * nn::kBoxSize);
+    v.depth.resize(std::size_t(student.depth_height) * student.depth_width);
+    pool_depth(d.depth.data(), cfg.sensors.depth.height, cfg.sensors.depth.width, student, v.depth.data());
+    v.imu.assign(d.imu.begin(), d.imu.begin() + engine::kImuSize);
+    return v;
+  };
+  const View original = view(1.0), mirrored = view(-1.0);
+  ASSERT_EQ(original.count, 2);
+  ASSERT_EQ(mirrored.count, 2);
+  View expect = original;
+  mirror_observation(original.boxes.data(), original.count, original.depth.data(), student.depth_height,
+                     student.depth_width, original.imu.data(), expect.boxes.data(), expect.depth.data(),
+                     expect.imu.data());
+  const float px = 1.0f / float(cfg.sensors.gray.width);
+  for (int b = 0; b < 2; ++b) {  // boxes come sorted by size, and the sizes differ
+    EXPECT_NEAR(mirrored.boxes[b * 4 + 0], expect.boxes[b * 4 + 0], 1.5f * px) << "box " << b;
+    for (int k = 1; k < 4; ++k) EXPECT_NEAR(mirrored.boxes[b * 4 + k], expect.boxes[b * 4 + k], 0.02f);
+  }
+  int trees = 0;  // the blocks that see a trunk, not the sky or ground
+  for (std::size_t k = 0; k < expect.depth.size(); ++k) {
+    EXPECT_NEAR(mirrored.depth[k], expect.depth[k], 0.02f) << "pooled depth block " << k;
+    trees += expect.depth[k] < 12.0f;
+  }
+  EXPECT_GT(trees, 4);
+  for (int k = 0; k < engine::kImuSize; ++k) EXPECT_NEAR(mirrored.imu[k], expect.imu[k], 1e-5f) << "imu " << k;
 }
 
 }  // namespace

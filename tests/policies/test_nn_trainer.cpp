@@ -68,6 +68,52 @@ TEST(NnTrainer, SameWeightsForOneAndTwoThreads) {
   EXPECT_NE(one.weights().params, Trainer(cfg, 2.0).weights().params);  // it did train
 }
 
+// Every training chunk mirrored (mirror 1) is training on the mirrored sequences themselves, with
+// the same normalisation; mirror 0.5 mirrors some chunks and so trains differently from both.
+TEST(NnTrainer, MirroredChunksAreTheMirroredSequences) {
+  StudentConfig cfg = tiny_config();
+  cfg.train.epochs = 2;
+  cfg.train.batch_chunks = 4;
+  cfg.train.chunk_ticks = 8;
+  cfg.train.val_fraction = 0;  // validation chunks are never mirrored
+  const auto data = dataset(cfg, 6, 20, 11);
+  auto mirrored = data;
+  const int pixels = cfg.depth_height * cfg.depth_width;
+  for (Sequence& q : mirrored)
+    for (int t = 0; t < q.ticks; ++t) {
+      const Sequence& o = data[&q - mirrored.data()];
+      const std::size_t b = std::size_t(t) * q.max_boxes * nn::kBoxSize;
+      mirror_observation(&o.detections[b], o.detection_count[t], &o.depth[std::size_t(t) * pixels],
+                         cfg.depth_height, cfg.depth_width, &o.imu[std::size_t(t) * engine::kImuSize],
+                         &q.detections[b], &q.depth[std::size_t(t) * pixels], &q.imu[std::size_t(t) * engine::kImuSize]);
+      mirror_action(&o.actions[std::size_t(t) * 3], &q.actions[std::size_t(t) * 3]);
+    }
+  Weights start = Trainer(cfg, 2.0).weights();
+  start.stats = fit_stats(data);
+  const auto train = [&](double mirror, const std::vector<Sequence>& on) {
+    Weights w = start;
+    w.config.train.mirror = mirror;
+    Trainer t(std::move(w));
+    t.fit(on, 2);
+    return t.weights().params;
+  };
+  const std::vector<float> plain = train(0, data), all = train(1, data), half = train(0.5, data);
+  EXPECT_EQ(all, train(0, mirrored));
+  EXPECT_NE(all, plain);
+  EXPECT_NE(half, plain);
+  EXPECT_NE(half, all);
+}
+
+// A camera mounted to one side does not see the mirrored world flipped.
+TEST(NnTrainer, MirrorRefusesCamerasMountedToTheSide) {
+  StudentConfig cfg = tiny_config();
+  cfg.train.mirror = 0.5;
+  Frames frames = frames_of(engine::SensorConfig{});
+  frames.mount[1] = 0.05;
+  Trainer t(cfg, 2.0, frames);
+  EXPECT_THROW(t.fit(dataset(cfg, 2, 10, 1), 1), engine::ConfigError);
+}
+
 TEST(NnTrainer, ReportsEveryEpochAsItEnds) {
   StudentConfig cfg = tiny_config();
   cfg.train.epochs = 3;
