@@ -9,6 +9,11 @@ with trajectories (one per scene and policy unless --all) it writes
   <name>_distances.png        inter-agent distance, mean and range over time (Figures 8 and 11)
   <name>_obstacles_speed.png  distance to the nearest obstacle and speed over time (Figure 11)
 and, where `swarmsim collect` wrote results.csv, table1.png: Table 1 as bars (Figure 12).
+
+--tails also compares the run folders' distance distributions over every agent-step of every
+episode: distance_tails.png (the share of agent-steps closer than d to the nearest drone and to the
+nearest obstacle, log scale) and a table of their lower quantiles on stdout. d_min_uav and d_min_obs
+are each episode's minimum, the extreme of that distribution; the tails show how the rest compares.
 """
 import argparse
 import json
@@ -90,6 +95,63 @@ def pairwise_distances(traj):
     return pd.DataFrame(rows, columns=["t", "mean", "min", "max"])
 
 
+def nearest_distances(folder):
+    """Per episode of a run folder: each flying drone's distance to the nearest other drone and to
+    the nearest obstacle at every tick (two lists of arrays, episodes without any left out)."""
+    drones, obstacles = [], []
+    for path in sorted(folder.glob("traj_*.csv")):
+        traj = pd.read_csv(path)
+        flying = traj[traj["crashed"] == 0]
+        per_episode = []
+        for _, tick in flying.groupby("t"):
+            p = tick[["x", "y", "z"]].to_numpy()
+            if len(p) < 2:
+                continue
+            d = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=-1)
+            np.fill_diagonal(d, np.inf)
+            per_episode.append(d.min(axis=1))
+        if per_episode:
+            drones.append(np.concatenate(per_episode))
+        if flying["d_obs"].notna().any():
+            obstacles.append(flying["d_obs"].dropna().to_numpy())
+    return drones, obstacles
+
+
+TAIL_QUANTILES = [0.1, 1, 5, 25, 50]  # percent
+
+
+def plot_tails(folders, out):
+    """distance_tails.png and a markdown table of lower quantiles, one row per run folder."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    right = [0.0, 0.0]  # m, the largest 90th percentile drawn per panel: the tails, not the far field
+    header = " | ".join(f"p{q:g}" for q in TAIL_QUANTILES)
+    print(f"| run | distance to | {header} | mean episode minimum |")
+    print("| --- | --- |" + " --- |" * (len(TAIL_QUANTILES) + 1))
+    for folder in folders:
+        label = f"{folder.name}: {yaml.safe_load((folder / 'config.yaml').read_text())['policy']}"
+        for k, (episodes, what) in enumerate(zip(nearest_distances(folder), ("drone", "obstacle"))):
+            if not episodes:
+                continue
+            x = np.sort(np.concatenate(episodes))
+            ax = axes[k]
+            right[k] = max(right[k], np.percentile(x, 90))
+            ax.semilogy(x, np.arange(1, len(x) + 1) / len(x), lw=1.3, label=label)
+            q = " | ".join(f"{v:.3f}" for v in np.percentile(x, TAIL_QUANTILES))
+            print(f"| {label} | {what} | {q} | {np.mean([e.min() for e in episodes]):.3f} |")
+    for ax, what, r in zip(axes, ("nearest drone", "nearest obstacle"), right):
+        if r > 0:
+            ax.set_xlim(0, r)
+        ax.set_xlabel(f"distance to the {what} (m)")
+        ax.set_ylabel("share of agent-steps closer")
+        ax.set_ylim(1e-4, 1)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    fig.suptitle("Lower tails of the distance distributions (every agent-step of every episode)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
 def plot_distances(traj, title, out):
     d = pairwise_distances(traj)
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -161,8 +223,9 @@ def main():
     parser.add_argument("--out", type=Path, help="folder for the PNGs (default: DIR/figures)")
     parser.add_argument("--all", action="store_true", help="every run folder, not one per scene and policy")
     parser.add_argument("--seed", type=int, help="the episode to draw (default: each folder's first)")
+    parser.add_argument("--tails", action="store_true", help="also compare every run folder's distance tails")
     args = parser.parse_args()
-    written = []
+    written, tail_folders = [], []
     for root in args.dirs:
         if not root.is_dir():
             sys.exit(f"plot.py: {root} is not a folder")
@@ -170,12 +233,13 @@ def main():
         out.mkdir(parents=True, exist_ok=True)
         shown = set()
         for folder in run_folders(root):
+            tail_folders.append(folder)
             config, seed, traj = load_run(folder, args.seed)
             group = (config["scene"]["name"], config["policy"])
             if group in shown and not args.all:
                 continue
             shown.add(group)
-            name = folder.name if folder != root else "run"
+            name = folder.resolve().name
             title = f"{group[0]} / {group[1]} (seed {seed})"
             for suffix, draw in (("trajectories", lambda o: plot_trajectories(config, traj, title, o)),
                                  ("distances", lambda o: plot_distances(traj, title, o)),
@@ -189,6 +253,10 @@ def main():
             written.append(path)
     if not written:
         sys.exit("plot.py: nothing to draw (no traj_*.csv and no results.csv under the given folders)")
+    if args.tails and tail_folders:
+        path = (args.out or args.dirs[0] / "figures") / "distance_tails.png"
+        plot_tails(tail_folders, path)
+        written.append(path)
     for path in written:
         print(path)
 

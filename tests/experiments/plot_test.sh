@@ -1,13 +1,15 @@
 #!/bin/bash
-# plot.py draws every figure from a tiny sweep's outputs as non-empty PNGs.
+# plot.py draws every figure from a tiny sweep's outputs as non-empty PNGs, and prints the tails table.
 # usage: plot_test.sh SWARMSIM SOURCE_DIR WORK_DIR PYTHON
 set -euo pipefail
 swarmsim=$1 src=$2 work=$3 python=$4
 rm -rf "$work" && mkdir -p "$work"
 "$swarmsim" sweep "$src/tests/experiments/tiny_sweep.yaml" --out "$work/sweep" --cells 'seed-0' >"$work/sweep.log" 2>&1
 "$swarmsim" collect "$work/sweep" >/dev/null
-"$python" "$src/experiments/plot.py" "$work/sweep" --out "$work/figures"
-expected="table1.png"
+"$python" "$src/experiments/plot.py" "$work/sweep" --out "$work/figures" --tails >"$work/plot.log"
+grep -q '| policy-flocking__seed-0__episodes-1: flocking | drone |' "$work/plot.log" ||
+  { echo "FAIL: no distance quantiles for the flocking cell"; cat "$work/plot.log"; exit 1; }
+expected="table1.png distance_tails.png"
 for cell in policy-goal__seed-0__episodes-1 policy-flocking__seed-0__episodes-1; do
   expected+=" ${cell}_trajectories.png ${cell}_distances.png ${cell}_obstacles_speed.png"
 done
