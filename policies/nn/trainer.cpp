@@ -200,9 +200,9 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads, const Epoc
   if (train_ids.empty()) std::swap(train_ids, val_ids);
   if (train_ids.empty()) throw engine::ConfigError("student training: no sequences to train on");
   if (tc.mirror > 0 && w_.frames && w_.frames->mount[1] != 0)
-    throw engine::ConfigError("student.train.mirror: the cameras are mounted " + std::to_string(w_.frames->mount[1]) +
-                              " m to the side (sensors.mount), so a mirrored frame is not what the mirrored "
-                              "drone would see; set mirror to 0");
+    throw engine::ConfigError("student.train.mirror: the cameras are mounted to the side (sensors.mount has a "
+                              "nonzero y), so a mirrored frame is not what the mirrored drone would see; set "
+                              "mirror to 0");
   if (!stats_fitted_) {
     std::vector<Sequence> train_data;
     for (int i : train_ids) train_data.push_back(data[i]);
@@ -232,8 +232,7 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads, const Epoc
     for (std::size_t i = 0; i < keyed.size(); ++i) {
       const int id = keyed[i].second;
       order[i] = train_chunks[id];
-      // Drawn only when enabled: mirror 0 trains exactly as before the option existed.
-      order[i].mirrored = tc.mirror > 0 &&
+      order[i].mirrored =
           engine::uniform({tc.seed, std::uint64_t(id), std::uint64_t(epoch), engine::Stream::kMirror}) < tc.mirror;
     }
 
