@@ -160,11 +160,15 @@ TEST_F(WeightsFile, RefusesToSaveStatsOfAnotherFeatureCount) {
   EXPECT_EQ(load_weights(path).params, w.params);  // the earlier file is untouched
 }
 
-// The committed students were saved before the sensor keys were recorded: they read as trained
-// with the default sensors, which they were, and refuse an experiment that clips depth elsewhere
-// or mounts the cameras otherwise.
-TEST(FramesRecord, CommittedStudentsCheckTheSensorKeysToo) {
-  const std::string file = std::string(SWARMSIM_SOURCE_DIR) + "/policies/models/forest.weights";
+// The street student was saved before the sensor keys were recorded: it reads as trained with
+// the default sensors, which it was; the forest student records them. Both refuse an experiment
+// that clips depth elsewhere or mounts the cameras otherwise.
+class FramesRecordOfCommitted : public ::testing::TestWithParam<const char*> {};
+INSTANTIATE_TEST_SUITE_P(FramesRecord, FramesRecordOfCommitted, ::testing::Values("street", "forest"),
+                         [](const auto& info) { return std::string(info.param); });
+
+TEST_P(FramesRecordOfCommitted, StudentsCheckTheSensorKeysToo) {
+  const std::string file = std::string(SWARMSIM_SOURCE_DIR) + "/policies/models/" + GetParam() + ".weights";
   const Weights w = load_weights(file);
   ASSERT_TRUE(w.frames);
   engine::SensorConfig s;
