@@ -128,7 +128,7 @@ def plot_tails(folders, out):
     print(f"| run | distance to | {header} | mean episode minimum |")
     print("| --- | --- |" + " --- |" * (len(TAIL_QUANTILES) + 1))
     for folder in folders:
-        label = f"{folder.name}: {yaml.safe_load((folder / 'config.yaml').read_text())['policy']}"
+        label = folder.resolve().name  # the name the user gave the run, e.g. eval_expert
         for k, (episodes, what) in enumerate(zip(nearest_distances(folder), ("drone", "obstacle"))):
             if not episodes:
                 continue

@@ -7,7 +7,7 @@ rm -rf "$work" && mkdir -p "$work"
 "$swarmsim" sweep "$src/tests/experiments/tiny_sweep.yaml" --out "$work/sweep" --cells 'seed-0' >"$work/sweep.log" 2>&1
 "$swarmsim" collect "$work/sweep" >/dev/null
 "$python" "$src/experiments/plot.py" "$work/sweep" --out "$work/figures" --tails >"$work/plot.log"
-grep -q '| policy-flocking__seed-0__episodes-1: flocking | drone |' "$work/plot.log" ||
+grep -q '| policy-flocking__seed-0__episodes-1 | drone |' "$work/plot.log" ||
   { echo "FAIL: no distance quantiles for the flocking cell"; cat "$work/plot.log"; exit 1; }
 expected="table1.png distance_tails.png"
 for cell in policy-goal__seed-0__episodes-1 policy-flocking__seed-0__episodes-1; do
