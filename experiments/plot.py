@@ -83,15 +83,20 @@ def plot_trajectories(config, traj, title, out):
     plt.close(fig)
 
 
+def tick_distances(traj):
+    """(t, matrix of distances between the drones still flying) for every tick with two or more."""
+    for t, tick in traj[traj["crashed"] == 0].groupby("t"):
+        p = tick[["x", "y", "z"]].to_numpy()
+        if len(p) >= 2:
+            yield t, np.linalg.norm(p[:, None, :] - p[None, :, :], axis=-1)
+
+
 def pairwise_distances(traj):
     """Per tick: mean, min and max distance over all pairs of drones still flying."""
     rows = []
-    for t, tick in traj.groupby("t"):
-        p = tick[tick["crashed"] == 0][["x", "y", "z"]].to_numpy()
-        if len(p) < 2:
-            continue
-        d = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=-1)[np.triu_indices(len(p), 1)]
-        rows.append((t, d.mean(), d.min(), d.max()))
+    for t, d in tick_distances(traj):
+        pairs = d[np.triu_indices(len(d), 1)]
+        rows.append((t, pairs.mean(), pairs.min(), pairs.max()))
     return pd.DataFrame(rows, columns=["t", "mean", "min", "max"])
 
 
@@ -101,19 +106,12 @@ def nearest_distances(folder):
     drones, obstacles = [], []
     for path in sorted(folder.glob("traj_*.csv")):
         traj = pd.read_csv(path)
-        flying = traj[traj["crashed"] == 0]
-        per_episode = []
-        for _, tick in flying.groupby("t"):
-            p = tick[["x", "y", "z"]].to_numpy()
-            if len(p) < 2:
-                continue
-            d = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=-1)
-            np.fill_diagonal(d, np.inf)
-            per_episode.append(d.min(axis=1))
-        if per_episode:
-            drones.append(np.concatenate(per_episode))
-        if flying["d_obs"].notna().any():
-            obstacles.append(flying["d_obs"].dropna().to_numpy())
+        nearest = [np.where(np.eye(len(d), dtype=bool), np.inf, d).min(axis=1) for _, d in tick_distances(traj)]
+        if nearest:
+            drones.append(np.concatenate(nearest))
+        d_obs = traj[traj["crashed"] == 0]["d_obs"].dropna()
+        if len(d_obs):
+            obstacles.append(d_obs.to_numpy())
     return drones, obstacles
 
 

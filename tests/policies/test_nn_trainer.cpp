@@ -79,9 +79,10 @@ TEST(NnTrainer, MirroredChunksAreTheMirroredSequences) {
   const auto data = dataset(cfg, 6, 20, 11);
   auto mirrored = data;
   const int pixels = cfg.depth_height * cfg.depth_width;
-  for (Sequence& q : mirrored)
-    for (int t = 0; t < q.ticks; ++t) {
-      const Sequence& o = data[&q - mirrored.data()];
+  for (std::size_t i = 0; i < data.size(); ++i)
+    for (int t = 0; t < data[i].ticks; ++t) {
+      const Sequence& o = data[i];
+      Sequence& q = mirrored[i];
       const std::size_t b = std::size_t(t) * q.max_boxes * nn::kBoxSize;
       mirror_observation(&o.detections[b], o.detection_count[t], &o.depth[std::size_t(t) * pixels],
                          cfg.depth_height, cfg.depth_width, &o.imu[std::size_t(t) * engine::kImuSize],
