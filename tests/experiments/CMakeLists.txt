@@ -20,3 +20,5 @@ if(Python3_EXECUTABLE)
            ${SWARMSIM_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/plot_py ${Python3_EXECUTABLE})
   set_tests_properties(plot_py PROPERTIES TIMEOUT 300)
 endif()
+# Pinned episode digests (issue 23): a change of behaviour fails here, not in a commit message.
+swarmsim_test(test_golden_digests SOURCES test_golden_digests.cpp LIBS swarmsim_throughput swarmsim_dagger)
