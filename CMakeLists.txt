@@ -14,7 +14,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Determinism (DESIGN.md section 10): IEEE semantics, no contraction of a*b+c across platforms' FMA choices.
+# Determinism (ARCHITECTURE.md, Determinism): IEEE semantics, no contraction of a*b+c across platforms' FMA choices.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-fast-math)
 if(SWARMSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -1,4 +1,4 @@
-// 128-bit xxHash (XXH3) over the episode's state, tick by tick (DESIGN.md section 10).
+// 128-bit xxHash (XXH3) over the episode's state, tick by tick (ARCHITECTURE.md, Determinism).
 #pragma once
 
 #include <cstddef>

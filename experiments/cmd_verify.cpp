@@ -1,5 +1,5 @@
 // swarmsim verify: the same experiment on 1 and N threads and split into 2 shards of episodes
-// must give identical digests (DESIGN.md section 10); anything else fails loudly.
+// must give identical digests (ARCHITECTURE.md, Determinism); anything else fails loudly.
 #include <omp.h>
 
 #include <cstdio>

@@ -1,4 +1,4 @@
-// swarmsim: the command line (DESIGN.md section 11). Bad input exits with code 2.
+// swarmsim: the command line (ARCHITECTURE.md, Command line). Bad input exits with code 2.
 #include <cstdio>
 #include <exception>
 

@@ -1,4 +1,4 @@
-// Result files: metrics.json (DESIGN.md section 9), per-episode trajectories, Table 1 rows.
+// Result files: metrics.json (ARCHITECTURE.md, Metrics), per-episode trajectories, Table 1 rows.
 // Files are written to a temporary name and renamed, so a crash never leaves half a file.
 #pragma once
 

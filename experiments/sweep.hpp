@@ -1,4 +1,4 @@
-// A sweep file: a base experiment, fixed overrides and the axes that vary (DESIGN.md section 11).
+// A sweep file: a base experiment, fixed overrides and the axes that vary (ARCHITECTURE.md, Command line).
 //   base: forest.yaml                      # relative to the sweep file
 //   set:  {sim.t_max: 30, episodes: 1}     # applied to every cell
 //   grid: {policy: [goal, flocking], seed: range(0,20)}   # Cartesian product, last key fastest

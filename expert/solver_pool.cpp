@@ -60,7 +60,7 @@ bool recv_msg(int fd, std::vector<char>& body) {
 }
 
 [[noreturn]] void worker_main(const ExpertConfig& cfg, int fd) {
-  // Single-threaded BLAS/OpenMP inside the worker (DESIGN.md section 10).
+  // Single-threaded BLAS/OpenMP inside the worker (ARCHITECTURE.md, Determinism).
   ::setenv("OMP_NUM_THREADS", "1", 1);
   ::setenv("OPENBLAS_NUM_THREADS", "1", 1);
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // never outlive the simulation

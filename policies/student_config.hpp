@@ -1,5 +1,5 @@
 // The `student:` section of an experiment: the student network's architecture (paper 2.1,
-// DESIGN.md section 7) and how it is trained. Every default of the student lives here.
+// ARCHITECTURE.md, Student) and how it is trained. Every default of the student lives here.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The student's layers with hand-written backward passes (DESIGN.md section 7).
+// The student's layers with hand-written backward passes (ARCHITECTURE.md, Student).
 // A layer holds only its shape and where its parameters live in the network's flat parameter
 // vector; forward/backward take that vector (and a gradient vector of the same layout), so one
 // network serves many threads, each with its own activations and gradient buffer.
