@@ -10,8 +10,8 @@
 namespace swarmsim::bench {
 
 // n hovering quadrotors 2 m apart at 5 m altitude.
-inline std::vector<engine::QuadrotorIntegrator> make_swarm(const engine::QuadConfig& cfg, int n) {
-  std::vector<engine::QuadrotorIntegrator> swarm;
+inline std::vector<engine::Quadrotor> make_swarm(const engine::QuadConfig& cfg, int n) {
+  std::vector<engine::Quadrotor> swarm;
   for (int i = 0; i < n; ++i) {
     swarm.emplace_back(cfg);
     engine::QuadState s;
@@ -29,7 +29,7 @@ inline engine::QuadInput hover_input(const engine::QuadConfig& cfg) {
 }
 
 // One agent-step: `ticks` re-initialised integrations of dt each, as the engine's inner loop.
-inline void bare_cvode_step(engine::QuadrotorIntegrator& q, const engine::QuadInput& u, double dt, int ticks) {
+inline void bare_cvode_step(engine::Quadrotor& q, const engine::QuadInput& u, double dt, int ticks) {
   for (int k = 0; k < ticks; ++k) q.advance(u, dt);
 }
 

@@ -91,10 +91,8 @@ void BM_ForestEpisode(benchmark::State& state) {
   double sim = 0, wall = 0;
   int failures = 0, success = 0;
   for (auto _ : state) {
-    std::vector<engine::Data> episodes;
-    episodes.push_back(engine::make_data(m, 1));
-    engine::Data* ptr[] = {&episodes[0]};
-    policy.begin(m, ptr);
+    engine::Batch episodes(m, 1, 1);
+    policy.begin(m, episodes.all());
     const auto t0 = std::chrono::steady_clock::now();
     engine::rollout(m, episodes, [&](std::span<engine::Data* const> live) { policy.act(m, live); });
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -63,7 +63,7 @@ experiments::Workload workload(const Point& p) {
   return w;
 }
 
-// What the same work would deliver on an idle machine (see experiments::makespan): the
+// What the same work would deliver on an idle machine (see engine::makespan): the
 // machine is shared, so wall-clock rates alone measure the neighbours too.
 void idle_estimate(benchmark::State& state, double agent_steps, double sim_s, double idle_s) {
   state.counters["idle_items/s"] = agent_steps / idle_s;
@@ -84,43 +84,39 @@ void BM_Step(benchmark::State& state, Point p) {
   for (auto _ : state) {
     const experiments::Figures f = b.run();
     state.SetIterationTime(f.wall_s);
-    all.agent_steps += f.agent_steps, all.sim_s += f.sim_s, all.cpu_s += f.cpu_s, all.times += f.times;
-    all.worker_cpu_s += f.worker_cpu_s;
-    all.crashes = f.crashes;
+    all += f;
   }
   idle_estimate(state, static_cast<double>(all.agent_steps), all.sim_s, all.times.idle_estimate);
   state.SetItemsProcessed(all.agent_steps);
   state.counters["rtf"] = benchmark::Counter(all.sim_s, benchmark::Counter::kIsRate);
   const double total = all.times.total();
-  for (int s = 0; s < experiments::kStageCount; ++s) {
-    const std::string stage = experiments::kStageNames[s];
-    state.counters[stage + "%"] = 100 * all.times.seconds[s] / total;
-    state.counters[stage + "_us"] = 1e6 * all.times.seconds[s] / static_cast<double>(all.agent_steps);
-    state.counters[stage + "_cpu_us"] = 1e6 * all.times.cpu[s] / static_cast<double>(all.agent_steps);
+  for (int s = 0; s < experiments::kReportStages; ++s) {
+    const auto stage = static_cast<experiments::ReportStage>(s);
+    const std::string name = experiments::kReportStageNames[s];
+    state.counters[name + "%"] = 100 * all.seconds(stage) / total;
+    state.counters[name + "_us"] = 1e6 * all.seconds(stage) / static_cast<double>(all.agent_steps);
+    state.counters[name + "_cpu_us"] = 1e6 * all.cpu(stage) / static_cast<double>(all.agent_steps);
   }
   if (b.student_macs() > 0)  // achieved network speed, against Raw/gemm
     state.counters["policy_GMAC/s"] =
-        b.student_macs() * static_cast<double>(all.agent_steps) / all.times.seconds[experiments::kPolicy] * 1e-9;
+        b.student_macs() * static_cast<double>(all.agent_steps) / all.seconds(experiments::kPolicy) * 1e-9;
   if (all.worker_cpu_s > 0)  // the expert's solves, in its worker processes
     state.counters["expert_worker_cpu_us"] = 1e6 * all.worker_cpu_s / static_cast<double>(all.agent_steps);
   state.counters["crashed"] = all.crashes;
   set_label(state, b);
 }
 
-// The same workload through engine::tick() itself, no clocks inside: StepBench's overhead check.
+// The same workload through engine::tick() without a timer: the timer's overhead check.
 void BM_EngineTick(benchmark::State& state, Point p) {
   omp_set_num_threads(p.threads);
   StepBench b(load(p), workload(p));
   const auto act = [&](std::span<engine::Data* const> live) { b.policy().act(b.model(), live); };
-  std::vector<engine::Data*> live;
-  for (auto& d : b.episodes()) live.push_back(&d);
   long agent_steps = 0;
   for (auto _ : state) {
     state.PauseTiming();
     b.reset();
     state.ResumeTiming();
-    for (int k = 0; k < p.steps; ++k) engine::tick(b.model(), live, act);
-    agent_steps += static_cast<long>(live.size()) * b.model().n_agents * p.steps;
+    for (int k = 0; k < p.steps; ++k) agent_steps += static_cast<long>(engine::tick(b.model(), b.batch(), act).size()) * b.model().n_agents;
   }
   const double sim_s = static_cast<double>(agent_steps) / b.model().n_agents * b.model().cfg.sim.dt_control;
   state.SetItemsProcessed(agent_steps);
@@ -153,12 +149,12 @@ void BM_RawRays(benchmark::State& state, Point p) {
   for (auto _ : state) {
 #pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < n_cams; ++k) {
-      const double c0 = experiments::thread_cpu_s();
+      const double c0 = engine::thread_cpu_s();
       sums[k] = bench::raw_frame(*scenes[cams[k].second], cams[k].first);
-      cpu[k] = experiments::thread_cpu_s() - c0;
+      cpu[k] = engine::thread_cpu_s() - c0;
     }
     benchmark::DoNotOptimize(sums.data());
-    idle_s += experiments::makespan(cpu, p.threads);
+    idle_s += engine::makespan(cpu, p.threads);
   }
   const double agents = n_cams / 2;
   const double iterations = static_cast<double>(state.iterations());
@@ -186,11 +182,11 @@ void BM_RawCvode(benchmark::State& state, int agents, int threads) {
   for (auto _ : state) {
 #pragma omp parallel for schedule(dynamic, 1) if (agents >= 16)
     for (int i = 0; i < agents; ++i) {
-      const double c0 = experiments::thread_cpu_s();
+      const double c0 = engine::thread_cpu_s();
       bench::bare_cvode_step(swarm[i], hover, dt, e.engine.sim.inner_steps);
-      cpu[i] = experiments::thread_cpu_s() - c0;
+      cpu[i] = engine::thread_cpu_s() - c0;
     }
-    idle_s += experiments::makespan(cpu, agents >= 16 ? threads : 1);
+    idle_s += engine::makespan(cpu, agents >= 16 ? threads : 1);
   }
   state.SetItemsProcessed(state.iterations() * agents);
   idle_estimate(state, static_cast<double>(state.iterations()) * agents, 0, idle_s);

@@ -30,11 +30,11 @@ policies::Sequence synthetic(const StudentConfig& cfg, int ticks, std::uint64_t 
   const int pixels = cfg.depth_height * cfg.depth_width;
   std::uint64_t n = 0;
   for (int t = 0; t < ticks; ++t) {
-    std::vector<float> boxes(8 * 4), depth(pixels), imu(engine::kImuSize);
+    std::vector<float> boxes(kBoxes * engine::kBoxSize), depth(pixels), imu(engine::kImuSize);
     for (auto& v : boxes) v = draw(id, n++, 0, 1);
     for (auto& v : depth) v = draw(id, n++, 0.5f, 20);
     for (auto& v : imu) v = draw(id, n++, -1, 1);
-    s.push_back(boxes, kBoxes, depth, imu, engine::Vec3(draw(id, n, -2, 2), 0.5, -0.2));
+    s.push_back({boxes, depth, imu}, engine::Vec3(draw(id, n, -2, 2), 0.5, -0.2));
   }
   return s;
 }
@@ -50,10 +50,9 @@ void BM_StudentStep(benchmark::State& state) {
   const policies::Sequence obs = synthetic(cfg, batch, 7);
   const policies::InputStats stats;
   policies::nn::Inputs<float> in;
-  policies::reset_inputs(in, batch, batch * kBoxes, policies::nn::kBoxSize, pixels);
+  policies::reset_inputs(in, batch, batch * kBoxes, engine::kBoxSize, pixels);
   for (int c = 0; c < batch; ++c)
-    policies::fill_column(in, stats, policies::BoxFeatures{}, c, obs.detections.data() + c * 8 * 4, kBoxes,
-                          obs.depth.data() + c * pixels, pixels, obs.imu.data() + c * engine::kImuSize);
+    policies::fill_column(in, stats, policies::BoxFeatures{}, c, obs.tick(c));
   std::vector<std::vector<float>> history(batch, std::vector<float>(net.history_size(), 0.0f));
   std::vector<float*> rings;
   for (auto& h : history) rings.push_back(h.data());

@@ -1,4 +1,4 @@
-// The vectorised DAgger collector (paper Algorithm 1, DESIGN.md section 8): many episodes in
+// The vectorised DAgger collector (paper Algorithm 1, ARCHITECTURE.md, DAgger): many episodes in
 // lockstep; every tick renders all agents, runs the student as one batch over every agent of
 // every live episode, asks the expert for every agent's plan, executes per the mixing rule and
 // stores (o, a_exp) for every agent-step.
@@ -58,11 +58,11 @@ struct CollectStats {
   long long agent_steps = 0;      // recorded (o, a_exp) pairs
   long long student_steps = 0;    // of which the student's action was executed
   long long expert_failures = 0;  // expert solves that fell back
-  double observe_s = 0;           // wall time: rendering + perception (engine observe)
-  double student_s = 0;           // student batch inference
-  double expert_s = 0;            // expert plans (worker pool)
-  double record_s = 0;            // mixing rule + depth pooling + storing
-  double advance_s = 0;           // limits, dynamics, contacts, metrics
+  double observe_s = 0;           // s, wall: the tick's render and perception stages
+  double student_s = 0;           // s, student batch inference
+  double expert_s = 0;            // s, expert plans (worker pool)
+  double record_s = 0;            // s, mixing rule + encoding + storing
+  double advance_s = 0;           // s, the tick's dynamics and bookkeeping (contacts, metrics)
   void add(const CollectStats& o);
 };
 

@@ -1,4 +1,5 @@
 add_library(swarmsim_engine
+  batch.cpp
   config_io.cpp
   data.cpp
   detector.cpp
@@ -11,6 +12,7 @@ add_library(swarmsim_engine
   render.cpp
   rollout.cpp
   step.cpp
+  timers.cpp
 )
 target_include_directories(swarmsim_engine PUBLIC ${SWARMSIM_ROOT})
 target_link_libraries(swarmsim_engine

@@ -12,9 +12,9 @@ Data::Data(const Model& m) : n(m.n_agents) {
   const auto un = static_cast<std::size_t>(n);
   pos.resize(un), vel.resize(un), acc.resize(un), att.resize(un), rate.resize(un);
   thrust.resize(un), heading.resize(un), waypoint.resize(un), crashed.resize(un);
-  action.resize(un), cmd.resize(un), action_from_expert.resize(un);
-  quads.reserve(un);
-  for (int i = 0; i < n; ++i) quads.emplace_back(m.cfg.quad);
+  action.resize(un), cmd.resize(un);
+  integrators.reserve(un);
+  for (int i = 0; i < n; ++i) integrators.emplace_back(m.cfg.quad);
   nb_offset.assign(un + 1, 0);
   ref_dir.resize(un);
   imu.resize(un * kImuSize);
@@ -23,7 +23,7 @@ Data::Data(const Model& m) : n(m.n_agents) {
     const auto& s = m.cfg.sensors;
     gray.resize(un * s.gray.width * s.gray.height);
     depth.resize(un * s.depth.width * s.depth.height);
-    detections.resize(un * s.max_detections * 4);
+    detections.resize(un * s.max_detections * kBoxSize);
     detection_count.resize(un);
     render = make_render_state(m, n);
   }
@@ -51,15 +51,13 @@ void reset(const Model& m, Data& d, std::uint64_t seed) {
     s.thrust = m.cfg.quad.mass * kGravity;
     const Vec3 to_goal = to_vec(m.scene.waypoints.front()) - s.p;
     const double yaw = std::atan2(to_goal.y(), to_goal.x());
-    s.q = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ()));
-    d.quads[i].reset(s);
+    s.q = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())).normalized();
     d.pos[i] = s.p, d.vel[i] = s.v, d.att[i] = s.q, d.rate[i] = s.w, d.thrust[i] = s.thrust;
     d.acc[i] = Vec3::Zero();
     d.heading[i] = yaw;
     d.waypoint[i] = 0;
     d.crashed[i] = 0;
     d.action[i] = d.cmd[i] = Vec3::Zero();
-    d.action_from_expert[i] = 0;
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "engine/digest.hpp"
@@ -21,6 +22,8 @@ struct RenderStateDeleter {
 // Size of one agent's IMU + reference vector: v (3), a (3), R row-major (9), unit direction to
 // the current waypoint (3).
 inline constexpr int kImuSize = 18;
+// Floats per detection box: [x, y, size_x, size_y], centre and size normalised to the image.
+inline constexpr int kBoxSize = 4;
 
 // Running sums of paper 3.3.1 (eqs. 12-18), updated every control tick.
 struct MetricSums {
@@ -48,22 +51,23 @@ struct Data {
   bool done = false;           // finished, crashed (with stop_on_crash) or timed out
   bool success = false;        // every agent passed every waypoint, nobody crashed, in time
 
-  // Agent state, one entry per agent (world frame unless noted).
+  // Agent state, one entry per agent (world frame unless noted). These arrays are the state:
+  // advance() integrates them in place (the integrators below keep nothing between ticks).
   std::vector<Vec3> pos;       // (n) m
   std::vector<Vec3> vel;       // (n) m/s
-  std::vector<Vec3> acc;       // (n) m/s^2, specific acceleration seen by the IMU
-  std::vector<Quat> att;       // (n) body -> world
+  std::vector<Vec3> acc;       // (n) m/s^2, dv/dt at the end of the last inner tick (gravity
+                               //     included, so not the specific force an accelerometer reads)
+  std::vector<Quat> att;       // (n) body -> world, unit
   std::vector<Vec3> rate;      // (n) rad/s, body frame
-  std::vector<double> thrust;  // (n) N
+  std::vector<double> thrust;  // (n) N, collective thrust (lags the inner controller's command)
   std::vector<double> heading; // (n) rad, line of sight L_i of eq. (2)
   std::vector<int> waypoint;   // (n) index of the current migration point; == count when done
   std::vector<std::uint8_t> crashed;  // (n) 1 once the agent hit something
-  std::vector<QuadrotorIntegrator> quads;  // (n) one CVODE integrator each
+  std::vector<QuadrotorIntegrator> integrators;  // (n) CVODE workspace per agent, no state
 
   // The action gap between observe() and advance().
   std::vector<Vec3> action;    // (n) m/s, desired velocity written by the policy
   std::vector<Vec3> cmd;       // (n) m/s, action after the v_max / a_max limits
-  std::vector<std::uint8_t> action_from_expert;  // (n) DAgger bookkeeping, 1 = expert executed
 
   // Perception, refreshed by observe().
   std::vector<int> nb_offset;  // (n + 1) CSR offsets of N_i(t), eq. (1)
@@ -72,7 +76,7 @@ struct Data {
   std::vector<float> imu;      // (n * kImuSize) student input, see kImuSize
   std::vector<std::uint8_t> gray;   // (n * gray.height * gray.width) 0..255
   std::vector<float> depth;         // (n * depth.height * depth.width) m, clipped at max_range
-  std::vector<float> detections;    // (n * K * 4) [x, y, size_x, size_y] in [0, 1]
+  std::vector<float> detections;    // (n * K * kBoxSize) boxes, the first detection_count valid
   std::vector<int> detection_count; // (n) boxes found, <= K
   std::unique_ptr<RenderState, RenderStateDeleter> render;
 
@@ -83,6 +87,37 @@ struct Data {
   int policy_failures = 0;      // e.g. expert solves that fell back; reported in metrics.json
   Digest digest;
 };
+
+// Per-agent views of what observe() wrote (the buffers above are flat over agents).
+inline std::span<const std::uint8_t> gray_of(const Model& m, const Data& d, int i) {  // (H * W)
+  const std::size_t px = std::size_t(m.cfg.sensors.gray.width) * m.cfg.sensors.gray.height;
+  return {d.gray.data() + std::size_t(i) * px, px};
+}
+inline std::span<std::uint8_t> gray_of(const Model& m, Data& d, int i) {
+  const std::size_t px = std::size_t(m.cfg.sensors.gray.width) * m.cfg.sensors.gray.height;
+  return {d.gray.data() + std::size_t(i) * px, px};
+}
+inline std::span<const float> depth_of(const Model& m, const Data& d, int i) {  // (H * W) m
+  const std::size_t px = std::size_t(m.cfg.sensors.depth.width) * m.cfg.sensors.depth.height;
+  return {d.depth.data() + std::size_t(i) * px, px};
+}
+inline std::span<float> depth_of(const Model& m, Data& d, int i) {
+  const std::size_t px = std::size_t(m.cfg.sensors.depth.width) * m.cfg.sensors.depth.height;
+  return {d.depth.data() + std::size_t(i) * px, px};
+}
+// The valid boxes of agent i: (detection_count[i] * kBoxSize).
+inline std::span<const float> detections_of(const Model& m, const Data& d, int i) {
+  return {d.detections.data() + std::size_t(i) * m.cfg.sensors.max_detections * kBoxSize,
+          std::size_t(d.detection_count[i]) * kBoxSize};
+}
+// All K box slots of agent i, for the detector to fill: (K * kBoxSize).
+inline std::span<float> detection_slots(const Model& m, Data& d, int i) {
+  const std::size_t n = std::size_t(m.cfg.sensors.max_detections) * kBoxSize;
+  return {d.detections.data() + std::size_t(i) * n, n};
+}
+inline std::span<const float> imu_of(const Data& d, int i) {  // (kImuSize), see kImuSize
+  return {d.imu.data() + std::size_t(i) * kImuSize, std::size_t(kImuSize)};
+}
 
 // Allocates and resets an episode: start positions (+ jitter keyed by seed), hover thrust,
 // heading towards the first migration point.

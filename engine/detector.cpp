@@ -1,7 +1,12 @@
 #include "engine/detector.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <utility>
+
+#include "engine/render.hpp"
+#include "engine/rng.hpp"
 
 namespace swarmsim::engine {
 
@@ -166,6 +171,35 @@ DetectionScore score_detections(const float* boxes, int count, const std::vector
     if (best >= 0) used[best] = 1, ++s.true_positives;
   }
   return s;
+}
+
+void detect_agent(const Model& m, Data& d, int i) {
+  const auto& s = m.cfg.sensors;
+  const int width = s.gray.width, height = s.gray.height, k_max = s.max_detections;
+  const std::vector<PixelBox> comps = find_components(gray_of(m, std::as_const(d), i).data(), width, height,
+                                                      render_drone_gray(*m.render), s.min_box_pixels,
+                                                      s.gray.wraps());
+  const std::span<float> out = detection_slots(m, d, i);
+  std::fill(out.begin(), out.end(), 0.0f);
+  const RngKey key{d.seed, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(d.step),
+                   Stream::kDetection};
+  // Draw indices: dropout uses uniform(c), jitter normal(kJitterBase + 4c + axis); disjoint.
+  constexpr std::uint64_t kJitterBase = 1u << 20;
+  int count = 0;
+  for (std::size_t c = 0; c < comps.size() && count < k_max; ++c) {
+    if (s.detection_dropout > 0 && uniform(key, c) < s.detection_dropout) continue;
+    float* box = out.data() + kBoxSize * count;
+    normalise_box(comps[c], width, height, box);
+    if (s.box_jitter > 0) {
+      for (int a = 0; a < kBoxSize; ++a) {
+        const double j = s.box_jitter * normal(key, kJitterBase + 4 * c + a);
+        const float v = static_cast<float>(box[a] + j);
+        box[a] = a == 0 && s.gray.wraps() ? v - std::floor(v) : std::clamp(v, 0.0f, 1.0f);
+      }
+    }
+    ++count;
+  }
+  d.detection_count[i] = count;
 }
 
 }  // namespace swarmsim::engine

@@ -1,10 +1,14 @@
 // Drone detector on the gray frame (stand-in for the paper's YOLOv7-tiny): connected
-// components of drone-gray pixels, and the scoring of its boxes against ground truth.
+// components of drone-gray pixels, the per-agent detection stage of observe(), and the scoring
+// of its boxes against ground truth.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <vector>
+
+#include "engine/data.hpp"
+#include "engine/model.hpp"
 
 namespace swarmsim::engine {
 
@@ -26,6 +30,10 @@ std::vector<PixelBox> find_components(const std::uint8_t* gray, int width, int h
 // `wrap_x`, the narrower of the box as it is and the box across the seam.
 std::vector<PixelBox> id_boxes(const std::vector<int>& ids, int width, int height,
                                bool wrap_x = false);
+
+// Fills d.detections and d.detection_count of agent i from its gray frame: the K largest
+// components of drone gray, with the sensors' dropout and box jitter drawn from the counter RNG.
+void detect_agent(const Model& m, Data& d, int i);
 
 // [x, y, size_x, size_y] normalised to the image, (x, y) the box centre; x in [0, 1) also for a
 // box across the seam.

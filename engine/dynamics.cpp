@@ -114,7 +114,6 @@ struct QuadrotorIntegrator::Impl {
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   SUNNonlinearSolver NLS = nullptr;
-  QuadState state;
   long steps = 0;
   std::string message;  // CVODE's last error or warning text
 
@@ -131,7 +130,7 @@ struct QuadrotorIntegrator::Impl {
   void create(const QuadConfig& cfg) {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = check_ptr(N_VNew_Serial(kStateSize, ctx), "N_VNew_Serial");
-    pack(state, N_VGetArrayPointer(y));
+    pack(QuadState{}, N_VGetArrayPointer(y));
     const bool bdf = cfg.method == "bdf";
     cvode = check_ptr(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx), "CVodeCreate");
     check(CVodeInit(cvode, rhs, 0.0, y), "CVodeInit");
@@ -167,15 +166,10 @@ QuadrotorIntegrator::~QuadrotorIntegrator() = default;
 QuadrotorIntegrator::QuadrotorIntegrator(QuadrotorIntegrator&&) noexcept = default;
 QuadrotorIntegrator& QuadrotorIntegrator::operator=(QuadrotorIntegrator&&) noexcept = default;
 
-void QuadrotorIntegrator::reset(const QuadState& s) {
-  impl_->state = s;
-  impl_->state.q.normalize();
-}
-
-void QuadrotorIntegrator::advance(const QuadInput& u, double dt) {
+void QuadrotorIntegrator::advance(QuadState& s, const QuadInput& u, double dt) {
   Impl& m = *impl_;
   m.problem.u = u;
-  pack(m.state, N_VGetArrayPointer(m.y));
+  pack(s, N_VGetArrayPointer(m.y));
   // CVODE's own initial-step estimate beat carrying the last step over (bench_dynamics).
   check(CVodeReInit(m.cvode, 0.0, m.y), "CVodeReInit");
   // The input jumps at every tick; the stop time keeps CVODE from stepping past it.
@@ -185,11 +179,9 @@ void QuadrotorIntegrator::advance(const QuadInput& u, double dt) {
   long nst = 0;
   check(CVodeGetNumSteps(m.cvode, &nst), "CVodeGetNumSteps");
   m.steps += nst;
-  m.state = unpack(N_VGetArrayPointer(m.y));
-  m.state.q.normalize();
+  s = unpack(N_VGetArrayPointer(m.y));
+  s.q.normalize();
 }
-
-const QuadState& QuadrotorIntegrator::state() const { return impl_->state; }
 
 long QuadrotorIntegrator::steps_taken() const { return impl_->steps; }
 

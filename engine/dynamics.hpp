@@ -34,6 +34,7 @@ struct QuadRates {
 QuadRates quad_rates(const QuadConfig& cfg, const QuadState& s, const QuadInput& u);
 
 // One CVODE instance (own SUNContext, so agents integrate independently and in any thread).
+// A workspace only: the state it integrates is the caller's (engine::Data holds the agents').
 class QuadrotorIntegrator {
  public:
   explicit QuadrotorIntegrator(const QuadConfig& cfg);
@@ -43,15 +44,31 @@ class QuadrotorIntegrator {
   QuadrotorIntegrator(const QuadrotorIntegrator&) = delete;
   QuadrotorIntegrator& operator=(const QuadrotorIntegrator&) = delete;
 
-  void reset(const QuadState& s);
-  // Integrates for dt with u held (re-initialises CVODE: u is discontinuous at ticks).
-  void advance(const QuadInput& u, double dt);
-  const QuadState& state() const;
+  // Integrates s over dt with u held (re-initialises CVODE: u is discontinuous at ticks);
+  // s.q comes back unit.
+  void advance(QuadState& s, const QuadInput& u, double dt);
   long steps_taken() const;            // internal CVODE steps since construction
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// One quadrotor outside an episode (tests, benchmarks): a state and its integrator.
+class Quadrotor {
+ public:
+  explicit Quadrotor(const QuadConfig& cfg) : integrator_(cfg) {}
+  void reset(const QuadState& s) {
+    state_ = s;
+    state_.q.normalize();
+  }
+  void advance(const QuadInput& u, double dt) { integrator_.advance(state_, u, dt); }
+  const QuadState& state() const { return state_; }
+  long steps_taken() const { return integrator_.steps_taken(); }
+
+ private:
+  QuadrotorIntegrator integrator_;
+  QuadState state_;
 };
 
 // Velocity mode: desired world velocity and heading -> collective thrust and body torques.

@@ -7,7 +7,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "engine/detector.hpp"
 #include "engine/rng.hpp"
 
 namespace swarmsim::engine {
@@ -479,6 +478,7 @@ std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, c
 }
 
 std::string render_isa(const RenderWorld& world) { return world.isa; }
+std::uint8_t render_drone_gray(const RenderWorld& world) { return world.drone_gray; }
 int render_packet_width(const RenderWorld& world) { return world.packet; }
 
 std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& m, int n_agents) {
@@ -520,7 +520,7 @@ void render_agent(const Model& m, Data& d, int i) {
 void render_gray(const Model& m, Data& d, int i) {
   const RenderWorld& w = world(m);
   const CameraRays gc = gray_camera(m, d, i);
-  std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(i) * gc.width * gc.height;
+  std::uint8_t* gray = gray_of(m, d, i).data();
   const std::uint8_t* tri_gray = w.tri_gray.data();
   const std::uint8_t drone = w.drone_gray, ground = w.ground_gray, sky = w.sky_gray;
   with_packet(w, [&]<int N>() {
@@ -540,8 +540,9 @@ void render_depth(const Model& m, Data& d, int i) {
   const RenderWorld& w = world(m);
   const auto& s = m.cfg.sensors;
   const CameraRays dc = depth_camera(m, d, i);
-  const std::size_t npx = static_cast<std::size_t>(dc.width) * dc.height;
-  float* depth = d.depth.data() + static_cast<std::size_t>(i) * npx;
+  const std::span<float> frame = depth_of(m, d, i);
+  float* depth = frame.data();
+  const std::size_t npx = frame.size();
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
     trace_tiles<N>(w, *d.render, dc, i, [&](const typename P::RayHit& rh, const int*, int px0, int py0) {
@@ -572,36 +573,6 @@ void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& id
       });
     });
   });
-}
-
-void detect_agent(const Model& m, Data& d, int i) {
-  const RenderWorld& w = world(m);
-  const auto& s = m.cfg.sensors;
-  const int width = s.gray.width, height = s.gray.height, k_max = s.max_detections;
-  const std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(i) * width * height;
-  const std::vector<PixelBox> comps =
-      find_components(gray, width, height, w.drone_gray, s.min_box_pixels, s.gray.wraps());
-  float* out = d.detections.data() + static_cast<std::size_t>(i) * k_max * 4;
-  std::fill(out, out + static_cast<std::size_t>(k_max) * 4, 0.0f);
-  const RngKey key{d.seed, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(d.step),
-                   Stream::kDetection};
-  // Draw indices: dropout uses uniform(c), jitter normal(kJitterBase + 4c + axis); disjoint.
-  constexpr std::uint64_t kJitterBase = 1u << 20;
-  int count = 0;
-  for (std::size_t c = 0; c < comps.size() && count < k_max; ++c) {
-    if (s.detection_dropout > 0 && uniform(key, c) < s.detection_dropout) continue;
-    float* box = out + 4 * count;
-    normalise_box(comps[c], width, height, box);
-    if (s.box_jitter > 0) {
-      for (int a = 0; a < 4; ++a) {
-        const double j = s.box_jitter * normal(key, kJitterBase + 4 * c + a);
-        const float v = static_cast<float>(box[a] + j);
-        box[a] = a == 0 && s.gray.wraps() ? v - std::floor(v) : std::clamp(v, 0.0f, 1.0f);
-      }
-    }
-    ++count;
-  }
-  d.detection_count[i] = count;
 }
 
 }  // namespace swarmsim::engine

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,6 +16,8 @@ namespace swarmsim::engine {
 std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, const Scene& scene);
 // The ISA the device was pinned to ("avx2", ...); part of every digest report.
 std::string render_isa(const RenderWorld& world);
+// The gray value of a drone pixel: what the detector looks for.
+std::uint8_t render_drone_gray(const RenderWorld& world);
 // Scene::albedo index of the drones. Drones are lit uniformly (their markers glow), so their
 // gray value is their albedo and no shaded obstacle may share it: the detector relies on that.
 inline constexpr int kDroneMaterial = 3;
@@ -30,7 +33,6 @@ void move_drones(const Model& m, Data& d);        // episode-level, once per tic
 void render_agent(const Model& m, Data& d, int i); // fills d.gray, d.depth for agent i
 void render_gray(const Model& m, Data& d, int i);  // the two halves of render_agent
 void render_depth(const Model& m, Data& d, int i);
-void detect_agent(const Model& m, Data& d, int i); // fills d.detections, d.detection_count
 
 // Ground truth for scoring the detector only: the drone index each gray pixel of agent i
 // shows (-1 for anything else), traced on the scene of the last move_drones().

@@ -4,25 +4,40 @@
 
 #include <algorithm>
 #include <utility>
-#include <vector>
 
 #include "engine/step.hpp"
 
 namespace swarmsim::engine {
 
 namespace {
-// Every (episode, agent) pair of the live episodes, so that threads share work evenly
-// whether there is one large episode or many small ones.
-std::vector<std::pair<int, int>> agent_pairs(std::span<Data* const> live) {
-  std::vector<std::pair<int, int>> pairs;
-  for (int e = 0; e < static_cast<int>(live.size()); ++e)
-    for (int i = 0; i < live[e]->n; ++i) pairs.emplace_back(e, i);
-  return pairs;
+
+// One parallel region of `items` work items: f(k, clock) for each, clock null when untimed.
+template <class F>
+void region(TickTimer* timer, bool wide, int items, int threads, F&& f) {
+  if (!timer) {
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(threads)
+    for (int k = 0; k < items; ++k) f(k, nullptr);
+    return;
+  }
+  timer->begin_region(items);
+  const double t0 = wall_s();
+#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(threads)
+  for (int k = 0; k < items; ++k) {
+    ItemClock clock = timer->item(k);
+    f(k, &clock);
+  }
+  timer->end_region(wall_s() - t0, wide ? threads : 1);
 }
+
 }  // namespace
 
-void tick(const Model& m, std::span<Data* const> live, const ActFn& act) {
-  const auto pairs = agent_pairs(live);
+std::span<Data* const> tick(const Model& m, Batch& batch, const ActFn& act, TickTimer* timer) {
+  std::span<Data* const> live;
+  const auto gather = [&] { live = batch.live(); };
+  if (timer) timer->serial(kBookkeeping, true, gather);
+  else gather();
+  const std::span<const std::pair<int, int>> pairs = batch.live_agents();
+  if (live.empty()) return live;
   const int n_live = static_cast<int>(live.size());
   const int n_pairs = static_cast<int>(pairs.size());
   // A fork-join costs more than a few agents' work when nothing is rendered.
@@ -33,29 +48,24 @@ void tick(const Model& m, std::span<Data* const> live, const ActFn& act) {
   const int threads = omp_get_max_threads();
   const int ep_threads = std::max(1, std::min(threads, n_live));
   const int pair_threads = std::max(1, std::min(threads, n_pairs));
-#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(ep_threads)
-  for (int e = 0; e < n_live; ++e) begin_observe(m, *live[e]);
-#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(pair_threads)
-  for (int k = 0; k < n_pairs; ++k) observe_agent(m, *live[pairs[k].first], pairs[k].second);
-  act(live);
-#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(pair_threads)
-  for (int k = 0; k < n_pairs; ++k) advance_agent(m, *live[pairs[k].first], pairs[k].second);
-#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(ep_threads)
-  for (int e = 0; e < n_live; ++e) end_advance(m, *live[e]);
+  region(timer, wide, n_live, ep_threads, [&](int e, ItemClock* c) { begin_observe(m, *live[e], c); });
+  region(timer, wide, n_pairs, pair_threads,
+         [&](int k, ItemClock* c) { observe_agent(m, *live[pairs[k].first], pairs[k].second, c); });
+  if (timer) timer->serial(kAct, true, [&] { act(live); });
+  else act(live);
+  region(timer, wide, n_pairs, pair_threads,
+         [&](int k, ItemClock* c) { timed(c, kDynamics, [&] { advance_agent(m, *live[pairs[k].first], pairs[k].second); }); });
+  region(timer, wide, n_live, ep_threads,
+         [&](int e, ItemClock* c) { timed(c, kBookkeeping, [&] { end_advance(m, *live[e]); }); });
+  return live;
 }
 
-void rollout(const Model& m, std::span<Data> episodes, const ActFn& act,
-             const TickFn& after_tick) {
-  std::vector<Data*> live;
-  for (int e = 0; e < static_cast<int>(episodes.size()); ++e) episodes[e].slot = e;
+void rollout(const Model& m, Batch& batch, const ActFn& act, const TickFn& after_tick) {
   for (;;) {
-    live.clear();
-    for (auto& d : episodes)
-      if (!d.done) live.push_back(&d);
-    if (live.empty()) return;
-    tick(m, live, act);
+    const auto ticked = tick(m, batch, act);
+    if (ticked.empty()) return;
     if (after_tick)
-      for (Data* d : live) after_tick(*d, d->slot);
+      for (const Data* d : ticked) after_tick(*d);
   }
 }
 

@@ -1,26 +1,29 @@
-// Many episodes in lockstep: every live episode observes, one call chooses the actions of all
-// of them (so a network can run one batch), every live episode advances.
+// The lockstep tick loop, the one every caller steps through: each live episode of a batch
+// observes, one call chooses the actions of all of them (so a network can run one batch), each
+// live episode advances. Optionally timed stage by stage (engine/timers.hpp).
 #pragma once
 
 #include <functional>
 #include <span>
 
+#include "engine/batch.hpp"
 #include "engine/data.hpp"
 #include "engine/model.hpp"
+#include "engine/timers.hpp"
 
 namespace swarmsim::engine {
 
 // Writes d.action for every agent of every live episode given.
 using ActFn = std::function<void(std::span<Data* const> live)>;
-// Called after every tick of every live episode, serially and in episode order.
-using TickFn = std::function<void(const Data& d, int episode)>;
+// Called after every tick of every live episode, serially and in slot order.
+using TickFn = std::function<void(const Data& d)>;
 
-// Runs until every episode is done. Episode k gets d.slot-independent work only: results are
-// the same for any OpenMP thread count.
-void rollout(const Model& m, std::span<Data> episodes, const ActFn& act,
-             const TickFn& after_tick = {});
+// One tick of the batch's live episodes; with a timer, each stage's time is added to it.
+// Returns the episodes it ticked (none once all are done), valid until the next tick.
+// Results are the same for any OpenMP thread count and with or without a timer.
+std::span<Data* const> tick(const Model& m, Batch& batch, const ActFn& act, TickTimer* timer = nullptr);
 
-// One tick of the given live episodes (the body of rollout(), for callers that drive the loop).
-void tick(const Model& m, std::span<Data* const> live, const ActFn& act);
+// Ticks until every episode of the batch is done.
+void rollout(const Model& m, Batch& batch, const ActFn& act, const TickFn& after_tick = {});
 
 }  // namespace swarmsim::engine

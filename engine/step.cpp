@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "engine/detector.hpp"
 #include "engine/metrics.hpp"
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
@@ -79,17 +80,17 @@ void fold_digest(Data& d) {
 
 }  // namespace
 
-void begin_observe(const Model& m, Data& d) {
-  neighbour_set(m, d);
-  accumulate_metrics(m, d);
-  if (m.render_frames) move_drones(m, d);
+void begin_observe(const Model& m, Data& d, ItemClock* clock) {
+  timed(clock, kPerception, [&] { neighbour_set(m, d); });
+  timed(clock, kBookkeeping, [&] { accumulate_metrics(m, d); });
+  if (m.render_frames) timed(clock, kRender, [&] { move_drones(m, d); });
 }
 
-void observe_agent(const Model& m, Data& d, int i) {
-  imu_sample(m, d, i);
+void observe_agent(const Model& m, Data& d, int i, ItemClock* clock) {
+  timed(clock, kPerception, [&] { imu_sample(m, d, i); });
   if (m.render_frames) {
-    render_agent(m, d, i);
-    detect_agent(m, d, i);
+    timed(clock, kRender, [&] { render_agent(m, d, i); });
+    timed(clock, kPerception, [&] { detect_agent(m, d, i); });
   }
 }
 
@@ -103,14 +104,13 @@ void advance_agent(const Model& m, Data& d, int i) {
   }
   d.cmd[i] = limit_command(m.cfg.limits, d.action[i], d.vel[i], m.cfg.sim.dt_control);
   d.heading[i] = line_of_sight(m, d, i);
-  auto& quad = d.quads[i];
+  QuadState s{d.pos[i], d.vel[i], d.att[i], d.rate[i], d.thrust[i]};
   QuadInput u;
   for (int k = 0; k < steps; ++k) {
-    u = inner_control(m.cfg.quad, quad.state(), d.cmd[i], d.heading[i]);
-    quad.advance(u, m.dt_inner);
-    trace[k] = quad.state().p;
+    u = inner_control(m.cfg.quad, s, d.cmd[i], d.heading[i]);
+    d.integrators[i].advance(s, u, m.dt_inner);
+    trace[k] = s.p;
   }
-  const QuadState& s = quad.state();
   d.pos[i] = s.p, d.vel[i] = s.v, d.att[i] = s.q, d.rate[i] = s.w, d.thrust[i] = s.thrust;
   d.acc[i] = quad_rates(m.cfg.quad, s, u).dv;
 }

@@ -2,17 +2,19 @@
 //   observe(m, d)   perception for all agents (neighbour set, IMU, frames, detections)
 //   ...             the policy (or expert, or DAgger's switch) writes d.action
 //   advance(m, d)   limits, heading, inner control + CVODE, contacts, waypoints, metrics, digest
-// The per-agent parts are separate so that rollout() can spread (episode, agent) pairs over
-// threads; an agent's result never depends on which thread ran it.
+// The per-agent parts are separate so that engine::tick() can spread (episode, agent) pairs over
+// threads; an agent's result never depends on which thread ran it. Given a clock, the observe
+// halves book each of their stages on it (engine/timers.hpp).
 #pragma once
 
 #include "engine/data.hpp"
 #include "engine/model.hpp"
+#include "engine/timers.hpp"
 
 namespace swarmsim::engine {
 
-void begin_observe(const Model& m, Data& d);             // episode-level: N_i(t), drone geometry
-void observe_agent(const Model& m, Data& d, int i);      // IMU, reference, frames, detections
+void begin_observe(const Model& m, Data& d, ItemClock* clock = nullptr);  // episode: N_i(t), metrics, drones
+void observe_agent(const Model& m, Data& d, int i, ItemClock* clock = nullptr);  // IMU, frames, detections
 void advance_agent(const Model& m, Data& d, int i);      // limits, heading, 100 Hz loop + CVODE
 void end_advance(const Model& m, Data& d);               // contacts, waypoints, metrics, digest
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -69,22 +70,22 @@ void render_command(const RenderCommand& c) {
   if (c.agent < 0 || c.agent >= m.n_agents)
     throw engine::ConfigError("--agent " + std::to_string(c.agent) + ": the scene has " +
                               std::to_string(m.n_agents) + " drones");
-  engine::Data d = engine::make_data(m, e.seed);
-  engine::Data* live[] = {&d};
-  policy->begin(m, live);
+  engine::Batch batch(m, e.seed, 1);
+  engine::Data& d = batch[0];
+  policy->begin(m, batch.all());
   const engine::ActFn act = [&](std::span<engine::Data* const> l) { policy->act(m, l); };
   while (d.step < c.step) {
     if (d.done)
       throw engine::ConfigError("--step " + std::to_string(c.step) + ": the episode ended at step " +
                                 std::to_string(d.step));
-    engine::tick(m, live, act);
+    engine::tick(m, batch, act);
   }
   engine::observe(m, d);
 
   const auto& s = m.cfg.sensors;
   const int gw = s.gray.width, gh = s.gray.height, dw = s.depth.width, dh = s.depth.height;
-  const std::uint8_t* gray = d.gray.data() + static_cast<std::size_t>(c.agent) * gw * gh;
-  const float* depth = d.depth.data() + static_cast<std::size_t>(c.agent) * dw * dh;
+  const std::uint8_t* gray = engine::gray_of(m, std::as_const(d), c.agent).data();
+  const float* depth = engine::depth_of(m, std::as_const(d), c.agent).data();
 
   // Near is red, far (and nothing within max_range) dark blue; a scale bar from 0 m (left) to
   // max_range (right) runs under the frame.
@@ -109,7 +110,7 @@ void render_command(const RenderCommand& c) {
     j["pixels"] = b.pixels;
     truth_json.push_back(j);
   }
-  const float* det = d.detections.data() + static_cast<std::size_t>(c.agent) * s.max_detections * 4;
+  const float* det = engine::detections_of(m, d, c.agent).data();
   const int count = d.detection_count[c.agent];
   nlohmann::json det_json = nlohmann::json::array();
   std::vector<std::uint8_t> boxes_rgb(static_cast<std::size_t>(gw) * gh * 3);
@@ -118,7 +119,8 @@ void render_command(const RenderCommand& c) {
   const std::uint8_t red[3] = {230, 40, 40}, green[3] = {40, 220, 60};
   for (const auto& t : truth) draw_box(boxes_rgb, gw, gh, t, red);
   for (int k = 0; k < count; ++k) {
-    const engine::NormBox b{det[4 * k], det[4 * k + 1], det[4 * k + 2], det[4 * k + 3]};
+    const float* box = det + engine::kBoxSize * k;
+    const engine::NormBox b{box[0], box[1], box[2], box[3]};
     draw_box(boxes_rgb, gw, gh, b, green);
     det_json.push_back(box_json(b));
   }

@@ -26,13 +26,9 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
   int finished = 0;
   for (int first = 0; first < e.episodes; first += e.parallel_episodes) {
     const int count = std::min(e.parallel_episodes, e.episodes - first);
-    std::vector<engine::Data> batch;
-    std::vector<engine::Data*> ptrs;
+    engine::Batch batch(m, e.seed + first, count);
     std::vector<engine::Digest> frames(count);
-    batch.reserve(count);
-    for (int k = 0; k < count; ++k) batch.push_back(engine::make_data(m, e.seed + first + k));
-    for (int k = 0; k < count; ++k) batch[k].slot = k, ptrs.push_back(&batch[k]);
-    policy.begin(m, ptrs);
+    policy.begin(m, batch.all());
     const auto start = Clock::now();
     auto last_report = start;
     engine::rollout(
@@ -47,8 +43,8 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
           }
           policy.act(m, live);
         },
-        [&](const engine::Data& d, int slot) {
-          const int k = first + slot;
+        [&](const engine::Data& d) {
+          const int slot = d.slot, k = first + slot;
           if (opt.trajectories) append_trajectory(out.trajectories[k], m, d);
           if (opt.frame_digest) {
             frames[slot].update(d.gray);

@@ -12,10 +12,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/metrics.hpp"
-#include "engine/perception.hpp"
 #include "engine/render.hpp"
-#include "engine/step.hpp"
+#include "engine/rollout.hpp"
 #include "experiments/policy_factory.hpp"
 #include "experiments/runner.hpp"
 #include "policies/nn/network.hpp"
@@ -25,65 +23,10 @@ namespace swarmsim::experiments {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 double cpu_now(clockid_t id) {
   timespec ts;
   clock_gettime(id, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-template <class F>
-double timed(F&& f) {
-  const auto t0 = Clock::now();
-  f();
-  return since(t0);
-}
-
-// Runs f and books its wall and thread-CPU time on `stage` of the calling thread, and its CPU
-// time on work item k of the region.
-template <class F>
-void clocked(std::vector<ThreadTimes>& threads, std::vector<double>& items, int k, Stage stage, F&& f) {
-  ThreadTimes& th = threads[omp_get_thread_num()];
-  const double c0 = cpu_now(CLOCK_THREAD_CPUTIME_ID);
-  th.wall[stage] += timed(f);
-  const double cpu = cpu_now(CLOCK_THREAD_CPUTIME_ID) - c0;
-  th.cpu[stage] += cpu;
-  items[k] += cpu;
-}
-
-// Books a region: its wall time split in proportion to the stages' thread-seconds, their CPU
-// time as measured, and the idle-machine estimate (the region's items replayed on `lanes`
-// threads); then clears the per-thread and per-item times for the next region.
-void book(double wall, std::vector<ThreadTimes>& threads, std::vector<double>& items, int lanes,
-          StageTimes& t) {
-  std::array<double, kStageCount> sum{};
-  double all = 0;
-  for (auto& th : threads) {
-    for (int s = 0; s < kStageCount; ++s) sum[s] += th.wall[s], all += th.wall[s], t.cpu[s] += th.cpu[s];
-    th = ThreadTimes{};
-  }
-  t.idle_estimate += makespan(items, lanes);
-  std::fill(items.begin(), items.end(), 0.0);
-  if (all <= 0) {
-    t.seconds[kBookkeeping] += wall;
-    return;
-  }
-  for (int s = 0; s < kStageCount; ++s) t.seconds[s] += wall * sum[s] / all;
-}
-
-// A serial region of one stage, on the calling thread; `own_work` false when the work runs in
-// other processes (the expert's solver workers), whose CPU time run() books instead.
-template <class F>
-void serial(Stage stage, StageTimes& t, bool own_work, F&& f) {
-  const double c0 = cpu_now(CLOCK_THREAD_CPUTIME_ID);
-  const double wall = timed(f);
-  const double cpu = cpu_now(CLOCK_THREAD_CPUTIME_ID) - c0;
-  t.seconds[stage] += wall;
-  t.cpu[stage] += cpu;
-  if (own_work) t.idle_estimate += cpu;
 }
 
 // CPU seconds used so far by this process's live child processes (the expert's solver
@@ -132,31 +75,31 @@ double load_average() {
 
 }  // namespace
 
-double thread_cpu_s() { return cpu_now(CLOCK_THREAD_CPUTIME_ID); }
-
-double makespan(std::span<const double> items, int threads) {
-  std::vector<double> free_at(std::max(threads, 1), 0.0);
-  for (double c : items) *std::min_element(free_at.begin(), free_at.end()) += c;
-  return *std::max_element(free_at.begin(), free_at.end());
-}
-
-double StageTimes::total() const {
-  double sum = 0;
-  for (double s : seconds) sum += s;
-  return sum;
-}
-
-double StageTimes::cpu_total() const {
-  double sum = 0;
-  for (double s : cpu) sum += s;
-  return sum;
-}
-
-StageTimes& StageTimes::operator+=(const StageTimes& o) {
-  for (int s = 0; s < kStageCount; ++s) seconds[s] += o.seconds[s], cpu[s] += o.cpu[s];
-  idle_estimate += o.idle_estimate;
+Figures& Figures::operator+=(const Figures& o) {
+  wall_s += o.wall_s, cpu_s += o.cpu_s, worker_cpu_s += o.worker_cpu_s;
+  agent_steps += o.agent_steps, sim_s += o.sim_s, times += o.times;
+  expert_s += o.expert_s, expert_cpu_s += o.expert_cpu_s;
+  crashes = o.crashes;
   return *this;
 }
+
+namespace {
+// Seconds of a reported stage from the engine's (wall or CPU) and the expert's part of act.
+double report_seconds(const std::array<double, engine::kStageCount>& engine_s, double expert, ReportStage s) {
+  switch (s) {
+    case kRender: return engine_s[engine::kRender];
+    case kPerception: return engine_s[engine::kPerception];
+    case kPolicy: return std::max(0.0, engine_s[engine::kAct] - expert);
+    case kDynamics: return engine_s[engine::kDynamics];
+    case kExpert: return std::min(expert, engine_s[engine::kAct]);
+    case kBookkeeping: return engine_s[engine::kBookkeeping];
+    default: return 0;
+  }
+}
+}  // namespace
+
+double Figures::seconds(ReportStage s) const { return report_seconds(times.seconds, expert_s, s); }
+double Figures::cpu(ReportStage s) const { return report_seconds(times.cpu, expert_cpu_s, s); }
 
 std::vector<engine::Triple> grid_starts(const engine::Scene& scene, int n) {
   if (scene.starts.empty() || scene.waypoints.empty())
@@ -196,100 +139,50 @@ StepBench::StepBench(const Experiment& e, const Workload& w) : e_(e), w_(w) {
   }
   if (auto* s = dynamic_cast<policies::StudentPolicy*>(policy_.get())) student_macs_ = s->network().macs_per_step(0);
   m_ = compile_model(e_, policy_->reads_frames());
-  episodes_.reserve(w.episodes);
-  for (int k = 0; k < w.episodes; ++k) {
-    episodes_.push_back(engine::make_data(m_, e_.seed + k));
-    episodes_.back().slot = k;
-  }
+  batch_ = std::make_unique<engine::Batch>(m_, e_.seed, w.episodes);
 }
 
 void StepBench::reset() {
-  std::vector<engine::Data*> all;
-  for (int k = 0; k < w_.episodes; ++k) {
-    engine::reset(m_, episodes_[k], e_.seed + k);
-    all.push_back(&episodes_[k]);
-  }
-  policy_->begin(m_, all);
-  if (labeller_) labeller_->begin(m_, all);
-}
-
-// The body of engine::tick() (engine/rollout.cpp), its calls split one level further
-// (begin_observe, observe_agent) so that each stage gets its own clock.
-void StepBench::tick(StageTimes& t) {
-  serial(kBookkeeping, t, true, [&] {
-    live_.clear();
-    pairs_.clear();
-    for (auto& d : episodes_)
-      if (!d.done) live_.push_back(&d);
-    for (int e = 0; e < static_cast<int>(live_.size()); ++e)
-      for (int i = 0; i < live_[e]->n; ++i) pairs_.emplace_back(e, i);
-    threads_.resize(omp_get_max_threads());
-    items_.assign(std::max(live_.size(), pairs_.size()), 0.0);
-  });
-  const int n_live = static_cast<int>(live_.size());
-  const int n_pairs = static_cast<int>(pairs_.size());
-  constexpr int kMinPairs = 16;  // as engine::tick: no fork-join for a few agents without frames
-  const bool wide = m_.render_frames || n_pairs >= kMinPairs;
-  const int threads = omp_get_max_threads();  // as engine::tick: no more threads than items
-  const int ep_threads = std::max(1, std::min(threads, n_live));
-  const int pair_threads = std::max(1, std::min(threads, n_pairs));
-
-  auto t0 = Clock::now();
-#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(ep_threads)
-  for (int e = 0; e < n_live; ++e) {
-    engine::Data& d = *live_[e];
-    clocked(threads_, items_, e, kPerception, [&] { engine::neighbour_set(m_, d); });
-    clocked(threads_, items_, e, kBookkeeping, [&] { engine::accumulate_metrics(m_, d); });
-    if (m_.render_frames) clocked(threads_, items_, e, kRender, [&] { engine::move_drones(m_, d); });
-  }
-  book(since(t0), threads_, items_, wide ? ep_threads : 1, t);
-
-  t0 = Clock::now();
-#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(pair_threads)
-  for (int k = 0; k < n_pairs; ++k) {
-    engine::Data& d = *live_[pairs_[k].first];
-    const int i = pairs_[k].second;
-    clocked(threads_, items_, k, kPerception, [&] { engine::imu_sample(m_, d, i); });
-    if (m_.render_frames) {
-      clocked(threads_, items_, k, kRender, [&] { engine::render_agent(m_, d, i); });
-      clocked(threads_, items_, k, kPerception, [&] { engine::detect_agent(m_, d, i); });
-    }
-  }
-  book(since(t0), threads_, items_, wide ? pair_threads : 1, t);
-
-  const bool expert_in_process = e_.expert.workers == 0;
-  serial(policy_is_expert_ ? kExpert : kPolicy, t, !policy_is_expert_ || expert_in_process,
-         [&] { policy_->act(m_, live_); });
-  if (labeller_) serial(kExpert, t, expert_in_process, [&] { labeller_->plan(m_, live_); });
-
-  t0 = Clock::now();
-#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(pair_threads)
-  for (int k = 0; k < n_pairs; ++k)
-    clocked(threads_, items_, k, kDynamics, [&] { engine::advance_agent(m_, *live_[pairs_[k].first], pairs_[k].second); });
-  book(since(t0), threads_, items_, wide ? pair_threads : 1, t);
-
-  t0 = Clock::now();
-#pragma omp parallel for schedule(dynamic, 1) if (wide) num_threads(ep_threads)
-  for (int e = 0; e < n_live; ++e) clocked(threads_, items_, e, kBookkeeping, [&] { engine::end_advance(m_, *live_[e]); });
-  book(since(t0), threads_, items_, wide ? ep_threads : 1, t);
+  batch_->reset(m_, e_.seed);
+  policy_->begin(m_, batch_->all());
+  if (labeller_) labeller_->begin(m_, batch_->all());
 }
 
 Figures StepBench::run() {
   reset();
   Figures f;
+  engine::TickTimer timer;
+  const bool expert_in_process = e_.expert.workers == 0;
+  // The act stage: the policy, then the labeller; the expert's part is clocked on its own.
+  const auto expert_part = [&](auto&& plan) {
+    const double w0 = engine::wall_s(), c0 = engine::thread_cpu_s();
+    plan();
+    f.expert_s += engine::wall_s() - w0;
+    f.expert_cpu_s += engine::thread_cpu_s() - c0;
+  };
+  const engine::ActFn act = [&](std::span<engine::Data* const> live) {
+    if (policy_is_expert_) expert_part([&] { policy_->act(m_, live); });
+    else policy_->act(m_, live);
+    if (labeller_) expert_part([&] { labeller_->plan(m_, live); });
+  };
   const double workers0 = children_cpu_s();
   for (int k = 0; k < w_.steps; ++k) {
-    for (const auto& d : episodes_)
+    for (const auto& d : batch_->episodes())
       if (!d.done) f.agent_steps += d.n, f.sim_s += m_.cfg.sim.dt_control;
-    const double c0 = cpu_now(CLOCK_PROCESS_CPUTIME_ID);
-    f.wall_s += timed([&] { tick(f.times); });
+    const double w0 = engine::wall_s(), c0 = cpu_now(CLOCK_PROCESS_CPUTIME_ID);
+    engine::tick(m_, *batch_, act, &timer);
+    f.wall_s += engine::wall_s() - w0;
     f.cpu_s += cpu_now(CLOCK_PROCESS_CPUTIME_ID) - c0;
   }
+  f.times = timer.times;
   f.worker_cpu_s = children_cpu_s() - workers0;
-  // The solves of a tick spread over the workers (assumes they balance).
-  if ((policy_is_expert_ || labeller_) && e_.expert.workers > 0)
+  if ((policy_is_expert_ || labeller_) && !expert_in_process) {
+    // The solves of a tick spread over the workers (assumes they balance); the calling thread
+    // only waited for them.
     f.times.idle_estimate += f.worker_cpu_s / std::min(e_.expert.workers, m_.n_agents * w_.episodes);
-  for (const auto& d : episodes_)
+    f.times.idle_estimate -= f.expert_cpu_s;
+  }
+  for (const auto& d : batch_->episodes())
     for (int i = 0; i < d.n; ++i) f.crashes += d.crashed[i];
   return f;
 }
@@ -298,9 +191,10 @@ nlohmann::json StepBench::report(const Figures& f) const {
   const auto& s = m_.cfg.sensors;
   nlohmann::json shares = nlohmann::json::object(), cpu_shares = nlohmann::json::object();
   const double total = f.times.total(), cpu_total = f.times.cpu_total();
-  for (int k = 0; k < kStageCount; ++k) {
-    shares[kStageNames[k]] = total > 0 ? f.times.seconds[k] / total : 0.0;
-    cpu_shares[kStageNames[k]] = cpu_total > 0 ? f.times.cpu[k] / cpu_total : 0.0;
+  for (int k = 0; k < kReportStages; ++k) {
+    const auto stage = static_cast<ReportStage>(k);
+    shares[kReportStageNames[k]] = total > 0 ? f.seconds(stage) / total : 0.0;
+    cpu_shares[kReportStageNames[k]] = cpu_total > 0 ? f.cpu(stage) / cpu_total : 0.0;
   }
   const double threads = omp_get_max_threads();
   nlohmann::json j = {

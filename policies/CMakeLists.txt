@@ -6,6 +6,7 @@ target_link_libraries(swarmsim_policies PUBLIC swarmsim_engine)
 # The student network (issue 5): Eigen layers with backward passes, training, weight files,
 # the student Policy. Eigen's own threading is off: parallelism is ours, over fixed tasks.
 add_library(swarmsim_student
+  encoder.cpp
   nn/layers.cpp
   nn/network.cpp
   nn/sample.cpp

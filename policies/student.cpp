@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "engine/config_io.hpp"
-#include "policies/nn/sample.hpp"
+#include "policies/encoder.hpp"
 
 namespace swarmsim::policies {
 
@@ -11,7 +11,7 @@ StudentPolicy::StudentPolicy(const std::string& weights_path)
     : StudentPolicy(load_weights(weights_path), weights_path) {}
 
 StudentPolicy::StudentPolicy(Weights w, std::string source)
-    : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.v_max) {}
+    : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.v_max), encoder_(w_.config) {}
 
 void StudentPolicy::check(const engine::EngineConfig& cfg) const {
   if (w_.frames) check_frames(*w_.frames, cfg.sensors, source_);
@@ -37,8 +37,6 @@ void StudentPolicy::begin(const engine::Model& m, std::span<engine::Data* const>
 }
 
 void StudentPolicy::act(const engine::Model& m, std::span<engine::Data* const> live) {
-  const int K = m.cfg.sensors.max_detections;
-  const int raw_h = m.cfg.sensors.depth.height, raw_w = m.cfg.sensors.depth.width;
   const int pixels = w_.config.depth_height * w_.config.depth_width;
   int columns = 0, boxes = 0;
   for (const engine::Data* d : live) {
@@ -46,18 +44,13 @@ void StudentPolicy::act(const engine::Model& m, std::span<engine::Data* const> l
     for (int i = 0; i < d->n; ++i) boxes += d->detection_count[i];
   }
   reset_inputs(in_, columns, boxes, features_.size(), pixels);
-  pooled_.resize(pixels);
   rings_.resize(columns);
   col_ticks_.resize(columns);
   int c = 0;
   for (engine::Data* d : live) {
     float* hist = history_.at(d->slot).data();
     for (int i = 0; i < d->n; ++i, ++c) {
-      pool_depth(d->depth.data() + std::size_t(i) * raw_h * raw_w, raw_h, raw_w, w_.config,
-                 pooled_.data());
-      fill_column(in_, w_.stats, features_, c, d->detections.data() + std::size_t(i) * K * nn::kBoxSize,
-                  std::min(d->detection_count[i], K), pooled_.data(), pixels,
-                  d->imu.data() + std::size_t(i) * engine::kImuSize);
+      fill_column(in_, w_.stats, features_, c, encoder_(m, *d, i));
       rings_[c] = hist + std::size_t(i) * net_.history_size();
       col_ticks_[c] = ticks_[d->slot];
     }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "policies/encoder.hpp"
 #include "policies/nn/network.hpp"
 #include "policies/policy.hpp"
 #include "policies/weights.hpp"
@@ -33,12 +34,12 @@ class StudentPolicy : public Policy {
   Weights w_;
   std::string source_;  // where the weights came from, for error messages
   nn::Network net_;
+  ObservationEncoder encoder_;  // an agent's observations -> its input tick
   BoxFeatures features_;  // how the detection branch reads boxes on the experiment's gray camera
   std::vector<std::vector<float>> history_;  // [slot] (n * history_size) past TCN inputs
   std::vector<int> ticks_;                   // [slot] ticks acted so far
   nn::Inputs<float> in_;
   nn::Tape<float> tape_;
-  std::vector<float> pooled_;
   std::vector<float*> rings_;
   std::vector<int> col_ticks_;
 };

@@ -1,4 +1,4 @@
-// The student network of paper 2.1 / DESIGN.md section 7 on the layers of nn/layers.hpp:
+// The student network of paper 2.1 (ARCHITECTURE.md, Student) on the layers of nn/layers.hpp:
 //   detections -> per-box shared layers -> mean, sum or max over the frame's valid boxes -> FC
 //   depth      -> 3x3 stride-2 stem -> depthwise-separable blocks -> 1-D conv along the width -> FC
 //   IMU        -> MLP -> FC
@@ -13,16 +13,16 @@
 #include <span>
 #include <vector>
 
+#include "engine/data.hpp"
 #include "policies/nn/layers.hpp"
 #include "policies/student_config.hpp"
 
 namespace swarmsim::policies::nn {
 
-inline constexpr int kBoxSize = 4;  // [x, y, size_x, size_y], a detector box
 inline constexpr int kBearingFeatures = 5;  // direction (3) and extent (2) of a box
 // Features per box the detection branch reads (student.det_features).
 inline int box_features(const StudentConfig& cfg) {
-  return cfg.det_features == "bearing" ? kBearingFeatures : kBoxSize;
+  return cfg.det_features == "bearing" ? kBearingFeatures : engine::kBoxSize;
 }
 inline constexpr int kActionSize = 3;
 

@@ -84,22 +84,16 @@ void Trainer::make_batch(std::span<const Sequence> data, std::span<const Chunk> 
       const Sequence& q = data[c.seq];
       const int tick = c.start - c.context + t;
       if (t < c.context + c.ticks) {
-        const float* boxes = q.detections.data() + std::size_t(tick) * q.max_boxes * nn::kBoxSize;
-        const float* depth = q.depth.data() + std::size_t(tick) * pixels;
-        const float* imu = q.imu.data() + std::size_t(tick) * engine::kImuSize;
-        const int count = q.detection_count[tick];
+        InputTick in = q.tick(tick);
         if (c.mirrored) {
-          boxes_m.resize(std::size_t(count) * nn::kBoxSize);
-          mirror_observation(boxes, count, depth, w_.config.depth_height, w_.config.depth_width, imu,
-                             boxes_m.data(), depth_m.data(), imu_m.data());
-          boxes = boxes_m.data();
-          depth = depth_m.data();
-          imu = imu_m.data();
+          boxes_m.resize(in.boxes.size());
+          mirror_observation(in.boxes.data(), in.count(), in.depth.data(), w_.config.depth_height,
+                             w_.config.depth_width, in.imu.data(), boxes_m.data(), depth_m.data(), imu_m.data());
+          in = {boxes_m, depth_m, imu_m};
         }
-        fill_column(b.in, w_.stats, features_, t * S + s, boxes, count, depth, pixels, imu);
+        fill_column(b.in, w_.stats, features_, t * S + s, in);
       } else
-        fill_column(b.in, w_.stats, features_, t * S + s, zeros.data(), 0, zeros.data(), pixels,
-                    zeros.data());
+        fill_column(b.in, w_.stats, features_, t * S + s, InputTick{{}, std::span(zeros).first(pixels), std::span(zeros).first(engine::kImuSize)});
     }
 }
 

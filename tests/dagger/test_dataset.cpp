@@ -46,7 +46,8 @@ IterationData make_iteration(int iteration, int episodes, int agents, int ticks)
         for (auto& x : boxes) x = value(it.seed, t, n++);
         for (auto& x : depth) x = 20 * value(it.seed, t, n++);
         for (auto& x : imu) x = value(it.seed, t, n++) - 0.5f;
-        d.seq.push_back(boxes, t % 4, depth, imu, engine::Vec3(t, -a, 0.5 * e));
+        d.seq.push_back({std::span(boxes).first(std::size_t(t % 4) * engine::kBoxSize), depth, imu},
+                        engine::Vec3(t, -a, 0.5 * e));
         d.executed_expert.push_back(t % 3 == 0);
       }
       it.demos.push_back(std::move(d));

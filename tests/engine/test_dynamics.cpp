@@ -25,7 +25,7 @@ QuadState hover_state(const QuadConfig& cfg, const Vec3& p) {
 }
 
 // Open loop: the same input for n ticks; on_tick sees the time and state after each tick.
-void drive(QuadrotorIntegrator& q, const QuadInput& u, int n,
+void drive(Quadrotor& q, const QuadInput& u, int n,
            const std::function<void(double, const QuadState&)>& on_tick = {}) {
   for (int k = 1; k <= n; ++k) {
     q.advance(u, kTick);
@@ -34,7 +34,7 @@ void drive(QuadrotorIntegrator& q, const QuadInput& u, int n,
 }
 
 // Closed loop at 100 Hz through the inner controller.
-void fly(const QuadConfig& cfg, QuadrotorIntegrator& q, const Vec3& v_des, double yaw_des,
+void fly(const QuadConfig& cfg, Quadrotor& q, const Vec3& v_des, double yaw_des,
          double seconds, const std::function<void(double, const QuadState&)>& on_tick = {}) {
   const int n = static_cast<int>(std::lround(seconds / kTick));
   for (int k = 1; k <= n; ++k) {
@@ -89,7 +89,7 @@ TEST(Integrator, FreeFallMatchesClosedForm) {
     QuadConfig cfg;
     cfg.drag = 0.0;
     cfg.method = method;
-    QuadrotorIntegrator q(cfg);
+    Quadrotor q(cfg);
     QuadState s;
     s.p = Vec3(0, 0, 50);
     q.reset(s);
@@ -105,7 +105,7 @@ TEST(Integrator, FreeFallMatchesClosedForm) {
 
 TEST(Integrator, HoverThrustStaysPut) {
   QuadConfig cfg;
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   const Vec3 p0(3, -4, 5);
   q.reset(hover_state(cfg, p0));
   QuadInput u;
@@ -117,7 +117,7 @@ TEST(Integrator, HoverThrustStaysPut) {
 
 TEST(Integrator, ThrustLagIsFirstOrder) {
   QuadConfig cfg;
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   q.reset(QuadState{});
   QuadInput u;
   u.thrust_cmd = 15.0;
@@ -132,7 +132,7 @@ TEST(Integrator, ThrustLagIsFirstOrder) {
 TEST(Integrator, DragDecaysVelocityExponentially) {
   QuadConfig cfg;
   cfg.drag = 0.5;
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   QuadState s = hover_state(cfg, Vec3(0, 0, 10));
   s.v = Vec3(2.0, -1.0, 0.0);
   q.reset(s);
@@ -152,7 +152,7 @@ TEST(Integrator, DragDecaysVelocityExponentially) {
 
 TEST(Integrator, SpinAboutPrincipalAxisMatchesClosedForm) {
   QuadConfig cfg;
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   QuadState s = hover_state(cfg, Vec3(0, 0, 5));
   s.w = Vec3(0, 0, 3.0);
   q.reset(s);
@@ -172,7 +172,7 @@ TEST(Integrator, TorqueFreeTumbleConservesMomentumAndEnergy) {
   QuadConfig cfg;
   cfg.inertia = {0.01, 0.02, 0.03};  // asymmetric, so the rates really tumble
   const Vec3 J = to_vec(cfg.inertia);
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   QuadState s;
   s.w = Vec3(1.0, 4.0, 0.5);  // mostly about the unstable middle axis
   q.reset(s);
@@ -199,7 +199,7 @@ TEST(Integrator, TolerancesAreHonoured) {
     cfg.rtol = rtol;
     cfg.atol = rtol * 1e-2;
     cfg.drag = 0.0;
-    QuadrotorIntegrator q(cfg);
+    Quadrotor q(cfg);
     QuadState s;
     s.w = Vec3(0, 0, 5.0);
     q.reset(s);
@@ -219,7 +219,7 @@ TEST(Integrator, TolerancesAreHonoured) {
 
 TEST(Integrator, FailureThrows) {
   QuadConfig cfg;
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   QuadState s;
   s.v.x() = std::numeric_limits<double>::quiet_NaN();
   q.reset(s);
@@ -233,11 +233,11 @@ TEST(Integrator, FailureThrows) {
 
 TEST(Integrator, CountsStepsAndMoves) {
   QuadConfig cfg;
-  QuadrotorIntegrator a(cfg);
+  Quadrotor a(cfg);
   a.reset(hover_state(cfg, Vec3(0, 0, 1)));
   drive(a, QuadInput{}, 3);
   EXPECT_GE(a.steps_taken(), 3);
-  QuadrotorIntegrator b = std::move(a);
+  Quadrotor b = std::move(a);
   const long before = b.steps_taken();
   drive(b, QuadInput{}, 1);
   EXPECT_GT(b.steps_taken(), before);
@@ -266,7 +266,7 @@ TEST(InnerControl, AttitudeLawMatchesGeometricControl) {
 
 TEST(InnerControl, HoverHoldsAltitudeForTenSeconds) {
   QuadConfig cfg;
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   const Vec3 p0(0, 0, 5);
   QuadState s = hover_state(cfg, p0);
   // Start disturbed: tilted, spinning and with the motors spun down.
@@ -286,7 +286,7 @@ TEST(InnerControl, HoverHoldsAltitudeForTenSeconds) {
 // A velocity step follows v(t) = v_des (1 - exp(-(t - lag) / tau)), tau = 1 / gain, with a short
 // attitude and motor lag.
 void expect_first_order(const QuadConfig& cfg, const Vec3& v_des, double gain, int axis) {
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   q.reset(hover_state(cfg, Vec3(0, 0, 20)));
   const double tau = 1.0 / gain, target = v_des[axis];
   std::vector<double> response;  // v / v_des after each tick
@@ -339,7 +339,7 @@ TEST(InnerControl, VerticalVelocityStepIsFirstOrder) {
 TEST(InnerControl, YawTracksHeading) {
   QuadConfig cfg;
   for (double yaw : {1.0, -2.5, 3.0}) {
-    QuadrotorIntegrator q(cfg);
+    Quadrotor q(cfg);
     q.reset(hover_state(cfg, Vec3(0, 0, 5)));
     fly(cfg, q, Vec3(0.5, 0.5, 0), yaw, 3.0);
     EXPECT_NEAR(std::remainder(yaw_of(q.state().q) - yaw, 2 * std::numbers::pi), 0.0, 0.01) << yaw;
@@ -350,7 +350,7 @@ TEST(InnerControl, YawTracksHeading) {
 
 TEST(InnerControl, TiltAndTorqueStayWithinLimits) {
   QuadConfig cfg;
-  QuadrotorIntegrator q(cfg);
+  Quadrotor q(cfg);
   q.reset(hover_state(cfg, Vec3(0, 0, 50)));
   double max_tilt = 0.0;
   for (int k = 0; k < 300; ++k) {

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include <utility>
 #include <omp.h>
 
 #include <cmath>
@@ -54,10 +56,6 @@ Vec3 in_camera(const CameraRays& c, const Vec3& p) {
           rel.dot(Vec3(c.fwd[0], c.fwd[1], c.fwd[2]))};
 }
 
-const float* depth_of(const Model& m, const Data& d, int i) {
-  return d.depth.data() + static_cast<std::size_t>(i) * m.cfg.sensors.depth.width * m.cfg.sensors.depth.height;
-}
-
 class RenderProjection : public ::testing::TestWithParam<CameraConfig> {};
 
 // The pinhole depth camera, a 240 deg cylindrical one whose side columns look backwards, and a
@@ -78,7 +76,7 @@ TEST_P(RenderProjection, DepthMatchesRayPlane) {
   place(m, d, 0, {0.0, 0.0, 5.0}, 0.3);
   render_agent(m, d, 0);
   const CameraRays c = depth_camera(m, d, 0);
-  const float* depth = depth_of(m, d, 0);
+  const float* depth = depth_of(m, std::as_const(d), 0).data();
   int hits = 0, misses = 0;
   for (int py = 0; py < c.height; ++py) {
     for (int px = 0; px < c.width; ++px) {
@@ -118,7 +116,7 @@ TEST_P(RenderProjection, DepthMatchesRayCylinderWithinOneCentimetreAt20m) {
   place(m, d, 0, {0.0, 0.0, 5.0});
   render_agent(m, d, 0);
   const CameraRays c = depth_camera(m, d, 0);
-  const float* depth = depth_of(m, d, 0);
+  const float* depth = depth_of(m, std::as_const(d), 0).data();
   int checked = 0;
   double worst = 0;
   for (int py = 0; py < c.height; ++py) {
@@ -387,10 +385,7 @@ std::string forest_frame_digest(int threads, const std::string& isa = "auto") {
   cfg.sensors.isa = isa;
   const Scene scene = scenes::load_scene(std::string(SWARMSIM_SOURCE_DIR) + "/scenes/forest.yaml");
   const Model m = compile(cfg, scene, true);
-  std::vector<Data> eps;
-  eps.push_back(make_data(m, 3));
-  eps.push_back(make_data(m, 4));
-  std::vector<Data*> live{&eps[0], &eps[1]};
+  Batch batch(m, 3, 2);
   Digest digest;
   const ActFn act = [&](std::span<Data* const> l) {
     for (Data* d : l)
@@ -399,8 +394,7 @@ std::string forest_frame_digest(int threads, const std::string& isa = "auto") {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   for (int t = 0; t < 4; ++t) {
-    tick(m, live, act);
-    for (const Data* d : live) {
+    for (const Data* d : tick(m, batch, act)) {
       digest.update(d->gray);
       digest.update(d->depth);
       digest.update(d->detections);

@@ -37,8 +37,7 @@ ActFn go_to_goal(const Model& m, double speed) {
 
 TEST(Step, GoalSeekingReachesTheWaypointAndSucceeds) {
   const Model m = compile(quiet(), open_field(1), false);
-  std::vector<Data> eps;
-  eps.push_back(make_data(m, 1));
+  Batch eps(m, 1, 1);
   rollout(m, eps, go_to_goal(m, 2.0));
   const Data& d = eps[0];
   EXPECT_TRUE(d.done);
@@ -69,8 +68,7 @@ TEST(Step, SameSeedSameDigestOtherSeedOtherDigest) {
   auto digest = [](std::uint64_t seed) {
     EngineConfig cfg;  // jitter on
     const Model m = compile(cfg, open_field(3), false);
-    std::vector<Data> eps;
-    eps.push_back(make_data(m, seed));
+    Batch eps(m, seed, 1);
     rollout(m, eps, go_to_goal(m, 2.0));
     return eps[0].digest.hex();
   };
@@ -84,11 +82,10 @@ TEST(Step, DigestsDoNotDependOnThreadCount) {
   const Model m = compile(cfg, open_field(20, 2.0), false);
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
-    std::vector<Data> eps;
-    for (int k = 0; k < 3; ++k) eps.push_back(make_data(m, 10 + k));
+    Batch eps(m, 10, 3);
     rollout(m, eps, go_to_goal(m, 2.5));
     std::vector<std::string> out;
-    for (auto& d : eps) out.push_back(d.digest.hex());
+    for (auto& d : eps.episodes()) out.push_back(d.digest.hex());
     return out;
   };
   const auto one = run(1), two = run(2);

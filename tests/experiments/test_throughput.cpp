@@ -1,4 +1,4 @@
-// StepBench's timed tick must be engine::tick() with clocks around it: same states, same frames.
+// StepBench's timed ticks must be engine::tick() untimed: same states, same frames.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -25,10 +25,8 @@ TEST(Throughput, TimedTickMatchesEngineTick) {
   experiments::StepBench timed(small_forest(), w), plain(small_forest(), w);
   const experiments::Figures f = timed.run();
   plain.reset();
-  std::vector<engine::Data*> live;
-  for (auto& d : plain.episodes()) live.push_back(&d);
   const auto act = [&](std::span<engine::Data* const> l) { plain.policy().act(plain.model(), l); };
-  for (int k = 0; k < w.steps; ++k) engine::tick(plain.model(), live, act);
+  for (int k = 0; k < w.steps; ++k) engine::tick(plain.model(), plain.batch(), act);
   for (int e = 0; e < w.episodes; ++e) {
     EXPECT_EQ(timed.episodes()[e].digest.hex(), plain.episodes()[e].digest.hex()) << "episode " << e;
     EXPECT_EQ(timed.episodes()[e].gray, plain.episodes()[e].gray);
@@ -36,8 +34,8 @@ TEST(Throughput, TimedTickMatchesEngineTick) {
   }
   EXPECT_EQ(f.agent_steps, 2L * 5 * 4);
   EXPECT_NEAR(f.sim_s, 2 * 4 * 0.1, 1e-9);
-  EXPECT_GT(f.times.seconds[experiments::kRender], 0);
-  EXPECT_GT(f.times.seconds[experiments::kDynamics], 0);
+  EXPECT_GT(f.times.seconds[engine::kRender], 0);
+  EXPECT_GT(f.times.seconds[engine::kDynamics], 0);
   EXPECT_NEAR(f.times.total(), f.wall_s, 0.05 * f.wall_s + 1e-4);  // stages cover the tick
 }
 
@@ -67,20 +65,6 @@ TEST(Throughput, GridStartsAreSeparatedAndBehindTheSceneStarts) {
   experiments::StepBench b(e, w);
   EXPECT_EQ(b.model().n_agents, 20);
   EXPECT_EQ(b.report(b.run()).at("agents"), 20);
-}
-
-}  // namespace
-
-namespace {
-
-TEST(Throughput, MakespanReplaysDynamicScheduleInOrder) {
-  using swarmsim::experiments::makespan;
-  const std::vector<double> five{1, 1, 1, 1, 1};
-  EXPECT_DOUBLE_EQ(makespan(five, 1), 5);
-  EXPECT_DOUBLE_EQ(makespan(five, 2), 3);  // 5 agents on 2 threads: 3 + 2
-  EXPECT_DOUBLE_EQ(makespan(std::vector<double>{3, 1, 1, 1}, 2), 3);
-  EXPECT_DOUBLE_EQ(makespan(std::vector<double>{1, 1, 3}, 2), 4);  // the last big item lands late
-  EXPECT_DOUBLE_EQ(makespan(std::vector<double>{}, 2), 0);
 }
 
 }  // namespace

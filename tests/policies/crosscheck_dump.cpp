@@ -33,14 +33,13 @@ nn::Batch<T> batch_of(const StudentConfig& cfg, const InputStats& st, const std:
   int boxes = 0;
   for (const auto& s : seqs)
     for (int c : s.detection_count) boxes += c;
-  reset_inputs(b.in, S * ticks, boxes, nn::kBoxSize, pixels);
+  reset_inputs(b.in, S * ticks, boxes, engine::kBoxSize, pixels);
   b.sequences = S;
   b.ticks = ticks;
   for (int t = 0; t < ticks; ++t)
     for (int s = 0; s < S; ++s) {
       const Sequence& q = seqs[s];
-      fill_column(b.in, st, BoxFeatures{}, t * S + s, q.detections.data() + t * q.max_boxes * 4, q.detection_count[t],
-                  q.depth.data() + t * pixels, pixels, q.imu.data() + t * engine::kImuSize);
+      fill_column(b.in, st, BoxFeatures{}, t * S + s, q.tick(t));
     }
   return b;
 }

@@ -42,7 +42,7 @@ inline Sequence random_sequence(const StudentConfig& cfg, int ticks, std::uint64
   const int pixels = cfg.depth_height * cfg.depth_width;
   std::uint64_t n = 0;
   for (int t = 0; t < ticks; ++t) {
-    std::vector<float> boxes(std::size_t(K) * 4), depth(pixels), imu(engine::kImuSize);
+    std::vector<float> boxes(std::size_t(K) * engine::kBoxSize), depth(pixels), imu(engine::kImuSize);
     const int count = distractors ? int(draw(seed, t, n++, 0, K + 0.999)) : 0;
     for (auto& b : boxes) b = float(draw(seed, t, n++, 0, 1));
     for (auto& d : depth) d = distractors ? float(draw(seed, t, n++, 0.5, 20)) : 10.0f;
@@ -51,7 +51,7 @@ inline Sequence random_sequence(const StudentConfig& cfg, int ticks, std::uint64
     const engine::Vec3 a(0.8 * imu[0] - 0.4 * imu[1] + 0.3 * imu[15] + 0.2,
                          0.5 * imu[2] + 0.6 * imu[16] - 0.1,
                          -0.3 * imu[3] + 0.4 * imu[17]);
-    s.push_back(boxes, count, depth, imu, a);
+    s.push_back({std::span(boxes).first(std::size_t(count) * engine::kBoxSize), depth, imu}, a);
   }
   return s;
 }

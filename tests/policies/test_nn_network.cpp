@@ -22,7 +22,7 @@ nn::Batch<T> batch_of(const StudentConfig& cfg, const std::vector<Sequence>& seq
   int boxes = 0;
   for (const auto& s : seqs)
     for (int c : s.detection_count) boxes += c;
-  reset_inputs(b.in, S * ticks, boxes, nn::kBoxSize, pixels);
+  reset_inputs(b.in, S * ticks, boxes, engine::kBoxSize, pixels);
   b.sequences = S;
   b.ticks = ticks;
   b.train = train;
@@ -35,8 +35,7 @@ nn::Batch<T> batch_of(const StudentConfig& cfg, const std::vector<Sequence>& seq
   for (int t = 0; t < ticks; ++t)
     for (int s = 0; s < S; ++s) {
       const Sequence& q = seqs[s];
-      fill_column(b.in, st, BoxFeatures{}, t * S + s, q.detections.data() + t * q.max_boxes * 4, q.detection_count[t],
-                  q.depth.data() + t * pixels, pixels, q.imu.data() + t * engine::kImuSize);
+      fill_column(b.in, st, BoxFeatures{}, t * S + s, q.tick(t));
     }
   return b;
 }
@@ -114,10 +113,9 @@ TEST(NnNetwork, StepByStepEqualsWholeSequence) {
     nn::Inputs<float> in;
     int boxes = 0;
     for (const auto& s : seqs) boxes += s.detection_count[t];
-    reset_inputs(in, agents, boxes, nn::kBoxSize, pixels);
+    reset_inputs(in, agents, boxes, engine::kBoxSize, pixels);
     for (int a = 0; a < agents; ++a)
-      fill_column(in, st, BoxFeatures{}, a, seqs[a].detections.data() + t * 8 * 4, seqs[a].detection_count[t],
-                  seqs[a].depth.data() + t * pixels, pixels, seqs[a].imu.data() + t * engine::kImuSize);
+      fill_column(in, st, BoxFeatures{}, a, seqs[a].tick(t));
     const std::vector<int> tick(agents, t);
     net.step(p.data(), in, std::span<float* const>(rings), std::span<const int>(tick), step);
     for (int a = 0; a < agents; ++a)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/config_io.hpp"
+#include "engine/detector.hpp"
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
 #include "policies/nn/sample.hpp"
@@ -93,12 +94,12 @@ TEST(BoxFeatures, BearingNeedsTheCamera) {
 
 TEST(MirrorObservation, TwiceIsTheIdentity) {
   const int count = 2, h = 2, w = 3;
-  const float boxes[count * nn::kBoxSize] = {0.1f, 0.4f, 0.05f, 0.06f, 0.97f, 0.5f, 0.2f, 0.1f};
+  const float boxes[count * engine::kBoxSize] = {0.1f, 0.4f, 0.05f, 0.06f, 0.97f, 0.5f, 0.2f, 0.1f};
   const float depth[h * w] = {1, 2, 3, 4, 5, 6};
   float imu[engine::kImuSize];
   for (int k = 0; k < engine::kImuSize; ++k) imu[k] = float(k + 1);
-  float b1[count * nn::kBoxSize], d1[h * w], i1[engine::kImuSize];
-  float b2[count * nn::kBoxSize], d2[h * w], i2[engine::kImuSize];
+  float b1[count * engine::kBoxSize], d1[h * w], i1[engine::kImuSize];
+  float b2[count * engine::kBoxSize], d2[h * w], i2[engine::kImuSize];
   mirror_observation(boxes, count, depth, h, w, imu, b1, d1, i1);
   EXPECT_FLOAT_EQ(b1[0], 0.9f);
   EXPECT_FLOAT_EQ(b1[1], 0.4f);
@@ -108,7 +109,7 @@ TEST(MirrorObservation, TwiceIsTheIdentity) {
   EXPECT_EQ(i1[7], -8.0f);   // R_xy
   EXPECT_EQ(i1[10], 11.0f);  // R_yy
   mirror_observation(b1, count, d1, h, w, i1, b2, d2, i2);
-  for (int k = 0; k < count * nn::kBoxSize; ++k) EXPECT_FLOAT_EQ(b2[k], boxes[k]);
+  for (int k = 0; k < count * engine::kBoxSize; ++k) EXPECT_FLOAT_EQ(b2[k], boxes[k]);
   for (int k = 0; k < h * w; ++k) EXPECT_EQ(d2[k], depth[k]);
   for (int k = 0; k < engine::kImuSize; ++k) EXPECT_EQ(i2[k], imu[k]);
 }
@@ -150,7 +151,7 @@ TEST(MirrorObservation, IsWhatTheDroneSeesInTheMirroredWorld) {
     engine::imu_sample(m, d, 0);
     View v;
     v.count = d.detection_count[0];
-    v.boxes.assign(d.detections.begin(), d.detections.begin() + v.count * nn::kBoxSize);
+    v.boxes.assign(d.detections.begin(), d.detections.begin() + v.count * engine::kBoxSize);
     v.depth.resize(std::size_t(student.depth_height) * student.depth_width);
     pool_depth(d.depth.data(), cfg.sensors.depth.height, cfg.sensors.depth.width, student, v.depth.data());
     v.imu.assign(d.imu.begin(), d.imu.begin() + engine::kImuSize);

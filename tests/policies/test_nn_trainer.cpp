@@ -83,7 +83,7 @@ TEST(NnTrainer, MirroredChunksAreTheMirroredSequences) {
     for (int t = 0; t < data[i].ticks; ++t) {
       const Sequence& o = data[i];
       Sequence& q = mirrored[i];
-      const std::size_t b = std::size_t(t) * q.max_boxes * nn::kBoxSize;
+      const std::size_t b = std::size_t(t) * q.max_boxes * engine::kBoxSize;
       mirror_observation(&o.detections[b], o.detection_count[t], &o.depth[std::size_t(t) * pixels],
                          cfg.depth_height, cfg.depth_width, &o.imu[std::size_t(t) * engine::kImuSize],
                          &q.detections[b], &q.depth[std::size_t(t) * pixels], &q.imu[std::size_t(t) * engine::kImuSize]);
@@ -168,7 +168,7 @@ TEST(NnTrainer, LossIsWeightedPerTick) {
     c.imu.resize(std::size_t(keep) * engine::kImuSize);
     c.actions.resize(std::size_t(keep) * 3);
     c.depth.resize(std::size_t(keep) * cfg.depth_height * cfg.depth_width);
-    c.detections.resize(std::size_t(keep) * c.max_boxes * nn::kBoxSize);
+    c.detections.resize(std::size_t(keep) * c.max_boxes * engine::kBoxSize);
     uniform[i].weight.assign(data[i].ticks, 3.0f);
   }
   EXPECT_NEAR(t.evaluate(weighted, 1), t.evaluate(cut, 1), 1e-6);

@@ -45,7 +45,7 @@ TEST_P(StudentPolicyFeatures, MatchesWholeSequencePrediction) {
   m.cfg.sensors.depth.width = 16;
   m.cfg.sensors.max_detections = 3;
   Trainer trainer(cfg, 2.0, frames_of(m.cfg.sensors));
-  const int K = 3, ticks = 13, pixels = 8 * 8;
+  const int K = 3, ticks = 13;
   std::vector<engine::Data> eps;
   std::vector<std::vector<Sequence>> tracks(2);
   for (int e = 0; e < 2; ++e) {
@@ -80,9 +80,7 @@ TEST_P(StudentPolicyFeatures, MatchesWholeSequencePrediction) {
   const int last = ticks - 1;
   Sequence first;
   first.max_boxes = K;
-  first.push_back(std::span(s.detections).subspan(last * K * 4, K * 4), s.detection_count[last],
-                  std::span(s.depth).subspan(last * pixels, pixels),
-                  std::span(s.imu).subspan(last * engine::kImuSize, engine::kImuSize), engine::Vec3::Zero());
+  first.push_back(s.tick(last), engine::Vec3::Zero());
   const std::vector<float> again = trainer.predict(first);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(eps[0].action[0][k], again[k], 1e-5);
 }

@@ -1,0 +1,45 @@
+// The episodes of one lockstep batch: it owns their Data, numbers their slots 0..size-1 (the
+// key of every policy's per-episode state) and yields the live ones tick by tick.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "engine/data.hpp"
+#include "engine/model.hpp"
+
+namespace swarmsim::engine {
+
+class Batch {
+ public:
+  // Episode k (slot k) starts from seeds[k].
+  Batch(const Model& m, std::span<const std::uint64_t> seeds);
+  // Episode k (slot k) starts from first_seed + k.
+  Batch(const Model& m, std::uint64_t first_seed, int count);
+
+  // Every episode back to its start, episode k from first_seed + k.
+  void reset(const Model& m, std::uint64_t first_seed);
+
+  int size() const { return static_cast<int>(episodes_.size()); }
+  Data& operator[](int slot) { return episodes_[slot]; }
+  const Data& operator[](int slot) const { return episodes_[slot]; }
+  std::span<Data> episodes() { return episodes_; }
+  std::span<const Data> episodes() const { return episodes_; }
+  // Every episode in slot order: what Policy::begin() is given.
+  std::span<Data* const> all() const { return all_; }
+  // The episodes not done yet, in slot order; valid until the next call.
+  std::span<Data* const> live();
+  // Every (index into live(), agent) pair of the last live(), so that threads share work evenly
+  // whether there is one large episode or many small ones.
+  std::span<const std::pair<int, int>> live_agents() const { return live_agents_; }
+
+ private:
+  std::vector<Data> episodes_;
+  std::vector<Data*> all_;
+  std::vector<Data*> live_;
+  std::vector<std::pair<int, int>> live_agents_;
+};
+
+}  // namespace swarmsim::engine
