@@ -10,7 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "dagger/collector.hpp"
+#include "dagger/recorder.hpp"
 #include "dagger/dataset.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/runner.hpp"
@@ -37,17 +37,17 @@ void BM_Collect(benchmark::State& state) {
   policies::StudentPolicy student(policies::Trainer(e.student, m.cfg.limits.v_max).weights());
   std::vector<std::uint64_t> seeds;
   for (int k = 0; k < kEpisodes; ++k) seeds.push_back(100 + k);
-  CollectRequest req;
+  RecordRequest req;
   req.seeds = seeds;
   req.parallel_episodes = kEpisodes;
   req.iteration = 1;
   req.mix.xi = 0.0;
   const auto dir = std::filesystem::temp_directory_path() / "bench_dagger";
-  CollectStats total;
+  RecordStats total;
   double io_s = 0, wall_s = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    Collected got = collect(m, e.student, labeller, &student, req);
+    Recorded got = record_demonstrations(m, e.student, labeller, &student, req);
     const auto t1 = std::chrono::steady_clock::now();
     IterationData data;
     data.demos = std::move(got.demos);

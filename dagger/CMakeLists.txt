@@ -1,7 +1,7 @@
-# The DAgger collector, datasets and training loop (issue 6).
+# The DAgger recorder, datasets and training loop (issue 6).
 add_library(swarmsim_dagger
   mixing.cpp
-  collector.cpp
+  recorder.cpp
   dataset.cpp
   training_loop.cpp
 )

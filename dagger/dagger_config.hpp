@@ -1,4 +1,4 @@
-// A DAgger file (`swarmsim train DAGGER.yaml`): which experiment to train in, how the collector
+// A DAgger file (`swarmsim train DAGGER.yaml`): which experiment to train in, how the recorder
 // mixes student and expert (paper Algorithm 1, or the beta mixture of Ross et al. 2011), and
 // how many rounds of train-on-aggregate / collect / aggregate to run. Every default is here.
 #pragma once

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "dagger/collector.hpp"
+#include "dagger/recorder.hpp"
 
 namespace swarmsim::dagger {
 

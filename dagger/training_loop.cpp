@@ -204,13 +204,13 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
       const int episodes = r == 0 ? dc.initial_episodes : dc.episodes;
       std::vector<std::uint64_t> seeds(episodes);
       for (int k = 0; k < episodes; ++k) seeds[k] = episode_seed(dc, r, k);
-      CollectRequest req;
+      RecordRequest req;
       req.seeds = seeds;
       req.parallel_episodes = dc.parallel_episodes;
       req.iteration = r;
       req.beta = beta_of(dc.mix, r);
       req.mix = dc.mix;
-      Collected got = collect(*s.model, s.student, labeller, student ? &*student : nullptr, req);
+      Recorded got = record_demonstrations(*s.model, s.student, labeller, student ? &*student : nullptr, req);
       rep.collected = true;
       rep.collect = got.stats;
       rep.collect_s = since(t0);

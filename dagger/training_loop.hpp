@@ -14,7 +14,7 @@
 #include <functional>
 #include <string>
 
-#include "dagger/collector.hpp"
+#include "dagger/recorder.hpp"
 #include "dagger/dagger_config.hpp"
 #include "engine/model.hpp"
 #include "expert/expert_config.hpp"
@@ -41,7 +41,7 @@ struct RoundReport {
   bool trained = false;
   policies::TrainReport train;     // when trained
   bool collected = false;
-  CollectStats collect;            // when collected
+  RecordStats collect;            // when collected
   long long aggregate = 0;         // agent-steps in D after the round
   double train_s = 0, collect_s = 0, io_s = 0;  // wall time of the round's parts
 };

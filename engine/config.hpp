@@ -106,11 +106,11 @@ struct CameraConfig {
   // A full panorama: its first and last columns look in neighbouring directions.
   bool wraps() const { return projection != "pinhole" && hfov_deg == 360.0; }
   // Half-width of the image in u: tan(hfov / 2) for a pinhole, else hfov / 2 in rad (azimuth).
-  double u_max() const {
+  double half_width() const {
     const double half = 0.5 * hfov_deg * M_PI / 180.0;
     return projection == "pinhole" ? std::tan(half) : half;
   }
-  double v_max() const { return u_max() * height / width; }  // square pixels
+  double half_height() const { return half_width() * height / width; }  // square pixels
   template <class V>
   void visit(V& v) {
     v("width", width, Range{1, 8192});
@@ -123,8 +123,9 @@ struct CameraConfig {
 struct SensorConfig {
   // "auto": render frames only when the policy reads them; "always" or "never" force it.
   std::string render = "auto";
-  CameraConfig gray{720, 540, 90.0};
-  CameraConfig depth{224, 224, 90.0};
+  // The paper's resolutions (section 3); the shipped experiments detect drones on a panorama.
+  CameraConfig gray{.width = 720, .height = 540, .hfov_deg = 90.0};
+  CameraConfig depth{.width = 224, .height = 224, .hfov_deg = 90.0};
   double max_range = 20.0;        // m, depth clip
   Triple mount{0.1, 0.0, 0.0};    // m, camera offset in the body frame (forward, left, up)
   double mount_pitch_deg = 0.0;   // deg, positive looks down

@@ -218,7 +218,7 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
       if (cam.cylindrical) {  // azimuth interval of the sphere's disc in the fwd-right plane
         const double az = std::atan2(x, z), half = std::asin(std::min(1.0, rad / rho));
         u0 = az - half, u1 = az + half;
-        if (rad >= rho || u0 < -M_PI || u1 > M_PI) u0 = -cam.u_max, u1 = cam.u_max;  // wraps around
+        if (rad >= rho || u0 < -M_PI || u1 > M_PI) u0 = -cam.half_width, u1 = cam.half_width;  // wraps around
       } else {
         u0 = std::min((x - rad) / tn, (x - rad) / tf), u1 = std::max((x + rad) / tn, (x + rad) / tf);
       }
@@ -229,12 +229,12 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
       } else {
         v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
       }
-      // Pixel centres: u(px) = (px + 0.5) du - u_max, v(py) = v_max - (py + 0.5) dv.
+      // Pixel centres: u(px) = (px + 0.5) du - half_width, v(py) = half_height - (py + 0.5) dv.
       auto px = [](double p, int size) { return static_cast<int>(std::clamp(p - 0.5, -1.0, double(size))); };
-      v.x0 = std::max(v.x0, px(std::floor((u0 + cam.u_max) / cam.du), cam.width));
-      v.x1 = std::min(v.x1, px(std::ceil((u1 + cam.u_max) / cam.du), cam.width));
-      v.y0 = std::max(v.y0, px(std::floor((cam.v_max - v1) / cam.dv), cam.height));
-      v.y1 = std::min(v.y1, px(std::ceil((cam.v_max - v0) / cam.dv), cam.height));
+      v.x0 = std::max(v.x0, px(std::floor((u0 + cam.half_width) / cam.du), cam.width));
+      v.x1 = std::min(v.x1, px(std::ceil((u1 + cam.half_width) / cam.du), cam.width));
+      v.y0 = std::max(v.y0, px(std::floor((cam.half_height - v1) / cam.dv), cam.height));
+      v.y1 = std::min(v.y1, px(std::ceil((cam.half_height - v0) / cam.dv), cam.height));
       if (v.x0 > v.x1 || v.y0 > v.y1) continue;
     }
     out.push_back(v);
@@ -386,10 +386,10 @@ CameraRays make_camera(const Model& m, const Data& d, int i, const CameraConfig&
   cam.height = c.height;
   cam.equirectangular = c.projection == "equirectangular";
   cam.cylindrical = c.projection == "cylindrical" || cam.equirectangular;
-  cam.u_max = static_cast<float>(c.u_max());
-  cam.v_max = cam.u_max * static_cast<float>(c.height) / static_cast<float>(c.width);
-  cam.du = 2.0f * cam.u_max / static_cast<float>(c.width);
-  cam.dv = 2.0f * cam.v_max / static_cast<float>(c.height);
+  cam.half_width = static_cast<float>(c.half_width());
+  cam.half_height = cam.half_width * static_cast<float>(c.height) / static_cast<float>(c.width);
+  cam.du = 2.0f * cam.half_width / static_cast<float>(c.width);
+  cam.dv = 2.0f * cam.half_height / static_cast<float>(c.height);
   // Any ray leaves the own body sphere within r_body + |mount| of the camera.
   cam.tnear = static_cast<float>(m.cfg.quad.r_body + mount.norm());
   cam.tfar = tfar;
@@ -497,7 +497,7 @@ void move_drones(const Model& m, Data& d) {
 
 Vec3 image_direction(const CameraConfig& c, double x, double y) {
   const bool cylindrical = c.projection != "pinhole", equirectangular = c.projection == "equirectangular";
-  const double u = (2.0 * x - 1.0) * c.u_max(), v = (1.0 - 2.0 * y) * c.v_max();
+  const double u = (2.0 * x - 1.0) * c.half_width(), v = (1.0 - 2.0 * y) * c.half_height();
   const double col_f = cylindrical ? std::cos(u) : 1.0, col_r = cylindrical ? std::sin(u) : u;
   const double scale = equirectangular ? std::cos(v) : 1.0, up = equirectangular ? std::sin(v) : v;
   const double f = scale * col_f, r = scale * col_r, norm = std::sqrt(f * f + r * r + up * up);

@@ -51,18 +51,18 @@ struct CameraRays {
   float fwd[3];      // unit optical axis
   float right[3];    // unit image x
   float up[3];       // unit image -y (row 0 is the top)
-  float u_max = 1;   // tan(hfov / 2), or hfov / 2 in rad when cylindrical
-  float v_max = 1;   // u_max * height / width (square pixels; at the horizon when cylindrical)
+  float half_width = 1;   // tan(hfov / 2), or hfov / 2 in rad when cylindrical
+  float half_height = 1;   // half_width * height / width (square pixels; at the horizon when cylindrical)
   int width = 1;     // px
   int height = 1;    // px
   bool cylindrical = false;      // columns at equal azimuth steps (also when equirectangular)
   bool equirectangular = false;  // rows at equal elevation steps, v in rad
   float tnear = 0;   // m along t: skips the agent's own body sphere
   float tfar = 0;    // m along t: max_range for depth, infinity for gray
-  float du = 1;      // 2 u_max / width: u step per pixel
-  float dv = 1;      // 2 v_max / height: v step per pixel
-  float u(int px) const { return (static_cast<float>(px) + 0.5f) * du - u_max; }
-  float v(int py) const { return v_max - (static_cast<float>(py) + 0.5f) * dv; }
+  float du = 1;      // 2 half_width / width: u step per pixel
+  float dv = 1;      // 2 half_height / height: v step per pixel
+  float u(int px) const { return (static_cast<float>(px) + 0.5f) * du - half_width; }
+  float v(int py) const { return half_height - (static_cast<float>(py) + 0.5f) * dv; }
   float col_fwd(int px) const { return cylindrical ? std::cos(u(px)) : 1.0f; }
   float col_right(int px) const { return cylindrical ? std::sin(u(px)) : u(px); }
   float row_scale(int py) const { return equirectangular ? std::cos(v(py)) : 1.0f; }  // of the column

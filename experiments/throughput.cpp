@@ -58,8 +58,8 @@ double children_cpu_s() {
 std::unique_ptr<policies::Policy> random_student(const Experiment& e) {
   policies::Weights w;
   w.config = e.student;
-  w.v_max = e.engine.limits.v_max;
-  const policies::nn::Network net(w.config, w.v_max);
+  w.output_scale = e.engine.limits.v_max;
+  const policies::nn::Network net(w.config, w.output_scale);
   w.params.resize(net.size());
   net.init(e.seed, w.params.data());
   return std::make_unique<policies::StudentPolicy>(std::move(w));

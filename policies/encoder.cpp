@@ -33,8 +33,8 @@ void BoxFeatures::encode(const float* box, float* out) const {
   }
   const engine::Vec3 ray = engine::image_direction(gray_, box[0], box[1]);
   for (int k = 0; k < 3; ++k) out[k] = float(ray[k]);
-  out[3] = float(2.0 * box[2] * gray_.u_max());
-  out[4] = float(2.0 * box[3] * gray_.v_max());
+  out[3] = float(2.0 * box[2] * gray_.half_width());
+  out[4] = float(2.0 * box[3] * gray_.half_height());
 }
 
 void pool_depth(const float* raw, int height, int width, const StudentConfig& cfg, float* out) {

@@ -1,5 +1,5 @@
 // From engine observations to the student network's inputs: one definition for the student at
-// run time, the DAgger collector that records what it will train on, and the trainer that
+// run time, the DAgger recorder that records what it will train on, and the trainer that
 // normalises recorded ticks into network columns.
 #pragma once
 

@@ -11,7 +11,7 @@ StudentPolicy::StudentPolicy(const std::string& weights_path)
     : StudentPolicy(load_weights(weights_path), weights_path) {}
 
 StudentPolicy::StudentPolicy(Weights w, std::string source)
-    : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.v_max), encoder_(w_.config) {}
+    : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.output_scale), encoder_(w_.config) {}
 
 void StudentPolicy::check(const engine::EngineConfig& cfg) const {
   if (w_.frames) check_frames(*w_.frames, cfg.sensors, source_);

@@ -24,7 +24,7 @@ class StudentPolicy : public Policy {
   // The cameras it was trained on, and depth frames at least as large as its input.
   void check(const engine::EngineConfig& cfg) const override;
   void begin(const engine::Model& m, std::span<engine::Data* const> episodes) override;
-  // Actions are the network's (tanh * v_max of the weight file); engine::limit_command applies
+  // Actions are the network's (tanh * output_scale of the weight file); engine::limit_command applies
   // the experiment's v_max / a_max afterwards.
   void act(const engine::Model& m, std::span<engine::Data* const> live) override;
 

@@ -138,7 +138,7 @@ void check_frames(const Frames& trained, const engine::SensorConfig& experiment,
 }
 
 void save_weights(const std::string& path, const Weights& w) {
-  const nn::Network net(w.config, w.v_max);
+  const nn::Network net(w.config, w.output_scale);
   if (w.params.size() != net.size())
     throw engine::ConfigError(path + ": refusing to save " + std::to_string(w.params.size()) +
                               " parameters for an architecture of " + std::to_string(net.size()));
@@ -149,7 +149,7 @@ void save_weights(const std::string& path, const Weights& w) {
     put(out, std::uint64_t(yaml.size()));
     out += yaml;
   }
-  put(out, w.v_max);
+  put(out, w.output_scale);
   const std::vector<float> stats = pack_stats(w.stats);
   if (stats.size() != stats_floats(w.config))
     throw engine::ConfigError(path + ": refusing to save input statistics of " +
@@ -195,12 +195,12 @@ Weights load_weights(const std::string& path, const StudentConfig* expect) {
     const std::string frames = r.get_block();
     if (!frames.empty()) w.frames = parse_block<Frames>(frames, path, "frames record");
   }
-  w.v_max = r.get<double>();
+  w.output_scale = r.get<double>();
   std::vector<float> stats(stats_floats(w.config));
   r.get_floats(stats.data(), stats.size());
   w.stats = unpack_stats(w.config, stats.data());
   const auto n = r.get<std::uint64_t>();
-  const nn::Network net(w.config, w.v_max);
+  const nn::Network net(w.config, w.output_scale);
   if (n != net.size())
     throw engine::ConfigError(path + ": holds " + std::to_string(n) + " parameters, its architecture needs " +
                               std::to_string(net.size()));

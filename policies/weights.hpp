@@ -1,8 +1,8 @@
 // Student weight files: a versioned little-endian binary that carries everything needed to
-// rebuild the network (architecture, v_max, input normalisation), then the parameters and an
+// rebuild the network (architecture, output_scale, input normalisation), then the parameters and an
 // XXH3-64 checksum. Layout (version 2):
 //   "SWSTUDNT" | u32 version | u64 n, n bytes of StudentConfig YAML |
-//   u64 n, n bytes of Frames YAML (n = 0: not recorded) | f64 v_max |
+//   u64 n, n bytes of Frames YAML (n = 0: not recorded) | f64 output_scale |
 //   f32 x (2F + 38) InputStats (box mean F, box std F, depth mean, depth std, imu mean 18,
 //   imu std 18; F = nn::box_features(config), 4 unless det_features is bearing) |
 //   u64 n, n x f32 parameters (order of nn::Network's allocation) | u64 XXH3-64 of all before.
@@ -53,9 +53,9 @@ void check_frames(const Frames& trained, const engine::SensorConfig& experiment,
 
 struct Weights {
   StudentConfig config;       // architecture (and the training settings it was made with)
-  double v_max = 3.0;         // m/s, output scale of tanh
+  double output_scale = 3.0;  // m/s, the network outputs tanh * output_scale
   InputStats stats;
-  std::vector<float> params;  // (nn::Network(config, v_max).size())
+  std::vector<float> params;  // (nn::Network(config, output_scale).size())
   std::optional<Frames> frames;  // the cameras of its training data (absent in version 1 files)
 };
 

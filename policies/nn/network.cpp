@@ -62,7 +62,7 @@ void Network::add_init(std::size_t offset, std::size_t count, std::size_t fan_in
   init_.push_back({offset, count, fan_in, gain});
 }
 
-Network::Network(const StudentConfig& cfg, double v_max) : cfg_(cfg), v_max_(v_max) {
+Network::Network(const StudentConfig& cfg, double output_scale) : cfg_(cfg), output_scale_(output_scale) {
   if (cfg.tcn_dilations.empty()) shape_error("tcn_dilations must not be empty");
   ParamAllocator a;
   const double he = std::sqrt(2.0);  // He gain for (leaky) ReLU layers
@@ -278,7 +278,7 @@ void Network::head_forward(const T* p, const Mat<T>& h, Tape<T>& t, Product mode
   mlp_forward(p, head_, h, T(cfg_.leaky_slope), t.head, mode);
   out_.forward(p, head_.empty() ? h : t.head.back(), t.out, mode);
   tanh_forward(t.out);
-  t.out *= T(v_max_);
+  t.out *= T(output_scale_);
 }
 
 template <class T>
@@ -312,9 +312,9 @@ void Network::forward(const T* p, const Batch<T>& b, Tape<T>& t) const {
 template <class T>
 void Network::backward(const T* p, T* g, const Batch<T>& b, Tape<T>& t, const Mat<T>& dout) const {
   const T slope = T(cfg_.leaky_slope);
-  // Head: out = v_max * tanh(z).
-  Mat<T> d = dout * T(v_max_);
-  Mat<T> unit = t.out / T(v_max_);
+  // Head: out = output_scale * tanh(z).
+  Mat<T> d = dout * T(output_scale_);
+  Mat<T> unit = t.out / T(output_scale_);
   tanh_backward(unit, d);
   const Mat<T>& h = t.tcn.back().y;
   Mat<T> dx;

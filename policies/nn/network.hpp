@@ -3,7 +3,7 @@
 //   depth      -> 3x3 stride-2 stem -> depthwise-separable blocks -> 1-D conv along the width -> FC
 //   IMU        -> MLP -> FC
 //   concat per tick -> TCN of residual TemporalBlocks (causal dilated conv, LayerNorm, ReLU,
-//   dropout, + residual) -> MLP head -> 3 -> tanh * v_max.
+//   dropout, + residual) -> MLP head -> 3 -> tanh * output_scale.
 // The TCN's receptive field is its window (1 + (k-1) * sum(dilations) ticks), so a sequence
 // evaluated at once (training) and tick by tick with per-agent histories (inference) agree.
 #pragma once
@@ -74,10 +74,10 @@ struct Tape {
 class Network {
  public:
   // Throws engine::ConfigError when the sizes do not make a network (e.g. frame too small).
-  Network(const StudentConfig& cfg, double v_max);
+  Network(const StudentConfig& cfg, double output_scale);
 
   const StudentConfig& config() const { return cfg_; }
-  double v_max() const { return v_max_; }
+  double output_scale() const { return output_scale_; }
   std::size_t size() const { return size_; }  // parameters
   int window() const;                         // TCN receptive field, ticks
   int feature_size() const { return det_fc_.out + depth_fc_.out + imu_fc_.out; }
@@ -120,7 +120,7 @@ class Network {
   void add_init(std::size_t offset, std::size_t count, std::size_t fan_in, double gain);
 
   StudentConfig cfg_;
-  double v_max_;
+  double output_scale_;
   ImageShape depth_in_;
   std::vector<Linear> det_;
   Pool det_pool_ = Pool::kMean;

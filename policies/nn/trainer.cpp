@@ -29,16 +29,16 @@ double learning_rate(const TrainConfig& c, int epoch) {
 
 }  // namespace
 
-Trainer::Trainer(const StudentConfig& cfg, double v_max, std::optional<Frames> frames)
-    : w_{cfg, v_max, InputStats(nn::box_features(cfg)), {}, std::move(frames)},
-      net_(cfg, v_max),
+Trainer::Trainer(const StudentConfig& cfg, double output_scale, std::optional<Frames> frames)
+    : w_{cfg, output_scale, InputStats(nn::box_features(cfg)), {}, std::move(frames)},
+      net_(cfg, output_scale),
       features_(cfg, w_.frames ? &w_.frames->gray : nullptr) {
   w_.params = init_params(net_, cfg.train.seed);
 }
 
 Trainer::Trainer(Weights w)
     : w_(std::move(w)),
-      net_(w_.config, w_.v_max),
+      net_(w_.config, w_.output_scale),
       features_(w_.config, w_.frames ? &w_.frames->gray : nullptr),
       stats_fitted_(true) {}
 

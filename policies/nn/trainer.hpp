@@ -41,7 +41,7 @@ class Trainer {
 
   // Fresh network: parameters initialised from cfg.train.seed, stats fitted at the first fit().
   // `frames`: the cameras of the data (needed by det_features bearing), kept in weights().
-  Trainer(const StudentConfig& cfg, double v_max, std::optional<Frames> frames = std::nullopt);
+  Trainer(const StudentConfig& cfg, double output_scale, std::optional<Frames> frames = std::nullopt);
   // Continues from saved weights (keeps their normalisation and frames).
   explicit Trainer(Weights w);
 

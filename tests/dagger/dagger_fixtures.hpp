@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "dagger/collector.hpp"
+#include "dagger/recorder.hpp"
 #include "engine/model.hpp"
 #include "policies/policy.hpp"
 
@@ -12,8 +12,8 @@ namespace swarmsim::dagger::testing {
 // Three drones in a row at 5 m flying +x, small frames, short episodes.
 inline engine::Model small_model(double t_max = 1.0, const std::vector<engine::Cylinder>& trees = {}) {
   engine::EngineConfig cfg;
-  cfg.sensors.gray = {96, 72, 90.0};
-  cfg.sensors.depth = {32, 32, 90.0};
+  cfg.sensors.gray = {.width = 96, .height = 72, .hfov_deg = 90.0};
+  cfg.sensors.depth = {.width = 32, .height = 32, .hfov_deg = 90.0};
   cfg.sim.t_max = t_max;
   cfg.sim.start_jitter = 0.0;
   engine::Scene s;

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "dagger/collector.hpp"
+#include "dagger/recorder.hpp"
 #include "dagger/mixing.hpp"
 #include "dagger_fixtures.hpp"
 #include "policies/student_config.hpp"
@@ -93,11 +93,11 @@ TEST(Collector, StudentCloseToTheExpertIsExecutedAndLabelsAreTheExperts) {
   StubExpert expert(1.0);
   StubStudent student(Vec3(1.2, 0, 0));  // within xi = 0.5 of the expert's (1, 0.01 i, 0.001 t)
   const std::vector<std::uint64_t> seeds{3, 4};
-  CollectRequest req;
+  RecordRequest req;
   req.seeds = seeds;
   req.parallel_episodes = 2;
   req.iteration = 1;
-  Collected got = collect(m, scfg, expert, &student, req);
+  Recorded got = record_demonstrations(m, scfg, expert, &student, req);
   ASSERT_EQ(got.demos.size(), 6u);
   EXPECT_EQ(got.stats.episodes, 2);
   EXPECT_EQ(got.stats.agent_steps, 6 * 10);  // 1 s at 10 Hz
@@ -116,12 +116,12 @@ TEST(Collector, StudentCloseToTheExpertIsExecutedAndLabelsAreTheExperts) {
 
   // Far from the expert: the expert flies every step; iteration 0: the student is not asked.
   StubStudent wild(Vec3(-2, 0, 0));
-  got = collect(m, scfg, expert, &wild, req);
+  got = record_demonstrations(m, scfg, expert, &wild, req);
   EXPECT_EQ(got.stats.student_steps, 0);
   for (const Demo& demo : got.demos)
     for (auto e : demo.executed_expert) EXPECT_EQ(e, 1);
   req.iteration = 0;
-  got = collect(m, scfg, expert, nullptr, req);
+  got = record_demonstrations(m, scfg, expert, nullptr, req);
   EXPECT_EQ(got.stats.student_steps, 0);
   EXPECT_EQ(got.stats.agent_steps, 60);
 }
@@ -134,16 +134,16 @@ TEST(Collector, ExecutedActionDrivesTheEpisode) {
   StubExpert expert(2.0);
   StubStudent slow(Vec3(1.7, 0, 0));
   const std::vector<std::uint64_t> seeds{5};
-  CollectRequest req;
+  RecordRequest req;
   req.seeds = seeds;
   req.iteration = 1;
-  const Collected by_student = collect(m, scfg, expert, &slow, req);
+  const Recorded by_student = record_demonstrations(m, scfg, expert, &slow, req);
   req.mix.xi = 0.1;
-  const Collected by_expert = collect(m, scfg, expert, &slow, req);
+  const Recorded by_expert = record_demonstrations(m, scfg, expert, &slow, req);
   EXPECT_EQ(by_student.stats.student_steps, by_student.stats.agent_steps);
   EXPECT_EQ(by_expert.stats.student_steps, 0);
   // The IMU's first entry is the forward velocity: the last tick shows who flew.
-  const auto vx = [](const Collected& c) { return c.demos[0].seq.imu[(c.demos[0].seq.ticks - 1) * engine::kImuSize]; };
+  const auto vx = [](const Recorded& c) { return c.demos[0].seq.imu[(c.demos[0].seq.ticks - 1) * engine::kImuSize]; };
   EXPECT_LT(vx(by_student), vx(by_expert) - 0.1);
 }
 

@@ -21,8 +21,8 @@ namespace {
 EngineConfig small_config() {
   EngineConfig cfg;
   cfg.sensors.render = "always";
-  cfg.sensors.gray = {320, 240, 90.0};
-  cfg.sensors.depth = {96, 96, 90.0};
+  cfg.sensors.gray = {.width = 320, .height = 240, .hfov_deg = 90.0};
+  cfg.sensors.depth = {.width = 96, .height = 96, .hfov_deg = 90.0};
   cfg.sim.start_jitter = 0.0;
   return cfg;
 }
@@ -61,9 +61,9 @@ class RenderProjection : public ::testing::TestWithParam<CameraConfig> {};
 // The pinhole depth camera, a 240 deg cylindrical one whose side columns look backwards, and a
 // full-sphere equirectangular one whose bottom rows look straight down.
 INSTANTIATE_TEST_SUITE_P(Render, RenderProjection,
-                         ::testing::Values(CameraConfig{96, 96, 90.0, "pinhole"},
-                                           CameraConfig{192, 96, 240.0, "cylindrical"},
-                                           CameraConfig{384, 192, 360.0, "equirectangular"}),
+                         ::testing::Values(CameraConfig{.width = 96, .height = 96, .hfov_deg = 90.0, .projection = "pinhole"},
+                                           CameraConfig{.width = 192, .height = 96, .hfov_deg = 240.0, .projection = "cylindrical"},
+                                           CameraConfig{.width = 384, .height = 192, .hfov_deg = 360.0, .projection = "equirectangular"}),
                          [](const auto& info) { return info.param.projection; });
 
 TEST_P(RenderProjection, DepthMatchesRayPlane) {
@@ -150,7 +150,7 @@ TEST(Render, DroneInFrontAppearsAtItsProjectionAndIsDetected) {
   const CameraRays c = gray_camera(m, d, 0);
   const Vec3 q = in_camera(c, d.pos[1]);
   const double u = q.x() / q.z(), v = q.y() / q.z();
-  const double px = (u + c.u_max) / c.du, py = (c.v_max - v) / c.dv;  // continuous pixel coords
+  const double px = (u + c.half_width) / c.du, py = (c.half_height - v) / c.dv;  // continuous pixel coords
   const int W = c.width, H = c.height;
   const std::uint8_t drone = static_cast<std::uint8_t>(std::lround(m.scene.albedo[kDroneMaterial] * 255));
   EXPECT_EQ(d.gray[static_cast<int>(py) * W + static_cast<int>(px)], drone);
@@ -181,7 +181,7 @@ TEST(Render, DroneInFrontAppearsAtItsProjectionAndIsDetected) {
 // spans 2 asin(r / rho) in azimuth and 2 r / rho in v.
 TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
   EngineConfig cfg = small_config();
-  cfg.sensors.gray = {480, 240, 240.0, "cylindrical"};
+  cfg.sensors.gray = {.width = 480, .height = 240, .hfov_deg = 240.0, .projection = "cylindrical"};
   const Model m = compile(cfg, row_scene(2), true);
   Data d = make_data(m, 1);
   d.pos[1] = {0.1, 3.0, 5.6};  // left of the camera, which looks along +x
@@ -192,7 +192,7 @@ TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
   const Vec3 q = in_camera(c, d.pos[1]);
   const double rho = std::hypot(q.x(), q.z()), az = std::atan2(q.x(), q.z());
   ASSERT_NEAR(az, -M_PI / 2, 0.05);
-  const double px = (az + c.u_max) / c.du, py = (c.v_max - q.y() / rho) / c.dv;
+  const double px = (az + c.half_width) / c.du, py = (c.half_height - q.y() / rho) / c.dv;
   const int W = c.width, H = c.height;
   ASSERT_EQ(d.detection_count[0], 1);
   const float* box = d.detections.data();
@@ -208,7 +208,7 @@ TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
 // detector joins the two halves into one box centred on the seam, as wide as the drone.
 TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
   EngineConfig cfg = small_config();
-  cfg.sensors.gray = {360, 120, 360.0, "cylindrical"};
+  cfg.sensors.gray = {.width = 360, .height = 120, .hfov_deg = 360.0, .projection = "cylindrical"};
   const Model m = compile(cfg, row_scene(2), true);
   Data d = make_data(m, 1);
   d.pos[1] = {-3.0, 0.0, 5.0};
@@ -243,8 +243,8 @@ TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
 // 2 asin(r / d) tall and, like the sphere's silhouette, 2 asin(r / rho) wide in azimuth.
 TEST(Render, EquirectangularPanoramaSeesADroneStraightBelow) {
   EngineConfig cfg = small_config();
-  for (const CameraConfig& gray : {CameraConfig{360, 120, 360.0, "cylindrical"},
-                                   CameraConfig{360, 180, 360.0, "equirectangular"}}) {
+  for (const CameraConfig& gray : {CameraConfig{.width = 360, .height = 120, .hfov_deg = 360.0, .projection = "cylindrical"},
+                                   CameraConfig{.width = 360, .height = 180, .hfov_deg = 360.0, .projection = "equirectangular"}}) {
     cfg.sensors.gray = gray;
     const Model m = compile(cfg, row_scene(2), true);
     Data d = make_data(m, 1);
@@ -264,7 +264,7 @@ TEST(Render, EquirectangularPanoramaSeesADroneStraightBelow) {
     const double r = cfg.quad.r_body;
     EXPECT_NEAR(el, -70 * M_PI / 180, 0.01);
     EXPECT_NEAR(box[0] * c.width, c.width / 2.0, 1.0);
-    EXPECT_NEAR(box[1] * c.height, (c.v_max - el) / c.dv, 1.0);
+    EXPECT_NEAR(box[1] * c.height, (c.half_height - el) / c.dv, 1.0);
     EXPECT_NEAR(box[2] * c.width, 2 * std::asin(r / rho) / c.du, 2.0);
     EXPECT_NEAR(box[3] * c.height, 2 * std::asin(r / dist) / c.dv, 2.0);
   }
@@ -272,7 +272,7 @@ TEST(Render, EquirectangularPanoramaSeesADroneStraightBelow) {
 
 TEST(Render, EquirectangularTallerThan180DegIsAConfigError) {
   EngineConfig cfg = small_config();
-  cfg.sensors.gray = {360, 181, 360.0, "equirectangular"};
+  cfg.sensors.gray = {.width = 360, .height = 181, .hfov_deg = 360.0, .projection = "equirectangular"};
   EXPECT_THROW(compile(cfg, row_scene(1), true), ConfigError);
 }
 

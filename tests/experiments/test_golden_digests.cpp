@@ -1,5 +1,5 @@
 // Golden digests: short runs of every policy, of `digest --frames`, of the step benchmark and of
-// the DAgger collector, pinned to the values this binary produced when they were last changed on
+// the DAgger recorder, pinned to the values this binary produced when they were last changed on
 // purpose. A refactor that changes a trajectory, a frame or a recorded sample fails here.
 // Update a value only in a commit that says why it changed.
 //
@@ -10,7 +10,7 @@
 #include <map>
 #include <string>
 
-#include "dagger/collector.hpp"
+#include "dagger/recorder.hpp"
 #include "engine/digest.hpp"
 #include "engine/render.hpp"
 #include "experiments/policy_factory.hpp"
@@ -94,7 +94,7 @@ TEST(GoldenDigests, StepBench) {
   expect_golden({engine::combine_digests(digests), engine::render_isa(*b.model().render)}, {{"avx512", "e60f50616fc739bf068363f5d9240b65"}});
 }
 
-// The DAgger collector at iteration 1 (student and expert mixed): every recorded sample, the
+// The DAgger recorder at iteration 1 (student and expert mixed): every recorded sample, the
 // executed-by-expert flags and the episodes' own digests.
 TEST(GoldenDigests, DaggerCollector) {
   const Experiment e = load_experiment(kSrc + "/experiments/street.yaml", {"sim.t_max=2"});
@@ -103,11 +103,11 @@ TEST(GoldenDigests, DaggerCollector) {
   expert::ExpertPolicy expert(e.expert);
   dagger::ExpertLabeller labeller(expert);
   const std::vector<std::uint64_t> seeds = {11, 12};
-  dagger::CollectRequest req;
+  dagger::RecordRequest req;
   req.seeds = seeds;
   req.parallel_episodes = 2;
   req.iteration = 1;
-  const dagger::Collected c = dagger::collect(m, student.network().config(), labeller, &student, req);
+  const dagger::Recorded c = dagger::record_demonstrations(m, student.network().config(), labeller, &student, req);
   engine::Digest h;
   for (const dagger::Demo& demo : c.demos) {
     const policies::Sequence& s = demo.seq;

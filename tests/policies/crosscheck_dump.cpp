@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   for (int s = 0; s < S; ++s) seqs.push_back(testing::random_sequence(cfg, T, 60 + s, K));
 
   Weights w{cfg, 2.5, fit_stats(seqs), {}, {}};
-  const nn::Network net(cfg, w.v_max);
+  const nn::Network net(cfg, w.output_scale);
   w.params.resize(net.size());
   net.init(9, w.params.data());
   for (std::size_t i = 0; i < w.params.size(); ++i)  // non-trivial biases and gains too

@@ -29,10 +29,10 @@ engine::Vec3 renderer_ray(const engine::CameraConfig& c, int px, int py) {
   r.height = c.height;
   r.equirectangular = c.projection == "equirectangular";
   r.cylindrical = c.projection != "pinhole";
-  r.u_max = float(c.u_max());
-  r.v_max = r.u_max * float(c.height) / float(c.width);
-  r.du = 2 * r.u_max / float(c.width);
-  r.dv = 2 * r.v_max / float(c.height);
+  r.half_width = float(c.half_width());
+  r.half_height = r.half_width * float(c.height) / float(c.width);
+  r.du = 2 * r.half_width / float(c.width);
+  r.dv = 2 * r.half_height / float(c.height);
   const engine::Vec3 ray(r.col_fwd(px) * r.row_scale(py), r.col_right(px) * r.row_scale(py), r.row_up(py));
   return ray.normalized();
 }
@@ -47,9 +47,9 @@ TEST(BoxFeatures, BoxPassesTheDetectorNumbersThrough) {
 }
 
 TEST(BoxFeatures, BearingIsTheRendererRayThroughTheBoxCentre) {
-  for (const engine::CameraConfig& cam : {engine::CameraConfig{224, 160, 90.0, "pinhole"},
-                                         engine::CameraConfig{480, 160, 240.0, "cylindrical"},
-                                         engine::CameraConfig{720, 360, 360.0, "equirectangular"}}) {
+  for (const engine::CameraConfig& cam : {engine::CameraConfig{.width = 224, .height = 160, .hfov_deg = 90.0, .projection = "pinhole"},
+                                         engine::CameraConfig{.width = 480, .height = 160, .hfov_deg = 240.0, .projection = "cylindrical"},
+                                         engine::CameraConfig{.width = 720, .height = 360, .hfov_deg = 360.0, .projection = "equirectangular"}}) {
     const BoxFeatures f(bearing_config(), &cam);
     ASSERT_EQ(f.size(), 5);
     for (const auto& [px, py] : {std::pair{0, 0}, {cam.width / 2, cam.height / 2}, {cam.width - 1, 17},
@@ -120,8 +120,8 @@ TEST(MirrorObservation, TwiceIsTheIdentity) {
 TEST(MirrorObservation, IsWhatTheDroneSeesInTheMirroredWorld) {
   engine::EngineConfig cfg;
   cfg.sensors.render = "always";
-  cfg.sensors.gray = {360, 180, 360.0, "equirectangular"};
-  cfg.sensors.depth = {112, 112, 90.0, "pinhole"};
+  cfg.sensors.gray = {.width = 360, .height = 180, .hfov_deg = 360.0, .projection = "equirectangular"};
+  cfg.sensors.depth = {.width = 112, .height = 112, .hfov_deg = 90.0, .projection = "pinhole"};
   cfg.sensors.mount_pitch_deg = 10.0;
   cfg.sim.start_jitter = 0.0;
   StudentConfig student;

@@ -40,7 +40,7 @@ TEST_P(StudentPolicyFeatures, MatchesWholeSequencePrediction) {
   cfg.train.epochs = 2;
   cfg.det_features = GetParam();
   engine::Model m;
-  m.cfg.sensors.gray = {720, 360, 360.0, "equirectangular"};
+  m.cfg.sensors.gray = {.width = 720, .height = 360, .hfov_deg = 360.0, .projection = "equirectangular"};
   m.cfg.sensors.depth.height = 16;  // pooled 2x2 to the student's 8x8
   m.cfg.sensors.depth.width = 16;
   m.cfg.sensors.max_detections = 3;

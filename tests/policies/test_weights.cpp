@@ -54,7 +54,7 @@ TEST_F(WeightsFile, RoundTripsExactly) {
   const Weights r = load_weights(path);
   EXPECT_EQ(r.params, w.params);
   EXPECT_EQ(r.stats, w.stats);
-  EXPECT_EQ(r.v_max, w.v_max);
+  EXPECT_EQ(r.output_scale, w.output_scale);
   EXPECT_EQ(engine::write_config(r.config), engine::write_config(w.config));
   EXPECT_FALSE(r.frames);
   const StudentConfig same = testing::tiny_config();

@@ -1,4 +1,4 @@
-#include "dagger/collector.hpp"
+#include "dagger/recorder.hpp"
 
 #include "dagger/mixing.hpp"
 #include "engine/batch.hpp"
@@ -9,7 +9,7 @@
 
 namespace swarmsim::dagger {
 
-void CollectStats::add(const CollectStats& o) {
+void RecordStats::add(const RecordStats& o) {
   episodes += o.episodes;
   successes += o.successes;
   agent_steps += o.agent_steps;
@@ -22,16 +22,16 @@ void CollectStats::add(const CollectStats& o) {
   advance_s += o.advance_s;
 }
 
-Collected collect(const engine::Model& m, const policies::StudentConfig& student_cfg,
-                  Labeller& labeller, policies::Policy* student, const CollectRequest& req) {
+Recorded record_demonstrations(const engine::Model& m, const policies::StudentConfig& student_cfg,
+                               Labeller& labeller, policies::Policy* student, const RecordRequest& req) {
   if (!m.render_frames)
     throw engine::ConfigError("dagger: the model does not render frames (sensors.render: never?)");
   if (req.iteration > 0 && !student)
     throw engine::ConfigError("dagger: iteration " + std::to_string(req.iteration) + " needs a student");
   const int total = static_cast<int>(req.seeds.size());
 
-  Collected out;
-  CollectStats& st = out.stats;
+  Recorded out;
+  RecordStats& st = out.stats;
   policies::ObservationEncoder encode(student_cfg);
   std::vector<std::vector<engine::Vec3>> a_std;
   for (int first = 0; first < total; first += req.parallel_episodes) {

@@ -1,4 +1,4 @@
-// The vectorised DAgger collector (paper Algorithm 1, ARCHITECTURE.md, DAgger): many episodes in
+// The vectorised DAgger recorder (paper Algorithm 1, ARCHITECTURE.md, DAgger): many episodes in
 // lockstep; every tick renders all agents, runs the student as one batch over every agent of
 // every live episode, asks the expert for every agent's plan, executes per the mixing rule and
 // stores (o, a_exp) for every agent-step.
@@ -52,7 +52,7 @@ struct Demo {
   std::vector<std::uint8_t> executed_expert;  // (seq.ticks) 1 = the expert's action was flown
 };
 
-struct CollectStats {
+struct RecordStats {
   int episodes = 0;
   int successes = 0;
   long long agent_steps = 0;      // recorded (o, a_exp) pairs
@@ -63,15 +63,15 @@ struct CollectStats {
   double expert_s = 0;            // s, expert plans (worker pool)
   double record_s = 0;            // s, mixing rule + encoding + storing
   double advance_s = 0;           // s, the tick's dynamics and bookkeeping (contacts, metrics)
-  void add(const CollectStats& o);
+  void add(const RecordStats& o);
 };
 
-struct Collected {
+struct Recorded {
   std::vector<Demo> demos;  // ordered by (episode, agent)
-  CollectStats stats;
+  RecordStats stats;
 };
 
-struct CollectRequest {
+struct RecordRequest {
   std::span<const std::uint64_t> seeds;  // one episode per seed
   int parallel_episodes = 8;             // episodes per lockstep batch
   int iteration = 0;                     // 0: the expert executes everything
@@ -80,7 +80,7 @@ struct CollectRequest {
 };
 
 // `student` may be null only for iteration 0. The model must render (policy_reads_frames).
-Collected collect(const engine::Model& m, const policies::StudentConfig& student_cfg,
-                  Labeller& labeller, policies::Policy* student, const CollectRequest& req);
+Recorded record_demonstrations(const engine::Model& m, const policies::StudentConfig& student_cfg,
+                               Labeller& labeller, policies::Policy* student, const RecordRequest& req);
 
 }  // namespace swarmsim::dagger
