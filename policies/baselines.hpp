@@ -1,5 +1,6 @@
 // Reactive baselines that fly before any learning exists: straight to the goal, and a
-// Reynolds / Vasarhelyi-style flock. Both read privileged positions (of N_i(t) only).
+// Reynolds / Vasarhelyi-style flock. Both read privileged positions: the flock of every drone within
+// fov.range by default, of N_i(t) only with flocking.omnidirectional false.
 #pragma once
 
 #include "engine/config_io.hpp"
