@@ -34,8 +34,8 @@ struct Fixture {
   }
   static engine::Model make_model(int n, const std::string& isa) {
     engine::EngineConfig cfg;
-    cfg.sensors.render = "always";
-    cfg.sensors.isa = isa;
+    cfg.sensors.render = engine::RenderMode::kAlways;
+    cfg.sensors.isa = engine::enum_from_name<engine::Isa>(isa).value();
     engine::Scene scene = scenes::load_scene(std::string(SWARMSIM_SOURCE_DIR) + "/scenes/forest.yaml");
     if (n != static_cast<int>(scene.starts.size())) {
       scene.starts.clear();

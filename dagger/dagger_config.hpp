@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,14 +13,16 @@
 
 namespace swarmsim::dagger {
 
-using engine::Choices;
 using engine::Range;
+
+// switch: Algorithm 1, the student acts when |a_std - a_exp| < xi and no collision is predicted;
+// beta: Ross et al. 2011, the expert acts with probability beta[iteration].
+enum class MixRule { kSwitch, kBeta };
+constexpr std::array<const char*, 2> enum_names(MixRule) { return {"switch", "beta"}; }
 
 // Who executes each agent-step of a collection round.
 struct MixConfig {
-  // switch: Algorithm 1, the student acts when |a_std - a_exp| < xi and no collision is predicted;
-  // beta: Ross et al. 2011, the expert acts with probability beta[iteration].
-  std::string rule = "switch";
+  MixRule rule = MixRule::kSwitch;
   double xi = 0.5;                 // m/s, action gap below which the student's action is executed
   double horizon = 1.5;            // s, look-ahead of the collision prediction
   double margin = 0.3;             // m, added to r_body (obstacles, ground) and 2 r_body (drones)
@@ -27,7 +30,7 @@ struct MixConfig {
   std::vector<double> beta{0.5, 0.25, 0.125};
   template <class V>
   void visit(V& v) {
-    v("rule", rule, Choices{{"switch", "beta"}});
+    v("rule", rule);
     v("xi", xi, Range{0, 100});
     v("horizon", horizon, Range{0, 60});
     v("margin", margin, Range{0, 10});

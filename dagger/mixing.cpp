@@ -36,7 +36,7 @@ bool expert_executes(const MixConfig& mix, double beta, int iteration, const eng
                      const engine::Data& d, int i, const engine::Vec3& a_student,
                      const engine::Vec3& a_expert) {
   if (iteration == 0) return true;
-  if (mix.rule == "beta") {
+  if (mix.rule == MixRule::kBeta) {
     const engine::RngKey key{d.seed, std::uint64_t(i), std::uint64_t(d.step), kBetaStream};
     return engine::uniform(key, std::uint64_t(iteration)) < beta;
   }

@@ -2,6 +2,7 @@
 // Every default is here and nowhere else; the resolved values are written next to results.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -26,6 +27,10 @@ struct SimConfig {
   }
 };
 
+// CVODE's linear multistep family.
+enum class Integration { kAdams, kBdf };
+constexpr std::array<const char*, 2> enum_names(Integration) { return {"adams", "bdf"}; }
+
 // Rigid-body quadrotor and its velocity-mode inner controller (a PX4 / Betaflight stand-in).
 struct QuadConfig {
   double mass = 1.0;                       // kg
@@ -42,7 +47,7 @@ struct QuadConfig {
   double k_rate = 48.0;                    // 1/s, rate damping per unit inertia (damping 0.8)
   double rtol = 1e-6;                      // CVODE relative tolerance
   double atol = 1e-8;                      // CVODE absolute tolerance
-  std::string method = "adams";            // CVODE linear multistep family: adams | bdf
+  Integration method = Integration::kAdams;  // adams (non-stiff, functional iteration) | bdf
   template <class V>
   void visit(V& v) {
     v("mass", mass, Range{0.01, 100});
@@ -59,7 +64,7 @@ struct QuadConfig {
     v("k_rate", k_rate, Range{0.1, 1e3});
     v("rtol", rtol, Range{1e-12, 1e-2});
     v("atol", atol, Range{1e-14, 1e-2});
-    v("method", method, Choices{{"adams", "bdf"}});
+    v("method", method);
   }
 };
 
@@ -96,19 +101,22 @@ struct FovConfig {
   }
 };
 
+// pinhole | cylindrical (columns at equal azimuth steps: wide views up to 360 deg) |
+// equirectangular (rows at equal elevation steps too: 360 x 180 deg sees straight up and down)
+enum class Projection { kPinhole, kCylindrical, kEquirectangular };
+constexpr std::array<const char*, 3> enum_names(Projection) { return {"pinhole", "cylindrical", "equirectangular"}; }
+
 struct CameraConfig {
   int width = 224;          // px
   int height = 224;         // px
   double hfov_deg = 90.0;   // deg, horizontal field of view (pinhole: at most 170)
-  // pinhole | cylindrical (columns at equal azimuth steps: wide views up to 360 deg) |
-  // equirectangular (rows at equal elevation steps too: 360 x 180 deg sees straight up and down)
-  std::string projection = "pinhole";
+  Projection projection = Projection::kPinhole;
   // A full panorama: its first and last columns look in neighbouring directions.
-  bool wraps() const { return projection != "pinhole" && hfov_deg == 360.0; }
+  bool wraps() const { return projection != Projection::kPinhole && hfov_deg == 360.0; }
   // Half-width of the image in u: tan(hfov / 2) for a pinhole, else hfov / 2 in rad (azimuth).
   double half_width() const {
     const double half = 0.5 * hfov_deg * M_PI / 180.0;
-    return projection == "pinhole" ? std::tan(half) : half;
+    return projection == Projection::kPinhole ? std::tan(half) : half;
   }
   double half_height() const { return half_width() * height / width; }  // square pixels
   template <class V>
@@ -116,13 +124,20 @@ struct CameraConfig {
     v("width", width, Range{1, 8192});
     v("height", height, Range{1, 8192});
     v("hfov_deg", hfov_deg, Range{1, 360});
-    v("projection", projection, Choices{{"pinhole", "cylindrical", "equirectangular"}});
+    v("projection", projection);
   }
 };
 
+// auto: render frames only when the policy reads them; always or never force it.
+enum class RenderMode { kAuto, kAlways, kNever };
+constexpr std::array<const char*, 3> enum_names(RenderMode) { return {"auto", "always", "never"}; }
+
+// The Embree ISA pinned for determinism (auto: the widest the CPU has).
+enum class Isa { kAuto, kSse42, kAvx2, kAvx512 };
+constexpr std::array<const char*, 4> enum_names(Isa) { return {"auto", "sse4.2", "avx2", "avx512"}; }
+
 struct SensorConfig {
-  // "auto": render frames only when the policy reads them; "always" or "never" force it.
-  std::string render = "auto";
+  RenderMode render = RenderMode::kAuto;
   // The paper's resolutions (section 3); the shipped experiments detect drones on a panorama.
   CameraConfig gray{.width = 720, .height = 540, .hfov_deg = 90.0};
   CameraConfig depth{.width = 224, .height = 224, .hfov_deg = 90.0};
@@ -134,14 +149,14 @@ struct SensorConfig {
   double ambient = 0.3;           // share of shading that ignores the light
   int max_detections = 8;         // K, boxes per frame
   int min_box_pixels = 4;         // px, smaller components are ignored
-  std::string isa = "auto";       // Embree ISA pinned for determinism: auto | sse4.2 | avx2 | avx512
+  Isa isa = Isa::kAuto;           // Embree ISA: auto | sse4.2 | avx2 | avx512
   // Noise models (off by default).
   double depth_noise = 0.0;         // depth sigma per metre of range (sigma = depth_noise * d)
   double detection_dropout = 0.0;   // probability a detection is dropped
   double box_jitter = 0.0;          // sigma of box jitter, in normalised image units
   template <class V>
   void visit(V& v) {
-    v("render", render, Choices{{"auto", "always", "never"}});
+    v("render", render);
     v("gray", gray);
     v("depth", depth);
     v("max_range", max_range, Range{0.1, 1e4});
@@ -152,7 +167,7 @@ struct SensorConfig {
     v("ambient", ambient, Range{0, 1});
     v("max_detections", max_detections, Range{0, 256});
     v("min_box_pixels", min_box_pixels, Range{1, 1e6});
-    v("isa", isa, Choices{{"auto", "sse4.2", "avx2", "avx512"}});
+    v("isa", isa);
     v("depth_noise", depth_noise, Range{0, 1});
     v("detection_dropout", detection_dropout, Range{0, 1});
     v("box_jitter", box_jitter, Range{0, 1});

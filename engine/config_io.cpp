@@ -86,15 +86,6 @@ void YamlReader::read_scalar(const YAML::Node& node, const std::string& path, st
   v = node.Scalar();
 }
 
-void YamlReader::check_choice(const YAML::Node& node, const std::string& path,
-                              const std::string& value, const Choices& choices) {
-  if (!node.IsDefined() || node.IsNull()) return;
-  if (std::find(choices.names.begin(), choices.names.end(), value) != choices.names.end()) return;
-  std::string list;
-  for (const auto& c : choices.names) list += (list.empty() ? "" : ", ") + c;
-  fail(node, path, "'" + value + "' is not one of: " + list);
-}
-
 YAML::Node load_yaml_file(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw ConfigError(file + ": cannot open file");

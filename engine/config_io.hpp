@@ -28,10 +28,26 @@ struct Range {
   double hi = std::numeric_limits<double>::infinity();
 };
 
-// The allowed spellings of a string field.
-struct Choices {
-  std::vector<std::string> names;
-};
+// A choice field is an enum with its YAML spellings, in enumerator order, declared beside it as
+//   enum class Loss { kL1, kL2 };
+//   constexpr std::array<const char*, 2> enum_names(Loss) { return {"l1", "l2"}; }
+// It reads as one of the spellings (anything else is an error naming them) and writes as one.
+template <class E>
+concept NamedEnum = std::is_enum_v<E> && requires(E e) { enum_names(e)[0]; };
+
+template <NamedEnum E>
+const char* name_of(E e) {
+  return enum_names(e)[static_cast<std::size_t>(e)];
+}
+
+// The enumerator spelled `name`, if any.
+template <NamedEnum E>
+std::optional<E> enum_from_name(const std::string& name) {
+  const auto names = enum_names(E{});
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (name == names[k]) return static_cast<E>(k);
+  return std::nullopt;
+}
 
 namespace detail {
 template <class T>
@@ -66,12 +82,6 @@ class YamlReader {
     if (!child.IsDefined() || child.IsNull()) return;  // keep the default
     read_value(child, join(key), value, range);
   }
-  template <class T>
-  void operator()(const char* key, T& value, const Choices& choices) {
-    (*this)(key, value);
-    check_choice(node_[key], join(key), value, choices);
-  }
-
   // Rejects keys nobody visited; call after visit().
   void finish() const;
 
@@ -97,6 +107,10 @@ class YamlReader {
         read_value(node[i], path + "[" + std::to_string(i) + "]", item, range);
         value.push_back(std::move(item));
       }
+    } else if constexpr (NamedEnum<T>) {
+      std::string name;
+      read_scalar(node, path, name, range);
+      read_enum(node, path, name, value);
     } else if constexpr (detail::is_array<T>::value) {
       if (!node.IsSequence() || node.size() != value.size())
         fail(node, path, "expected a list of " + std::to_string(value.size()) + " numbers");
@@ -117,10 +131,16 @@ class YamlReader {
   void read_scalar(const YAML::Node& node, const std::string& path, std::uint64_t& v, Range r);
   void read_scalar(const YAML::Node& node, const std::string& path, bool& v, Range r);
   void read_scalar(const YAML::Node& node, const std::string& path, std::string& v, Range r);
-  template <class T>
-  void check_choice(const YAML::Node&, const std::string&, const T&, const Choices&) {}
-  void check_choice(const YAML::Node& node, const std::string& path, const std::string& value,
-                    const Choices& choices);
+  template <NamedEnum E>
+  void read_enum(const YAML::Node& node, const std::string& path, const std::string& name, E& value) {
+    if (const auto e = enum_from_name<E>(name)) {
+      value = *e;
+      return;
+    }
+    std::string list;
+    for (const char* n : enum_names(value)) list += (list.empty() ? "" : ", ") + std::string(n);
+    fail(node, path, "'" + name + "' is not one of: " + list);
+  }
 
   YAML::Node node_;
   std::string file_;
@@ -154,6 +174,8 @@ class YamlWriter {
       out_ << (scalar ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
       for (const auto& item : value) write_value(item);
       out_ << YAML::EndSeq;
+    } else if constexpr (NamedEnum<T>) {
+      out_ << name_of(value);
     } else if constexpr (std::is_same_v<T, double>) {
       out_ << YAML::Precision(17) << value;
     } else {

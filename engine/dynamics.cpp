@@ -131,7 +131,7 @@ struct QuadrotorIntegrator::Impl {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     y = check_ptr(N_VNew_Serial(kStateSize, ctx), "N_VNew_Serial");
     pack(QuadState{}, N_VGetArrayPointer(y));
-    const bool bdf = cfg.method == "bdf";
+    const bool bdf = cfg.method == Integration::kBdf;
     cvode = check_ptr(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx), "CVodeCreate");
     check(CVodeInit(cvode, rhs, 0.0, y), "CVodeInit");
     check(CVodeSStolerances(cvode, cfg.rtol, cfg.atol), "CVodeSStolerances");

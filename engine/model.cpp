@@ -14,10 +14,10 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
   if (cfg.quad.thrust_max <= cfg.quad.mass * kGravity)
     throw ConfigError("quad.thrust_max must exceed mass * g (the drone could not hover)");
   for (const auto& [name, cam] : {std::pair{"gray", &cfg.sensors.gray}, std::pair{"depth", &cfg.sensors.depth}})
-    if (cam->projection == "pinhole" && cam->hfov_deg > 170)
+    if (cam->projection == Projection::kPinhole && cam->hfov_deg > 170)
       throw ConfigError(std::string("sensors.") + name + ".hfov_deg: a pinhole camera sees at most 170 deg; " +
                         "wider views need projection: cylindrical");
-    else if (cam->projection == "equirectangular" && cam->hfov_deg * cam->height > 180.0 * cam->width)
+    else if (cam->projection == Projection::kEquirectangular && cam->hfov_deg * cam->height > 180.0 * cam->width)
       throw ConfigError(std::string("sensors.") + name + ".hfov_deg * height / width: an " +
                         "equirectangular camera sees at most 180 deg vertically");
   Model m;
@@ -28,7 +28,7 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
   m.dt_inner = cfg.sim.dt_control / cfg.sim.inner_steps;
   m.cos_half_fov = std::cos(0.5 * cfg.fov.omega_deg * M_PI / 180.0);
   const auto& mode = cfg.sensors.render;
-  m.render_frames = mode == "always" || (mode == "auto" && policy_reads_frames);
+  m.render_frames = mode == RenderMode::kAlways || (mode == RenderMode::kAuto && policy_reads_frames);
   if (m.render_frames) m.render = build_render_world(cfg, m.scene);
   return m;
 }

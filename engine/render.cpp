@@ -14,7 +14,7 @@ namespace swarmsim::engine {
 struct RenderWorld {
   RTCDevice device = nullptr;
   RTCScene statics = nullptr;           // cylinders and boxes: one triangle mesh
-  std::string isa;                      // what the device was pinned to
+  Isa isa = Isa::kAuto;                 // what the device was pinned to
   int packet = 16;                      // lanes per rtcIntersectN
   std::vector<std::uint8_t> tri_gray;   // (triangles) shaded gray of each static triangle
   bool ground = false;                  // the plane z = 0, intersected per ray outside the BVH
@@ -54,31 +54,31 @@ void check(RTCDevice device, const char* what) {
                              std::to_string(static_cast<int>(e)) + ")");
 }
 
-bool cpu_has(const std::string& isa) {
+bool cpu_has(Isa isa) {
   __builtin_cpu_init();
-  if (isa == "avx512")
+  if (isa == Isa::kAvx512)
     return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
            __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512bw") &&
            __builtin_cpu_supports("avx512vl");
-  if (isa == "avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (isa == Isa::kAvx2) return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   return __builtin_cpu_supports("sse4.2");
 }
 
-std::string choose_isa(const std::string& requested) {
-  if (requested != "auto") {
+Isa choose_isa(Isa requested) {
+  if (requested != Isa::kAuto) {
     if (!cpu_has(requested))
-      throw ConfigError("sensors.isa: this CPU does not support '" + requested + "'");
+      throw ConfigError(std::string("sensors.isa: this CPU does not support '") + name_of(requested) + "'");
     return requested;
   }
-  for (const char* isa : {"avx512", "avx2", "sse4.2"})
+  for (Isa isa : {Isa::kAvx512, Isa::kAvx2, Isa::kSse42})
     if (cpu_has(isa)) return isa;
   throw ConfigError("sensors.isa: the CPU has none of avx512, avx2, sse4.2");
 }
 
 // Native packet width and the SIMD frequency level that goes with each ISA (pins the BVH width).
-int packet_width(const std::string& isa) { return isa == "avx512" ? 16 : isa == "avx2" ? 8 : 4; }
-const char* frequency_level(const std::string& isa) {
-  return isa == "avx512" ? "simd512" : isa == "avx2" ? "simd256" : "simd128";
+int packet_width(Isa isa) { return isa == Isa::kAvx512 ? 16 : isa == Isa::kAvx2 ? 8 : 4; }
+const char* frequency_level(Isa isa) {
+  return isa == Isa::kAvx512 ? "simd512" : isa == Isa::kAvx2 ? "simd256" : "simd128";
 }
 
 struct MeshBuilder {
@@ -384,8 +384,8 @@ CameraRays make_camera(const Model& m, const Data& d, int i, const CameraConfig&
   }
   cam.width = c.width;
   cam.height = c.height;
-  cam.equirectangular = c.projection == "equirectangular";
-  cam.cylindrical = c.projection == "cylindrical" || cam.equirectangular;
+  cam.equirectangular = c.projection == Projection::kEquirectangular;
+  cam.cylindrical = c.projection != Projection::kPinhole;
   cam.half_width = static_cast<float>(c.half_width());
   cam.half_height = cam.half_width * static_cast<float>(c.height) / static_cast<float>(c.width);
   cam.du = 2.0f * cam.half_width / static_cast<float>(c.width);
@@ -425,7 +425,7 @@ std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, c
   w->packet = packet_width(w->isa);
   // One build thread: builds are small and their result must not depend on scheduling.
   const std::string config =
-      "isa=" + w->isa + ",frequency_level=" + frequency_level(w->isa) + ",threads=1";
+      std::string("isa=") + name_of(w->isa) + ",frequency_level=" + frequency_level(w->isa) + ",threads=1";
   w->device = rtcNewDevice(config.c_str());
   if (!w->device) throw std::runtime_error("embree: rtcNewDevice(\"" + config + "\") failed");
   w->sky_gray = quantise(s.sky);
@@ -477,7 +477,7 @@ std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, c
   return w;
 }
 
-std::string render_isa(const RenderWorld& world) { return world.isa; }
+std::string render_isa(const RenderWorld& world) { return name_of(world.isa); }
 std::uint8_t render_drone_gray(const RenderWorld& world) { return world.drone_gray; }
 int render_packet_width(const RenderWorld& world) { return world.packet; }
 
@@ -496,7 +496,8 @@ void move_drones(const Model& m, Data& d) {
 }
 
 Vec3 image_direction(const CameraConfig& c, double x, double y) {
-  const bool cylindrical = c.projection != "pinhole", equirectangular = c.projection == "equirectangular";
+  const bool cylindrical = c.projection != Projection::kPinhole,
+             equirectangular = c.projection == Projection::kEquirectangular;
   const double u = (2.0 * x - 1.0) * c.half_width(), v = (1.0 - 2.0 * y) * c.half_height();
   const double col_f = cylindrical ? std::cos(u) : 1.0, col_r = cylindrical ? std::sin(u) : u;
   const double scale = equirectangular ? std::cos(v) : 1.0, up = equirectangular ? std::sin(v) : v;

@@ -12,7 +12,7 @@ namespace swarmsim::experiments {
 
 engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool force_render) {
   engine::EngineConfig cfg = e.engine;
-  if (force_render) cfg.sensors.render = "always";
+  if (force_render) cfg.sensors.render = engine::RenderMode::kAlways;
   return engine::compile(cfg, e.scene, policy_reads_frames);
 }
 

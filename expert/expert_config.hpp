@@ -2,14 +2,20 @@
 // paper eq. (10), the Ipopt options and the worker pool. Every default is here and nowhere else.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "engine/config_io.hpp"
 
 namespace swarmsim::expert {
 
-using engine::Choices;
 using engine::Range;
+
+enum class MuStrategy { kMonotone, kAdaptive };  // Ipopt's barrier parameter update
+constexpr std::array<const char*, 2> enum_names(MuStrategy) { return {"monotone", "adaptive"}; }
+// fov: N_i(t) of eq. (1), the paper's; range: every drone within fov.range (privileged).
+enum class NeighbourSet { kFov, kRange };
+constexpr std::array<const char*, 2> enum_names(NeighbourSet) { return {"fov", "range"}; }
 
 // Options handed to Ipopt verbatim (names follow Ipopt's option names).
 struct IpoptConfig {
@@ -27,7 +33,7 @@ struct IpoptConfig {
   double mu_init = 2e-4;
   double bound_push = 1e-6;           // keep the warm start close to its bounds
   double bound_frac = 1e-6;
-  std::string mu_strategy = "monotone";  // monotone | adaptive
+  MuStrategy mu_strategy = MuStrategy::kMonotone;  // monotone | adaptive
   // Start from the previous plan's multipliers shifted by a stage (Ipopt's warm_start_init_point,
   // with bound_push / bound_frac also for the warm start's slacks): fewer iterations.
   bool warm_start_duals = true;
@@ -59,7 +65,7 @@ struct IpoptConfig {
     v("mu_init", mu_init, Range{1e-12, 1e3});
     v("bound_push", bound_push, Range{1e-12, 1});
     v("bound_frac", bound_frac, Range{1e-12, 0.5});
-    v("mu_strategy", mu_strategy, Choices{{"monotone", "adaptive"}});
+    v("mu_strategy", mu_strategy);
     v("warm_start_duals", warm_start_duals);
     v("warm_start_mult_bound_push", warm_start_mult_bound_push, Range{1e-12, 1});
     v("retry", retry);
@@ -102,11 +108,11 @@ struct ExpertConfig {
   // Drones that get eq. (8) rows: "fov" = N_i(t) only (the paper); "range" = every drone within
   // fov.range, privileged. With a camera-sized sector, drones side by side never see each other
   // and only privileged safety keeps the teacher from flying into them.
-  std::string safety_neighbours = "range";
+  NeighbourSet safety_neighbours = NeighbourSet::kRange;
   // Drones in the separation cost (eq. 4): "fov" = N_i(t) (the paper); "range" = every drone of the
   // safety set. With "fov" a neighbour beside or behind was kept off only by its safety rows,
   // which switch on at d_agent_safety: labels students could not imitate (they see all around).
-  std::string separation_neighbours = "range";
+  NeighbourSet separation_neighbours = NeighbourSet::kRange;
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
@@ -140,8 +146,8 @@ struct ExpertConfig {
     v("d_obs_safety", d_obs_safety, Range{0, 100});
     v("agent_penalty", agent_penalty, Range{0, 1e9});
     v("obstacle_penalty", obstacle_penalty, Range{0, 1e9});
-    v("safety_neighbours", safety_neighbours, Choices{{"fov", "range"}});
-    v("separation_neighbours", separation_neighbours, Choices{{"fov", "range"}});
+    v("safety_neighbours", safety_neighbours);
+    v("separation_neighbours", separation_neighbours);
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});

@@ -74,7 +74,7 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   // N_i(t), or every flying drone within R; the nearest first (ties by id: both lists ascend).
   const auto fov_begin = d.nb_index.begin() + d.nb_offset[i], fov_end = d.nb_index.begin() + d.nb_offset[i + 1];
   std::vector<int> nb;
-  if (cfg.safety_neighbours == "range") {
+  if (cfg.safety_neighbours == NeighbourSet::kRange) {
     for (int j = 0; j < d.n; ++j)
       if (j != i && !d.crashed[j] && (d.pos[j] - pr.p0).norm() <= m.cfg.fov.range) nb.push_back(j);
   } else {
@@ -84,7 +84,7 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
     return (d.pos[a] - pr.p0).squaredNorm() < (d.pos[b] - pr.p0).squaredNorm();
   });
   if (static_cast<int>(nb.size()) > cfg.max_neighbours) nb.resize(cfg.max_neighbours);
-  const bool separate_all = cfg.separation_neighbours == "range";
+  const bool separate_all = cfg.separation_neighbours == NeighbourSet::kRange;
   for (int j : nb)
     pr.neighbours.push_back({d.pos[j], d.vel[j], separate_all || std::binary_search(fov_begin, fov_end, j)});
   if (!m.obstacles.empty() && cfg.max_obstacles > 0) {

@@ -453,7 +453,7 @@ struct NmpcSolver::App {
 namespace {
 
 Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(
-    const IpoptConfig& c, const std::string& mu_strategy,
+    const IpoptConfig& c, MuStrategy mu_strategy,
     const std::vector<std::pair<std::string, std::string>>& extra_options) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   Ipopt::OptionsList& o = *app->Options();
@@ -478,7 +478,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(
   for (const char* k : {"warm_start_bound_frac", "warm_start_slack_bound_frac"})
     o.SetNumericValue(k, c.bound_frac);
   o.SetNumericValue("warm_start_mult_bound_push", c.warm_start_mult_bound_push);
-  o.SetStringValue("mu_strategy", mu_strategy);
+  o.SetStringValue("mu_strategy", engine::name_of(mu_strategy));
   o.SetStringValue("least_square_init_duals", "no");
   o.SetIntegerValue("min_refinement_steps", c.min_refinement_steps);
   for (const auto& [k, v] : extra_options) {
@@ -514,7 +514,7 @@ NmpcSolver::NmpcSolver(const ExpertConfig& cfg,
                        std::vector<std::pair<std::string, std::string>> extra_options)
     : cfg_(cfg), app_(std::make_unique<App>()) {
   app_->ipopt = make_ipopt(cfg.ipopt, cfg.ipopt.mu_strategy, extra_options);
-  if (cfg.ipopt.retry) app_->retry = make_ipopt(cfg.ipopt, "adaptive", extra_options);
+  if (cfg.ipopt.retry) app_->retry = make_ipopt(cfg.ipopt, MuStrategy::kAdaptive, extra_options);
 }
 
 NmpcSolver::~NmpcSolver() = default;

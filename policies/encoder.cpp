@@ -18,7 +18,7 @@ InputTick ObservationEncoder::operator()(const engine::Model& m, const engine::D
 }
 
 BoxFeatures::BoxFeatures(const StudentConfig& cfg, const engine::CameraConfig* gray)
-    : bearing_(cfg.det_features == "bearing") {
+    : bearing_(cfg.det_features == DetFeatures::kBearing) {
   if (!bearing_) return;
   if (!gray)
     throw engine::ConfigError("student.det_features: bearing needs the gray camera the boxes were "
@@ -43,7 +43,7 @@ void pool_depth(const float* raw, int height, int width, const StudentConfig& cf
     throw engine::ConfigError("student: depth frame " + std::to_string(width) + "x" +
                               std::to_string(height) + " is smaller than student.depth_width x "
                               "depth_height " + std::to_string(ow) + "x" + std::to_string(oh));
-  const bool use_min = cfg.depth_pool == "min";
+  const bool use_min = cfg.depth_pool == DepthPool::kMin;
   for (int i = 0; i < oh; ++i) {
     const int y0 = i * height / oh, y1 = (i + 1) * height / oh;
     for (int j = 0; j < ow; ++j) {

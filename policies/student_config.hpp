@@ -2,6 +2,7 @@
 // ARCHITECTURE.md, Student) and how it is trained. Every default of the student lives here.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -10,14 +11,24 @@
 
 namespace swarmsim::policies {
 
-using engine::Choices;
 using engine::Range;
+
+enum class Loss { kL1, kL2 };
+constexpr std::array<const char*, 2> enum_names(Loss) { return {"l1", "l2"}; }
+enum class LrSchedule { kConstant, kCosine, kStep };
+constexpr std::array<const char*, 3> enum_names(LrSchedule) { return {"constant", "cosine", "step"}; }
+enum class DepthPool { kMin, kMean };
+constexpr std::array<const char*, 2> enum_names(DepthPool) { return {"min", "mean"}; }
+enum class DetFeatures { kBox, kBearing };
+constexpr std::array<const char*, 2> enum_names(DetFeatures) { return {"box", "bearing"}; }
+enum class DetPool { kMean, kSum, kMax };
+constexpr std::array<const char*, 3> enum_names(DetPool) { return {"mean", "sum", "max"}; }
 
 // Adam on the loss of eq. (11); see policies/nn/trainer.hpp.
 struct TrainConfig {
-  std::string loss = "l1";          // l1: sum |a_exp - a|; l2: sum (a_exp - a)^2, per agent-step
+  Loss loss = Loss::kL1;            // l1: sum |a_exp - a|; l2: sum (a_exp - a)^2, per agent-step
   double lr = 1e-3;                 // Adam step size at the start of the schedule
-  std::string lr_schedule = "cosine";  // constant | cosine (to lr_min over `epochs`) | step
+  LrSchedule lr_schedule = LrSchedule::kCosine;  // constant | cosine (to lr_min over `epochs`) | step
   double lr_min = 1e-5;             // floor of the cosine schedule
   double lr_step_gamma = 0.5;       // step schedule: lr *= gamma every lr_step_epochs
   int lr_step_epochs = 10;
@@ -38,9 +49,9 @@ struct TrainConfig {
   std::uint64_t seed = 1;           // keys dropout masks and minibatch order
   template <class V>
   void visit(V& v) {
-    v("loss", loss, Choices{{"l1", "l2"}});
+    v("loss", loss);
     v("lr", lr, Range{1e-8, 1});
-    v("lr_schedule", lr_schedule, Choices{{"constant", "cosine", "step"}});
+    v("lr_schedule", lr_schedule);
     v("lr_min", lr_min, Range{0, 1});
     v("lr_step_gamma", lr_step_gamma, Range{1e-3, 1});
     v("lr_step_epochs", lr_step_epochs, Range{1, 1e6});
@@ -65,13 +76,13 @@ struct TrainConfig {
 struct StudentConfig {
   int depth_height = 32;            // px, depth frame after pooling (the raw frame is pooled down)
   int depth_width = 32;             // px
-  std::string depth_pool = "min";   // min keeps the nearest obstacle of a block; mean averages
+  DepthPool depth_pool = DepthPool::kMin;  // min keeps the nearest obstacle of a block; mean averages
   double leaky_slope = 0.01;        // LeakyReLU negative slope in the branches and the head
   // box: the detector's [x, y, size_x, size_y]; bearing: the box centre's unit direction and its
   // angular extent, continuous across a panorama's seam (x jumps from 1 to 0 right behind).
-  std::string det_features = "box";
+  DetFeatures det_features = DetFeatures::kBox;
   std::vector<int> det_layers{32, 64, 128, 128};  // per-box shared layers
-  std::string det_pool = "mean";    // mean | sum | max of the per-box features over a frame's boxes
+  DetPool det_pool = DetPool::kMean;  // mean | sum | max of the per-box features over a frame's boxes
   int det_fc = 128;                 // detection branch output features
   int depth_stem = 16;              // channels of the 3x3 stride-2 stem convolution
   std::vector<int> depth_blocks{32, 32};  // depthwise-separable blocks (3x3 dw stride 2 + 1x1 pw)
@@ -91,11 +102,11 @@ struct StudentConfig {
   void visit(V& v) {
     v("depth_height", depth_height, Range{8, 1024});
     v("depth_width", depth_width, Range{8, 1024});
-    v("depth_pool", depth_pool, Choices{{"min", "mean"}});
+    v("depth_pool", depth_pool);
     v("leaky_slope", leaky_slope, Range{0, 1});
-    v("det_features", det_features, Choices{{"box", "bearing"}});
+    v("det_features", det_features);
     v("det_layers", det_layers, Range{1, 4096});
-    v("det_pool", det_pool, Choices{{"mean", "sum", "max"}});
+    v("det_pool", det_pool);
     v("det_fc", det_fc, Range{1, 4096});
     v("depth_stem", depth_stem, Range{1, 1024});
     v("depth_blocks", depth_blocks, Range{1, 1024});

@@ -154,7 +154,7 @@ void save_weights(const std::string& path, const Weights& w) {
   if (stats.size() != stats_floats(w.config))
     throw engine::ConfigError(path + ": refusing to save input statistics of " +
                               std::to_string(w.stats.box_mean.size()) + " box features for student.det_features " +
-                              w.config.det_features);
+                              engine::name_of(w.config.det_features));
   put_floats(out, stats.data(), stats.size());
   put(out, std::uint64_t(w.params.size()));
   put_floats(out, w.params.data(), w.params.size());

@@ -69,7 +69,7 @@ Network::Network(const StudentConfig& cfg, double output_scale) : cfg_(cfg), out
   auto linear_init = [&](const Linear& l, double gain) { add_init(l.w, l.fan_in() * l.out, l.fan_in(), gain); };
 
   det_ = make_mlp(box_features(cfg), cfg.det_layers, a);
-  det_pool_ = cfg.det_pool == "sum" ? Pool::kSum : cfg.det_pool == "max" ? Pool::kMax : Pool::kMean;
+  det_pool_ = cfg.det_pool == DetPool::kSum ? Pool::kSum : cfg.det_pool == DetPool::kMax ? Pool::kMax : Pool::kMean;
   det_fc_ = Linear(det_.empty() ? box_features(cfg) : det_.back().out, cfg.det_fc, a);
 
   depth_in_ = {1, cfg.depth_height, cfg.depth_width};

@@ -22,7 +22,7 @@ namespace swarmsim::policies::nn {
 inline constexpr int kBearingFeatures = 5;  // direction (3) and extent (2) of a box
 // Features per box the detection branch reads (student.det_features).
 inline int box_features(const StudentConfig& cfg) {
-  return cfg.det_features == "bearing" ? kBearingFeatures : engine::kBoxSize;
+  return cfg.det_features == DetFeatures::kBearing ? kBearingFeatures : engine::kBoxSize;
 }
 inline constexpr int kActionSize = 3;
 

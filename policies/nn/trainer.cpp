@@ -21,9 +21,9 @@ std::vector<float> init_params(const nn::Network& net, std::uint64_t seed) {
 }
 
 double learning_rate(const TrainConfig& c, int epoch) {
-  if (c.lr_schedule == "cosine")
+  if (c.lr_schedule == LrSchedule::kCosine)
     return c.lr_min + 0.5 * (c.lr - c.lr_min) * (1 + std::cos(M_PI * epoch / c.epochs));
-  if (c.lr_schedule == "step") return c.lr * std::pow(c.lr_step_gamma, epoch / c.lr_step_epochs);
+  if (c.lr_schedule == LrSchedule::kStep) return c.lr * std::pow(c.lr_step_gamma, epoch / c.lr_step_epochs);
   return c.lr;
 }
 
@@ -102,7 +102,7 @@ double Trainer::task_loss(std::span<const Sequence> data, std::span<const Chunk>
   nn::Batch<float> b;
   make_batch(data, task, train, epoch, b);
   net_.forward(w_.params.data(), b, tape);
-  const bool l1 = w_.config.train.loss == "l1";
+  const bool l1 = w_.config.train.loss == Loss::kL1;
   nn::Mat<float> dout = nn::Mat<float>::Zero(nn::kActionSize, tape.out.cols());
   double loss = 0;
   const int S = b.sequences;

@@ -62,7 +62,7 @@ TEST(Mixing, BetaRuleDrawsTheExpertWithProbabilityBeta) {
   const engine::Model m = small_model();
   engine::Data d = engine::make_data(m, 7);
   MixConfig mix;
-  mix.rule = "beta";
+  mix.rule = MixRule::kBeta;
   const Vec3 a(1, 0, 0);  // identical actions: only the coin decides
   for (double beta : {0.0, 0.3, 1.0}) {
     int expert = 0;

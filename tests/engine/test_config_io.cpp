@@ -57,12 +57,12 @@ TEST(ConfigIo, OverridesCreateNestedKeysAndWin) {
 TEST(ConfigIo, WrittenConfigReadsBackIdentically) {
   EngineConfig cfg;
   cfg.limits.v_max = 1.0 / 3.0;
-  cfg.quad.method = "bdf";
+  cfg.quad.method = Integration::kBdf;
   cfg.fov.omega_deg = 97.25;
   const auto text = write_config(cfg);
   const auto back = read_config<EngineConfig>(YAML::Load(text), "round");
   EXPECT_EQ(back.limits.v_max, cfg.limits.v_max);  // 17 digits survive exactly
-  EXPECT_EQ(back.quad.method, "bdf");
+  EXPECT_EQ(back.quad.method, Integration::kBdf);
   EXPECT_EQ(back.fov.omega_deg, 97.25);
   EXPECT_EQ(write_config(back), text);
 }

@@ -85,7 +85,7 @@ struct ErrorBudget {
 int tick_of(double t) { return static_cast<int>(std::lround(t / kTick)); }
 
 TEST(Integrator, FreeFallMatchesClosedForm) {
-  for (const char* method : {"adams", "bdf"}) {
+  for (Integration method : {Integration::kAdams, Integration::kBdf}) {
     QuadConfig cfg;
     cfg.drag = 0.0;
     cfg.method = method;
@@ -99,7 +99,7 @@ TEST(Integrator, FreeFallMatchesClosedForm) {
       budget.check(tick_of(t), x.v.z(), -kGravity * t, kGravity * t);
       budget.check(tick_of(t), x.p.head<2>().norm(), 0.0, 0.0);
     });
-    EXPECT_LT(budget.worst, 1.0) << method;
+    EXPECT_LT(budget.worst, 1.0) << name_of(method);
   }
 }
 

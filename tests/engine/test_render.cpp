@@ -20,7 +20,7 @@ namespace {
 // A scene with `n` drones in a row at 5 m altitude and small frames (tests stay fast).
 EngineConfig small_config() {
   EngineConfig cfg;
-  cfg.sensors.render = "always";
+  cfg.sensors.render = RenderMode::kAlways;
   cfg.sensors.gray = {.width = 320, .height = 240, .hfov_deg = 90.0};
   cfg.sensors.depth = {.width = 96, .height = 96, .hfov_deg = 90.0};
   cfg.sim.start_jitter = 0.0;
@@ -61,10 +61,12 @@ class RenderProjection : public ::testing::TestWithParam<CameraConfig> {};
 // The pinhole depth camera, a 240 deg cylindrical one whose side columns look backwards, and a
 // full-sphere equirectangular one whose bottom rows look straight down.
 INSTANTIATE_TEST_SUITE_P(Render, RenderProjection,
-                         ::testing::Values(CameraConfig{.width = 96, .height = 96, .hfov_deg = 90.0, .projection = "pinhole"},
-                                           CameraConfig{.width = 192, .height = 96, .hfov_deg = 240.0, .projection = "cylindrical"},
-                                           CameraConfig{.width = 384, .height = 192, .hfov_deg = 360.0, .projection = "equirectangular"}),
-                         [](const auto& info) { return info.param.projection; });
+                         ::testing::Values(CameraConfig{.width = 96, .height = 96, .hfov_deg = 90.0},
+                                           CameraConfig{.width = 192, .height = 96, .hfov_deg = 240.0,
+                                                        .projection = Projection::kCylindrical},
+                                           CameraConfig{.width = 384, .height = 192, .hfov_deg = 360.0,
+                                                        .projection = Projection::kEquirectangular}),
+                         [](const auto& info) { return std::string(name_of(info.param.projection)); });
 
 TEST_P(RenderProjection, DepthMatchesRayPlane) {
   EngineConfig cfg = small_config();
@@ -181,7 +183,7 @@ TEST(Render, DroneInFrontAppearsAtItsProjectionAndIsDetected) {
 // spans 2 asin(r / rho) in azimuth and 2 r / rho in v.
 TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
   EngineConfig cfg = small_config();
-  cfg.sensors.gray = {.width = 480, .height = 240, .hfov_deg = 240.0, .projection = "cylindrical"};
+  cfg.sensors.gray = {.width = 480, .height = 240, .hfov_deg = 240.0, .projection = Projection::kCylindrical};
   const Model m = compile(cfg, row_scene(2), true);
   Data d = make_data(m, 1);
   d.pos[1] = {0.1, 3.0, 5.6};  // left of the camera, which looks along +x
@@ -208,7 +210,7 @@ TEST(Render, CylindricalCameraSeesADroneBesideItAtItsAzimuth) {
 // detector joins the two halves into one box centred on the seam, as wide as the drone.
 TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
   EngineConfig cfg = small_config();
-  cfg.sensors.gray = {.width = 360, .height = 120, .hfov_deg = 360.0, .projection = "cylindrical"};
+  cfg.sensors.gray = {.width = 360, .height = 120, .hfov_deg = 360.0, .projection = Projection::kCylindrical};
   const Model m = compile(cfg, row_scene(2), true);
   Data d = make_data(m, 1);
   d.pos[1] = {-3.0, 0.0, 5.0};
@@ -243,8 +245,8 @@ TEST(Render, PanoramaWrapsADroneBehindAroundTheSeam) {
 // 2 asin(r / d) tall and, like the sphere's silhouette, 2 asin(r / rho) wide in azimuth.
 TEST(Render, EquirectangularPanoramaSeesADroneStraightBelow) {
   EngineConfig cfg = small_config();
-  for (const CameraConfig& gray : {CameraConfig{.width = 360, .height = 120, .hfov_deg = 360.0, .projection = "cylindrical"},
-                                   CameraConfig{.width = 360, .height = 180, .hfov_deg = 360.0, .projection = "equirectangular"}}) {
+  for (const CameraConfig& gray : {CameraConfig{.width = 360, .height = 120, .hfov_deg = 360.0, .projection = Projection::kCylindrical},
+                                   CameraConfig{.width = 360, .height = 180, .hfov_deg = 360.0, .projection = Projection::kEquirectangular}}) {
     cfg.sensors.gray = gray;
     const Model m = compile(cfg, row_scene(2), true);
     Data d = make_data(m, 1);
@@ -252,7 +254,7 @@ TEST(Render, EquirectangularPanoramaSeesADroneStraightBelow) {
     place(m, d, 0, {0.0, 0.0, 5.0});
     render_agent(m, d, 0);
     detect_agent(m, d, 0);
-    if (gray.projection == "cylindrical") {
+    if (gray.projection == Projection::kCylindrical) {
       EXPECT_EQ(d.detection_count[0], 0);
       continue;
     }
@@ -272,7 +274,7 @@ TEST(Render, EquirectangularPanoramaSeesADroneStraightBelow) {
 
 TEST(Render, EquirectangularTallerThan180DegIsAConfigError) {
   EngineConfig cfg = small_config();
-  cfg.sensors.gray = {.width = 360, .height = 181, .hfov_deg = 360.0, .projection = "equirectangular"};
+  cfg.sensors.gray = {.width = 360, .height = 181, .hfov_deg = 360.0, .projection = Projection::kEquirectangular};
   EXPECT_THROW(compile(cfg, row_scene(1), true), ConfigError);
 }
 
@@ -280,7 +282,7 @@ TEST(Render, PinholeWiderThan170DegIsAConfigError) {
   EngineConfig cfg = small_config();
   cfg.sensors.gray.hfov_deg = 200;
   EXPECT_THROW(compile(cfg, row_scene(1), true), ConfigError);
-  cfg.sensors.gray.projection = "cylindrical";
+  cfg.sensors.gray.projection = Projection::kCylindrical;
   EXPECT_NO_THROW(compile(cfg, row_scene(1), true));
 }
 
@@ -373,14 +375,14 @@ TEST(Render, IsaIsPinnedAndNamed) {
   const std::string isa = render_isa(*m.render);
   EXPECT_TRUE(isa == "avx512" || isa == "avx2" || isa == "sse4.2") << isa;
   EngineConfig cfg = small_config();
-  cfg.sensors.isa = "sse4.2";
+  cfg.sensors.isa = Isa::kSse42;
   const Model m4 = compile(cfg, row_scene(1), true);
   EXPECT_EQ(render_isa(*m4.render), "sse4.2");
   EXPECT_EQ(render_packet_width(*m4.render), 4);
 }
 
 // Frames of a few ticks of the forest, hashed; the swarm flies towards its first waypoint.
-std::string forest_frame_digest(int threads, const std::string& isa = "auto") {
+std::string forest_frame_digest(int threads, Isa isa = Isa::kAuto) {
   EngineConfig cfg = small_config();
   cfg.sensors.isa = isa;
   const Scene scene = scenes::load_scene(std::string(SWARMSIM_SOURCE_DIR) + "/scenes/forest.yaml");
@@ -421,7 +423,7 @@ namespace {
 // towards its first target for 3 s; every agent's frame of every tick is scored.
 TEST(Render, DetectorPrecisionAndRecallOnForest) {
   EngineConfig cfg;
-  cfg.sensors.render = "always";
+  cfg.sensors.render = RenderMode::kAlways;
   const Scene scene = scenes::load_scene(std::string(SWARMSIM_SOURCE_DIR) + "/scenes/forest.yaml");
   const Model m = compile(cfg, scene, true);
   Data d = make_data(m, 5);

@@ -58,8 +58,8 @@ TEST(ExpertPolicy, SafetyNeighboursAreTheDronesInRangeOrInTheSector) {
   engine::Data d = engine::make_data(m, 3);
   engine::observe(m, d);
   ExpertConfig range, fov;
-  fov.safety_neighbours = "fov";
-  range.separation_neighbours = fov.separation_neighbours = "fov";  // `seen` marks N_i(t)
+  fov.safety_neighbours = NeighbourSet::kFov;
+  range.separation_neighbours = fov.separation_neighbours = NeighbourSet::kFov;  // `seen` marks N_i(t)
   int unseen = 0;
   for (int i = 0; i < d.n; ++i) {
     const int in_sector = d.nb_offset[i + 1] - d.nb_offset[i];
@@ -89,7 +89,7 @@ TEST(ExpertPolicy, SeparationOverRangeSeparatesFromEverySafetyNeighbour) {
   engine::Data d = engine::make_data(m, 3);
   engine::observe(m, d);
   ExpertConfig sector, all;
-  sector.separation_neighbours = "fov";
+  sector.separation_neighbours = NeighbourSet::kFov;
   int unseen = 0;
   for (int i = 0; i < d.n; ++i) {
     const Problem a = make_problem(sector, m, d, i, WarmStart{});

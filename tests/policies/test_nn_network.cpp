@@ -48,7 +48,7 @@ TEST(NnNetwork, DefaultArchitecture) {
   EXPECT_GT(net.macs_per_step(8), net.macs_per_step(0));
 }
 
-class NnNetworkPool : public ::testing::TestWithParam<const char*> {};
+class NnNetworkPool : public ::testing::TestWithParam<DetPool> {};
 
 TEST_P(NnNetworkPool, GradientMatchesFiniteDifferences) {
   StudentConfig cfg = tiny_config();
@@ -90,7 +90,7 @@ TEST_P(NnNetworkPool, GradientMatchesFiniteDifferences) {
   EXPECT_GT(nonzero, 100);
 }
 
-INSTANTIATE_TEST_SUITE_P(NnNetwork, NnNetworkPool, ::testing::Values("mean", "sum", "max"));
+INSTANTIATE_TEST_SUITE_P(NnNetwork, NnNetworkPool, ::testing::Values(DetPool::kMean, DetPool::kSum, DetPool::kMax));
 
 TEST(NnNetwork, StepByStepEqualsWholeSequence) {
   const StudentConfig cfg;

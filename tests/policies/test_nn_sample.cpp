@@ -18,7 +18,7 @@ namespace {
 
 StudentConfig bearing_config() {
   StudentConfig c;
-  c.det_features = "bearing";
+  c.det_features = DetFeatures::kBearing;
   return c;
 }
 
@@ -27,8 +27,8 @@ engine::Vec3 renderer_ray(const engine::CameraConfig& c, int px, int py) {
   engine::CameraRays r;
   r.width = c.width;
   r.height = c.height;
-  r.equirectangular = c.projection == "equirectangular";
-  r.cylindrical = c.projection != "pinhole";
+  r.equirectangular = c.projection == engine::Projection::kEquirectangular;
+  r.cylindrical = c.projection != engine::Projection::kPinhole;
   r.half_width = float(c.half_width());
   r.half_height = r.half_width * float(c.height) / float(c.width);
   r.du = 2 * r.half_width / float(c.width);
@@ -47,9 +47,9 @@ TEST(BoxFeatures, BoxPassesTheDetectorNumbersThrough) {
 }
 
 TEST(BoxFeatures, BearingIsTheRendererRayThroughTheBoxCentre) {
-  for (const engine::CameraConfig& cam : {engine::CameraConfig{.width = 224, .height = 160, .hfov_deg = 90.0, .projection = "pinhole"},
-                                         engine::CameraConfig{.width = 480, .height = 160, .hfov_deg = 240.0, .projection = "cylindrical"},
-                                         engine::CameraConfig{.width = 720, .height = 360, .hfov_deg = 360.0, .projection = "equirectangular"}}) {
+  for (const engine::CameraConfig& cam : {engine::CameraConfig{.width = 224, .height = 160, .hfov_deg = 90.0, .projection = engine::Projection::kPinhole},
+                                         engine::CameraConfig{.width = 480, .height = 160, .hfov_deg = 240.0, .projection = engine::Projection::kCylindrical},
+                                         engine::CameraConfig{.width = 720, .height = 360, .hfov_deg = 360.0, .projection = engine::Projection::kEquirectangular}}) {
     const BoxFeatures f(bearing_config(), &cam);
     ASSERT_EQ(f.size(), 5);
     for (const auto& [px, py] : {std::pair{0, 0}, {cam.width / 2, cam.height / 2}, {cam.width - 1, 17},
@@ -58,13 +58,13 @@ TEST(BoxFeatures, BearingIsTheRendererRayThroughTheBoxCentre) {
       float out[5];
       f.encode(box, out);
       const engine::Vec3 want = renderer_ray(cam, px, py);
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(out[k], want[k], 1e-5) << cam.projection << " px " << px << " py " << py;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(out[k], want[k], 1e-5) << engine::name_of(cam.projection) << " px " << px << " py " << py;
     }
   }
 }
 
 TEST(BoxFeatures, BearingExtentIsInImageUnitsOfAngle) {
-  const engine::CameraConfig pano{720, 360, 360.0, "equirectangular"};
+  const engine::CameraConfig pano{.width = 720, .height = 360, .hfov_deg = 360.0, .projection = engine::Projection::kEquirectangular};
   const BoxFeatures f(bearing_config(), &pano);
   const float box[4] = {0.5f, 0.5f, 0.1f, 0.2f};
   float out[5];
@@ -77,7 +77,7 @@ TEST(BoxFeatures, BearingExtentIsInImageUnitsOfAngle) {
 // A drone right behind sits at x = 0 or x = 1 of the panorama: as a box its x jumps by 1 when it
 // drifts across the seam, as a bearing nothing does.
 TEST(BoxFeatures, BearingIsContinuousAcrossThePanoramaSeam) {
-  const engine::CameraConfig pano{720, 360, 360.0, "equirectangular"};
+  const engine::CameraConfig pano{.width = 720, .height = 360, .hfov_deg = 360.0, .projection = engine::Projection::kEquirectangular};
   const BoxFeatures f(bearing_config(), &pano);
   const float left[4] = {0.001f, 0.5f, 0.05f, 0.05f}, right[4] = {0.999f, 0.5f, 0.05f, 0.05f};
   float a[5], b[5];
@@ -119,9 +119,9 @@ TEST(MirrorObservation, TwiceIsTheIdentity) {
 // mirror_observation of the original's, as the experiments' cameras render them.
 TEST(MirrorObservation, IsWhatTheDroneSeesInTheMirroredWorld) {
   engine::EngineConfig cfg;
-  cfg.sensors.render = "always";
-  cfg.sensors.gray = {.width = 360, .height = 180, .hfov_deg = 360.0, .projection = "equirectangular"};
-  cfg.sensors.depth = {.width = 112, .height = 112, .hfov_deg = 90.0, .projection = "pinhole"};
+  cfg.sensors.render = engine::RenderMode::kAlways;
+  cfg.sensors.gray = {.width = 360, .height = 180, .hfov_deg = 360.0, .projection = engine::Projection::kEquirectangular};
+  cfg.sensors.depth = {.width = 112, .height = 112, .hfov_deg = 90.0, .projection = engine::Projection::kPinhole};
   cfg.sensors.mount_pitch_deg = 10.0;
   cfg.sim.start_jitter = 0.0;
   StudentConfig student;

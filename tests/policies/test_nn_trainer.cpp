@@ -29,7 +29,7 @@ TEST(NnTrainer, FitsALinearPolicy) {
   cfg.head_layers = {32};
   cfg.dropout = 0;
   cfg.tcn_kernel = 1;  // a one-tick window: no past ticks to find spurious patterns in
-  cfg.train.loss = "l1";
+  cfg.train.loss = Loss::kL1;
   cfg.train.lr = 4e-2;
   cfg.train.epochs = 60;
   cfg.train.patience = 60;
@@ -137,7 +137,7 @@ TEST(NnTrainer, ChunkedTrainingSeesWholeWindows) {
   // loss of whole sequences evaluated at once.
   StudentConfig cfg = tiny_config();
   cfg.train.chunk_ticks = 7;
-  cfg.train.loss = "l1";
+  cfg.train.loss = Loss::kL1;
   const auto data = dataset(cfg, 3, 30, 50);
   const Trainer t(cfg, 2.0);
   double whole = 0;

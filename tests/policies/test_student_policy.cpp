@@ -33,14 +33,14 @@ void feed_tick(const StudentConfig& cfg, const std::vector<Sequence>& track, int
 
 // Two episodes of different sizes fed tick by tick to one StudentPolicy give, per agent, the
 // same actions as Trainer::predict on that agent's whole track, for either way of reading boxes.
-class StudentPolicyFeatures : public ::testing::TestWithParam<const char*> {};
+class StudentPolicyFeatures : public ::testing::TestWithParam<DetFeatures> {};
 
 TEST_P(StudentPolicyFeatures, MatchesWholeSequencePrediction) {
   StudentConfig cfg = testing::tiny_config();
   cfg.train.epochs = 2;
   cfg.det_features = GetParam();
   engine::Model m;
-  m.cfg.sensors.gray = {.width = 720, .height = 360, .hfov_deg = 360.0, .projection = "equirectangular"};
+  m.cfg.sensors.gray = {.width = 720, .height = 360, .hfov_deg = 360.0, .projection = engine::Projection::kEquirectangular};
   m.cfg.sensors.depth.height = 16;  // pooled 2x2 to the student's 8x8
   m.cfg.sensors.depth.width = 16;
   m.cfg.sensors.max_detections = 3;
@@ -85,7 +85,7 @@ TEST_P(StudentPolicyFeatures, MatchesWholeSequencePrediction) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(eps[0].action[0][k], again[k], 1e-5);
 }
 
-INSTANTIATE_TEST_SUITE_P(DetFeatures, StudentPolicyFeatures, ::testing::Values("box", "bearing"));
+INSTANTIATE_TEST_SUITE_P(DetFeatures, StudentPolicyFeatures, ::testing::Values(DetFeatures::kBox, DetFeatures::kBearing));
 
 // An agent's command is the same, bit for bit, whether its episode is stepped alone or batched
 // with others, so an episode of a 20-episode eval replays exactly on its own (swarmsim render).
@@ -146,7 +146,7 @@ TEST(StudentPolicy, RefusesCamerasOtherThanItsTrainingOnes) {
   w.frames = frames_of(m.cfg.sensors);
   std::vector<engine::Data*> none;
   EXPECT_NO_THROW(StudentPolicy(w, "w.bin").begin(m, none));
-  m.cfg.sensors.depth.projection = "equirectangular";
+  m.cfg.sensors.depth.projection = engine::Projection::kEquirectangular;
   try {
     StudentPolicy(w, "w.bin").begin(m, none);
     FAIL() << "accepted a student trained on other frames";

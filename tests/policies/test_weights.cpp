@@ -63,7 +63,7 @@ TEST_F(WeightsFile, RoundTripsExactly) {
 
 TEST_F(WeightsFile, RoundTripsTheTrainingFrames) {
   engine::SensorConfig sensors;
-  sensors.depth.projection = "equirectangular";
+  sensors.depth.projection = engine::Projection::kEquirectangular;
   sensors.depth.hfov_deg = 360;
   sensors.gray.width = 333;
   w.frames = frames_of(sensors);
@@ -78,7 +78,7 @@ TEST_F(WeightsFile, RoundTripsTheTrainingFrames) {
 // wider first detection layer.
 TEST_F(WeightsFile, RoundTripsBearingFeatures) {
   StudentConfig cfg = testing::tiny_config();
-  cfg.det_features = "bearing";
+  cfg.det_features = DetFeatures::kBearing;
   Weights b = Trainer(cfg, 2.5, frames_of(engine::SensorConfig{})).weights();
   ASSERT_EQ(b.stats.box_mean.size(), 5u);
   EXPECT_GT(b.params.size(), w.params.size());
@@ -87,7 +87,7 @@ TEST_F(WeightsFile, RoundTripsBearingFeatures) {
   const Weights r = load_weights(path);
   EXPECT_EQ(r.stats, b.stats);
   EXPECT_EQ(r.params, b.params);
-  EXPECT_EQ(r.config.det_features, "bearing");
+  EXPECT_EQ(r.config.det_features, DetFeatures::kBearing);
 }
 
 // A version 1 file is a version 2 file without the frames block.
