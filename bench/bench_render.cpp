@@ -130,7 +130,7 @@ void BM_Detect(benchmark::State& state) {
       truth.push_back(nb);
       if (b.pixels >= s.min_box_pixels) big.push_back(nb);
     }
-    const float* det = f.d.detections.data() + i * s.max_detections * 4;
+    const float* det = engine::detections_of(f.m, f.d, i).data();
     score += engine::score_detections(det, f.d.detection_count[i], truth);
     score_big += engine::score_detections(det, f.d.detection_count[i], big);
   }

@@ -118,6 +118,9 @@ inline std::span<float> detection_slots(const Model& m, Data& d, int i) {
 inline std::span<const float> imu_of(const Data& d, int i) {  // (kImuSize), see kImuSize
   return {d.imu.data() + std::size_t(i) * kImuSize, std::size_t(kImuSize)};
 }
+inline std::span<float> imu_of(Data& d, int i) {
+  return {d.imu.data() + std::size_t(i) * kImuSize, std::size_t(kImuSize)};
+}
 
 // Allocates and resets an episode: start positions (+ jitter keyed by seed), hover thrust,
 // heading towards the first migration point.

@@ -58,7 +58,7 @@ Vec3 reference_direction(const Model& m, const Data& d, int i) {
 
 void imu_sample(const Model& m, Data& d, int i) {
   d.ref_dir[i] = reference_direction(m, d, i);
-  float* out = d.imu.data() + static_cast<std::size_t>(i) * kImuSize;
+  float* out = imu_of(d, i).data();
   const Mat3 r = d.att[i].toRotationMatrix();
   for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(d.vel[i][k]);
   for (int k = 0; k < 3; ++k) out[3 + k] = static_cast<float>(d.acc[i][k]);
