@@ -31,6 +31,8 @@ class Batch {
   std::span<Data* const> all() const { return all_; }
   // The episodes not done yet, in slot order; valid until the next call.
   std::span<Data* const> live();
+  // What the last live() returned: the episodes of the tick under way.
+  std::span<Data* const> ticking() const { return live_; }
   // Every (index into live(), agent) pair of the last live(), so that threads share work evenly
   // whether there is one large episode or many small ones.
   std::span<const std::pair<int, int>> live_agents() const { return live_agents_; }

@@ -29,34 +29,57 @@ void region(TickTimer* timer, bool wide, int items, int threads, F&& f) {
   timer->end_region(wall_s() - t0, wide ? threads : 1);
 }
 
+// How the regions of a tick spread over threads.
+struct Lanes {
+  bool wide;         // fork at all: a fork-join costs more than a few agents' work without frames
+  int ep_threads;    // for the per-episode regions
+  int pair_threads;  // for the per-agent regions
+};
+
+Lanes lanes(const Model& m, std::span<Data* const> live, std::span<const std::pair<int, int>> pairs) {
+  constexpr int kMinPairs = 16;
+  // No more threads than items: a thread without work still holds up the join, for a whole
+  // time slice when the machine is busy (one episode's begin_observe ran 20 ms instead of 0.1).
+  const int threads = omp_get_max_threads();
+  return {m.render_frames || static_cast<int>(pairs.size()) >= kMinPairs,
+          std::max(1, std::min(threads, static_cast<int>(live.size()))),
+          std::max(1, std::min(threads, static_cast<int>(pairs.size())))};
+}
+
 }  // namespace
 
-std::span<Data* const> tick(const Model& m, Batch& batch, const ActFn& act, TickTimer* timer) {
+std::span<Data* const> begin_tick(const Model& m, Batch& batch, TickTimer* timer) {
   std::span<Data* const> live;
   const auto gather = [&] { live = batch.live(); };
   if (timer) timer->serial(kBookkeeping, true, gather);
   else gather();
-  const std::span<const std::pair<int, int>> pairs = batch.live_agents();
   if (live.empty()) return live;
-  const int n_live = static_cast<int>(live.size());
-  const int n_pairs = static_cast<int>(pairs.size());
-  // A fork-join costs more than a few agents' work when nothing is rendered.
-  constexpr int kMinPairs = 16;
-  const bool wide = m.render_frames || n_pairs >= kMinPairs;
-  // No more threads than items: a thread without work still holds up the join, for a whole
-  // time slice when the machine is busy (one episode's begin_observe ran 20 ms instead of 0.1).
-  const int threads = omp_get_max_threads();
-  const int ep_threads = std::max(1, std::min(threads, n_live));
-  const int pair_threads = std::max(1, std::min(threads, n_pairs));
-  region(timer, wide, n_live, ep_threads, [&](int e, ItemClock* c) { begin_observe(m, *live[e], c); });
-  region(timer, wide, n_pairs, pair_threads,
+  const auto pairs = batch.live_agents();
+  const Lanes l = lanes(m, live, pairs);
+  region(timer, l.wide, static_cast<int>(live.size()), l.ep_threads,
+         [&](int e, ItemClock* c) { begin_observe(m, *live[e], c); });
+  region(timer, l.wide, static_cast<int>(pairs.size()), l.pair_threads,
          [&](int k, ItemClock* c) { observe_agent(m, *live[pairs[k].first], pairs[k].second, c); });
+  return live;
+}
+
+void end_tick(const Model& m, Batch& batch, TickTimer* timer) {
+  const auto live = batch.ticking();
+  const auto pairs = batch.live_agents();
+  const Lanes l = lanes(m, live, pairs);
+  region(timer, l.wide, static_cast<int>(pairs.size()), l.pair_threads, [&](int k, ItemClock* c) {
+    timed(c, kDynamics, [&] { advance_agent(m, *live[pairs[k].first], pairs[k].second); });
+  });
+  region(timer, l.wide, static_cast<int>(live.size()), l.ep_threads,
+         [&](int e, ItemClock* c) { timed(c, kBookkeeping, [&] { end_advance(m, *live[e]); }); });
+}
+
+std::span<Data* const> tick(const Model& m, Batch& batch, const ActFn& act, TickTimer* timer) {
+  const auto live = begin_tick(m, batch, timer);
+  if (live.empty()) return live;
   if (timer) timer->serial(kAct, true, [&] { act(live); });
   else act(live);
-  region(timer, wide, n_pairs, pair_threads,
-         [&](int k, ItemClock* c) { timed(c, kDynamics, [&] { advance_agent(m, *live[pairs[k].first], pairs[k].second); }); });
-  region(timer, wide, n_live, ep_threads,
-         [&](int e, ItemClock* c) { timed(c, kBookkeeping, [&] { end_advance(m, *live[e]); }); });
+  end_tick(m, batch, timer);
   return live;
 }
 

@@ -23,6 +23,12 @@ using TickFn = std::function<void(const Data& d)>;
 // Results are the same for any OpenMP thread count and with or without a timer.
 std::span<Data* const> tick(const Model& m, Batch& batch, const ActFn& act, TickTimer* timer = nullptr);
 
+// The two halves of tick(), for a driver that hands the act gap to someone else (the Python
+// VecEnv): begin_tick observes the live episodes and returns them; once their actions are
+// written, end_tick advances the same episodes. tick() is exactly begin_tick, act, end_tick.
+std::span<Data* const> begin_tick(const Model& m, Batch& batch, TickTimer* timer = nullptr);
+void end_tick(const Model& m, Batch& batch, TickTimer* timer = nullptr);
+
 // Ticks until every episode of the batch is done.
 void rollout(const Model& m, Batch& batch, const ActFn& act, const TickFn& after_tick = {});
 
