@@ -10,6 +10,7 @@ add_library(swarmsim_engine
   obstacles.cpp
   perception.cpp
   render.cpp
+  reward.cpp
   rollout.cpp
   step.cpp
   timers.cpp

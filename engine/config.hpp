@@ -174,6 +174,30 @@ struct SensorConfig {
   }
 };
 
+// Rewards for learners (engine/reward.hpp): the NMPC's cost terms with the expert's defaults,
+// plus a crash penalty and a waypoint bonus. Only the Python VecEnv reads them.
+struct RewardConfig {
+  double w_sep = 0.02;          // 1/m^4, eq. (4), divided by |N_i(t)|
+  double d_ref = 2.5;           // m, preferred neighbour distance of eq. (4)
+  double w_mig = 1.0;           // s^2/m^2, eq. (5)
+  double v_ref = 2.05;          // m/s, migration speed of eq. (6)
+  double goal_smoothing = 1.0;  // m, v* = v_ref r / sqrt(|r|^2 + s^2)
+  double w_u = 0.1;             // s^4/m^2, eq. (7)
+  double crash_penalty = 10.0;  // on the tick an agent crashes
+  double waypoint_bonus = 1.0;  // per migration point passed
+  template <class V>
+  void visit(V& v) {
+    v("w_sep", w_sep, Range{0, 1e6});
+    v("d_ref", d_ref, Range{0, 100});
+    v("w_mig", w_mig, Range{0, 1e6});
+    v("v_ref", v_ref, Range{0, 100});
+    v("goal_smoothing", goal_smoothing, Range{0, 100});
+    v("w_u", w_u, Range{0, 1e6});
+    v("crash_penalty", crash_penalty, Range{0, 1e9});
+    v("waypoint_bonus", waypoint_bonus, Range{0, 1e9});
+  }
+};
+
 struct EngineConfig {
   SimConfig sim;
   QuadConfig quad;
@@ -181,6 +205,7 @@ struct EngineConfig {
   LosConfig los;
   FovConfig fov;
   SensorConfig sensors;
+  RewardConfig reward;
   template <class V>
   void visit(V& v) {
     v("sim", sim);
@@ -189,6 +214,7 @@ struct EngineConfig {
     v("los", los);
     v("fov", fov);
     v("sensors", sensors);
+    v("reward", reward);
   }
 };
 
