@@ -1,0 +1,184 @@
+#include "python/vec_env.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+
+#include "engine/config_io.hpp"
+#include "engine/metrics.hpp"
+#include "engine/obstacles.hpp"
+#include "engine/rollout.hpp"
+#include "engine/step.hpp"
+#include "engine/timers.hpp"
+#include "experiments/runner.hpp"
+
+namespace swarmsim::python {
+
+namespace {
+constexpr const char* kObservationNames[] = {"gray", "depth", "detections", "imu", "direction", "state"};
+constexpr double kObstacleRange = 20.0;  // m, obstacles farther than this read as none (zero vector)
+
+template <class T>
+void put3(std::vector<T>& out, std::size_t at, const engine::Vec3& v) {
+  for (int k = 0; k < 3; ++k) out[at + k] = static_cast<T>(v[k]);
+}
+}  // namespace
+
+Observation observation_named(const std::string& name) {
+  for (int k = 0; k < 6; ++k)
+    if (name == kObservationNames[k]) return static_cast<Observation>(k);
+  throw engine::ConfigError("observations: '" + name +
+                            "' is not one of: gray, depth, detections, imu, direction, state");
+}
+
+VecEnv::VecEnv(const experiments::Experiment& e, int num_envs, std::uint64_t seed, int threads,
+               const std::vector<std::string>& observations)
+    : e_(e), reads_(6, false), seed_(seed) {
+  if (num_envs < 1 || num_envs > 4096) throw engine::ConfigError("num_envs: must be in [1, 4096]");
+  if (threads < 0) throw engine::ConfigError("threads: must be >= 0 (0: the OpenMP default)");
+  if (threads > 0) omp_set_num_threads(threads);
+  for (const auto& name : observations) reads_[static_cast<int>(observation_named(name))] = true;
+  const bool frames = reads(Observation::kGray) || reads(Observation::kDepth) || reads(Observation::kDetections);
+  m_ = experiments::compile_model(e_, frames);
+  if (frames && !m_.render_frames)
+    throw engine::ConfigError(e_.file + ": key 'sensors.render': never, but frame observations were asked for");
+  batch_ = std::make_unique<engine::Batch>(m_, seed, num_envs);
+  const std::size_t agents = std::size_t(num_envs) * m_.n_agents;
+  const auto& s = m_.cfg.sensors;
+  for (Observations* o : {&obs_, &final_}) {
+    if (reads(Observation::kGray)) o->gray.resize(agents * s.gray.width * s.gray.height);
+    if (reads(Observation::kDepth)) o->depth.resize(agents * s.depth.width * s.depth.height);
+    if (reads(Observation::kDetections)) {
+      o->detections.resize(agents * s.max_detections * engine::kBoxSize);
+      o->count.resize(agents);
+    }
+    if (reads(Observation::kImu)) o->imu.resize(agents * engine::kImuSize);
+    if (reads(Observation::kDirection)) o->direction.resize(agents * 3);
+    if (reads(Observation::kState)) o->position.resize(agents * 3), o->velocity.resize(agents * 3), o->obstacle.resize(agents * 3);
+  }
+  reward_.resize(agents);
+  terms_.resize(agents * engine::kRewardTerms);
+  terminated_.resize(agents);
+  truncated_.resize(agents);
+  ended_.resize(num_envs);
+  seeds_.resize(num_envs);
+  started_wall_.resize(num_envs);
+  reset(seed);
+}
+
+VecEnv::~VecEnv() = default;
+
+bool VecEnv::reads(Observation o) const { return reads_[static_cast<int>(o)]; }
+
+void VecEnv::start_episode(int e, std::uint64_t seed) {
+  engine::reset(m_, (*batch_)[e], seed);
+  seeds_[e] = seed;
+  started_wall_[e] = engine::wall_s();
+  for (auto& [policy, fresh] : policies_) fresh[e] = 1;
+}
+
+void VecEnv::reset(std::optional<std::uint64_t> seed) {
+  if (seed) seed_ = *seed;
+  for (int e = 0; e < num_envs(); ++e) start_episode(e, seed_ + e);
+  next_seed_ = seed_ + num_envs();
+  std::fill(ended_.begin(), ended_.end(), 0);
+  engine::begin_tick(m_, *batch_);
+  for (int e = 0; e < num_envs(); ++e) observe_into(obs_, (*batch_)[e], e);
+}
+
+void VecEnv::observe_into(Observations& o, const engine::Data& d, int e) const {
+  const auto& s = m_.cfg.sensors;
+  const std::size_t n = m_.n_agents, a0 = std::size_t(e) * n;
+  if (reads(Observation::kGray))
+    std::copy(d.gray.begin(), d.gray.end(), o.gray.begin() + a0 * s.gray.width * s.gray.height);
+  if (reads(Observation::kDepth))
+    std::copy(d.depth.begin(), d.depth.end(), o.depth.begin() + a0 * s.depth.width * s.depth.height);
+  if (reads(Observation::kDetections)) {
+    std::copy(d.detections.begin(), d.detections.end(), o.detections.begin() + a0 * s.max_detections * engine::kBoxSize);
+    std::copy(d.detection_count.begin(), d.detection_count.end(), o.count.begin() + a0);
+  }
+  if (reads(Observation::kImu)) std::copy(d.imu.begin(), d.imu.end(), o.imu.begin() + a0 * engine::kImuSize);
+  std::vector<engine::ObstacleRef> near;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t at = 3 * (a0 + i);
+    if (reads(Observation::kDirection)) put3(o.direction, at, d.ref_dir[i]);
+    if (!reads(Observation::kState)) continue;
+    put3(o.position, at, d.pos[i]);
+    put3(o.velocity, at, d.vel[i]);
+    m_.obstacles.near(m_.scene, d.pos[i], kObstacleRange, near);
+    const engine::Vec3 to = near.empty() ? engine::Vec3::Zero()
+                                         : engine::Vec3(-near[0].distance * engine::obstacle_normal(m_.scene, near[0], d.pos[i]));
+    put3(o.obstacle, at, to);
+  }
+}
+
+void VecEnv::step(std::span<const double> actions) {
+  const int E = num_envs(), N = m_.n_agents;
+  if (actions.size() != std::size_t(E) * N * 3)
+    throw engine::ConfigError("actions: expected shape (" + std::to_string(E) + ", " + std::to_string(N) +
+                              ", 3), got " + std::to_string(actions.size()) + " values");
+  std::vector<engine::AgentBefore> before(std::size_t(E) * N);
+  for (int e = 0; e < E; ++e) {
+    engine::Data& d = (*batch_)[e];
+    for (int i = 0; i < N; ++i) {
+      const double* a = actions.data() + 3 * (std::size_t(e) * N + i);
+      d.action[i] = engine::Vec3(a[0], a[1], a[2]);
+      before[std::size_t(e) * N + i] = engine::agent_before(d, i);
+    }
+  }
+  engine::end_tick(m_, *batch_);
+  for (int e = 0; e < E; ++e) {
+    engine::Data& d = (*batch_)[e];
+    const bool timeout = d.done && !d.success && !(d.metrics.crashes > 0 && m_.cfg.sim.stop_on_crash);
+    for (int i = 0; i < N; ++i) {
+      const std::size_t k = std::size_t(e) * N + i;
+      const auto t = engine::reward_terms(m_, d, i, before[k]);
+      reward_[k] = 0;
+      for (int r = 0; r < engine::kRewardTerms; ++r) terms_[r * std::size_t(E) * N + k] = t[r], reward_[k] += t[r];
+      terminated_[k] = (d.done && !timeout) || (d.crashed[i] && !before[k].crashed);
+      truncated_[k] = d.done && timeout;
+    }
+    ended_[e] = d.done;
+    if (!d.done) continue;
+    finished_.push_back({d.seed, engine::episode_metrics(m_, d), engine::wall_s() - started_wall_[e], d.digest.hex()});
+    engine::observe(m_, d);  // the terminal observation (the episode's metrics are taken already)
+    observe_into(final_, d, e);
+    start_episode(e, next_seed_++);
+  }
+  engine::begin_tick(m_, *batch_);
+  for (int e = 0; e < E; ++e) observe_into(obs_, (*batch_)[e], e);
+}
+
+policies::Policy& VecEnv::registered(policies::Policy& p) {
+  auto it = std::find_if(policies_.begin(), policies_.end(), [&](const auto& x) { return x.first == &p; });
+  if (it == policies_.end()) {
+    p.check(m_.cfg);
+    policies_.push_back({&p, std::vector<std::uint8_t>(num_envs(), 1)});
+    it = std::prev(policies_.end());
+  }
+  std::vector<engine::Data*> fresh;
+  for (int e = 0; e < num_envs(); ++e)
+    if (it->second[e]) fresh.push_back(&(*batch_)[e]), it->second[e] = 0;
+  if (!fresh.empty()) p.begin(m_, fresh);
+  return p;
+}
+
+void VecEnv::act(policies::Policy& policy, std::span<double> out) {
+  if (policy.reads_frames() && !m_.render_frames)
+    throw engine::ConfigError("policy " + policy.name() + " reads frames: ask for gray, depth or detections observations");
+  registered(policy).act(m_, batch_->all());
+  for (int e = 0; e < num_envs(); ++e)
+    for (int i = 0; i < m_.n_agents; ++i)
+      for (int c = 0; c < 3; ++c) out[3 * (std::size_t(e) * m_.n_agents + i) + c] = (*batch_)[e].action[i][c];
+}
+
+void VecEnv::expert_actions(std::span<double> out) {
+  if (!expert_) expert_ = std::make_unique<expert::ExpertPolicy>(e_.expert);
+  registered(*expert_);
+  const auto plans = expert_->plan(m_, batch_->all());
+  for (int e = 0; e < num_envs(); ++e)
+    for (int i = 0; i < m_.n_agents; ++i)
+      for (int c = 0; c < 3; ++c) out[3 * (std::size_t(e) * m_.n_agents + i) + c] = plans[e][i].command[c];
+}
+
+}  // namespace swarmsim::python
