@@ -1,0 +1,28 @@
+# Collective navigation in a street (paper section 3.1) with the paper's sensors (section 3): every drone
+# sees only through its forward-facing cameras, a 720x540 gray camera (drones are detected on it)
+# and a 224x224 depth camera, both mounted along the body x axis; the drone yaws with its line of
+# sight L_i(t) of eq. (2), so the cameras look along L_i, Gaussian swing epsilon included.
+# The gray camera's horizontal FOV is 120 deg: the paper gives none, and 120 deg is its own
+# visual sector omega of eq. (1), so a drone the camera sees is a neighbour of N_i(t) and back.
+# The depth camera keeps 90 deg (224x224 square pixels: 90 x 90 deg).
+# The teacher separates (eq. 4) from N_i(t) only, as in the paper; its safety rows (eq. 8) still
+# cover every drone within R (privileged), which keeps it from the drones beside it.
+scene: ../scenes/street.yaml
+seed: 0
+episodes: 1
+policy: flocking
+sim:
+  t_max: 100.0
+sensors:
+  gray:
+    projection: pinhole
+    hfov_deg: 120
+    width: 720
+    height: 540
+  depth:
+    projection: pinhole
+    hfov_deg: 90
+    width: 224
+    height: 224
+expert:
+  separation_neighbours: fov
