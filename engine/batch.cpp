@@ -11,8 +11,20 @@ std::vector<std::uint64_t> consecutive(std::uint64_t first, int count) {
 }  // namespace
 
 Batch::Batch(const Model& m, std::span<const std::uint64_t> seeds) {
-  episodes_.reserve(seeds.size());
-  for (std::uint64_t seed : seeds) episodes_.push_back(make_data(m, seed));
+  const std::size_t E = seeds.size();
+  const ObservedSizes z = observed_sizes(m);
+  imu_.resize(E * z.imu), gray_.resize(E * z.gray), depth_.resize(E * z.depth);
+  detections_.resize(E * z.detections), counts_.resize(E * z.detection_count);
+  episodes_.reserve(E);
+  for (std::size_t k = 0; k < E; ++k) {
+    const Observed into{{imu_.data() + k * z.imu, z.imu},
+                        {gray_.data() + k * z.gray, z.gray},
+                        {depth_.data() + k * z.depth, z.depth},
+                        {detections_.data() + k * z.detections, z.detections},
+                        {counts_.data() + k * z.detection_count, z.detection_count}};
+    episodes_.emplace_back(m, &into);
+    engine::reset(m, episodes_.back(), seeds[k]);
+  }
   for (int k = 0; k < size(); ++k) {
     episodes_[k].slot = k;
     all_.push_back(&episodes_[k]);

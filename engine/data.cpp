@@ -8,7 +8,20 @@
 
 namespace swarmsim::engine {
 
-Data::Data(const Model& m) : n(m.n_agents) {
+ObservedSizes observed_sizes(const Model& m) {
+  const auto n = static_cast<std::size_t>(m.n_agents);
+  ObservedSizes z;
+  z.imu = n * kImuSize;
+  if (!m.render_frames) return z;
+  const auto& s = m.cfg.sensors;
+  z.gray = n * s.gray.width * s.gray.height;
+  z.depth = n * s.depth.width * s.depth.height;
+  z.detections = n * s.max_detections * kBoxSize;
+  z.detection_count = n;
+  return z;
+}
+
+Data::Data(const Model& m, const Observed* into) : n(m.n_agents) {
   const auto un = static_cast<std::size_t>(n);
   pos.resize(un), vel.resize(un), acc.resize(un), att.resize(un), rate.resize(un);
   thrust.resize(un), heading.resize(un), waypoint.resize(un), crashed.resize(un);
@@ -17,16 +30,21 @@ Data::Data(const Model& m) : n(m.n_agents) {
   for (int i = 0; i < n; ++i) integrators.emplace_back(m.cfg.quad);
   nb_offset.assign(un + 1, 0);
   ref_dir.resize(un);
-  imu.resize(un * kImuSize);
   inner_pos.resize(un * m.cfg.sim.inner_steps);
-  if (m.render_frames) {
-    const auto& s = m.cfg.sensors;
-    gray.resize(un * s.gray.width * s.gray.height);
-    depth.resize(un * s.depth.width * s.depth.height);
-    detections.resize(un * s.max_detections * kBoxSize);
-    detection_count.resize(un);
-    render = make_render_state(m, n);
+  if (into) {
+    imu = into->imu, gray = into->gray, depth = into->depth, detections = into->detections;
+    detection_count = into->detection_count;
+  } else {
+    const ObservedSizes z = observed_sizes(m);
+    own_floats_.resize(z.imu + z.depth + z.detections);
+    own_gray_.resize(z.gray);
+    own_counts_.resize(z.detection_count);
+    float* f = own_floats_.data();
+    imu = {f, z.imu}, depth = {f + z.imu, z.depth}, detections = {f + z.imu + z.depth, z.detections};
+    gray = own_gray_;
+    detection_count = own_counts_;
   }
+  if (m.render_frames) render = make_render_state(m, n);
 }
 
 Data::Data(Data&&) noexcept = default;

@@ -37,8 +37,25 @@ struct MetricSums {
   int crashes = 0;
 };
 
+// Where observe() writes one episode's IMU vectors and frames: the episode's own storage, or
+// slices of a Batch's (which lays every episode's out end to end, so that a driver can hand all
+// of them over as one array without a copy).
+struct Observed {
+  std::span<float> imu;                 // (n * kImuSize)
+  std::span<std::uint8_t> gray;         // (n * gray.height * gray.width)
+  std::span<float> depth;               // (n * depth.height * depth.width)
+  std::span<float> detections;          // (n * K * kBoxSize)
+  std::span<int> detection_count;       // (n)
+};
+// Elements of each span of Observed for one episode of m (frames only when m renders).
+struct ObservedSizes {
+  std::size_t imu = 0, gray = 0, depth = 0, detections = 0, detection_count = 0;
+};
+ObservedSizes observed_sizes(const Model& m);
+
 struct Data {
-  explicit Data(const Model& m);
+  // With `into`, observations go to those slices (sized by observed_sizes); else to own storage.
+  explicit Data(const Model& m, const Observed* into = nullptr);
   Data(Data&&) noexcept;
   Data& operator=(Data&&) noexcept;
   ~Data();
@@ -73,11 +90,11 @@ struct Data {
   std::vector<int> nb_offset;  // (n + 1) CSR offsets of N_i(t), eq. (1)
   std::vector<int> nb_index;   // (sum |N_i|) neighbour ids, ascending per agent
   std::vector<Vec3> ref_dir;   // (n) unit vector to the current migration point
-  std::vector<float> imu;      // (n * kImuSize) student input, see kImuSize
-  std::vector<std::uint8_t> gray;   // (n * gray.height * gray.width) 0..255
-  std::vector<float> depth;         // (n * depth.height * depth.width) m, clipped at max_range
-  std::vector<float> detections;    // (n * K * kBoxSize) boxes, the first detection_count valid
-  std::vector<int> detection_count; // (n) boxes found, <= K
+  std::span<float> imu;             // (n * kImuSize) student input, see kImuSize
+  std::span<std::uint8_t> gray;     // (n * gray.height * gray.width) 0..255
+  std::span<float> depth;           // (n * depth.height * depth.width) m, clipped at max_range
+  std::span<float> detections;      // (n * K * kBoxSize) boxes, the first detection_count valid
+  std::span<int> detection_count;   // (n) boxes found, <= K
   std::unique_ptr<RenderState, RenderStateDeleter> render;
 
   // Inner-tick positions of the last advance, for drone-drone contact at 100 Hz.
@@ -86,6 +103,11 @@ struct Data {
   MetricSums metrics;
   int policy_failures = 0;      // e.g. expert solves that fell back; reported in metrics.json
   Digest digest;
+
+ private:
+  std::vector<float> own_floats_;        // imu, depth, detections when not given slices
+  std::vector<std::uint8_t> own_gray_;
+  std::vector<int> own_counts_;
 };
 
 // Per-agent views of what observe() wrote (the buffers above are flat over agents).

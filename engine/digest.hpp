@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ class Digest {
   void update(const void* bytes, std::size_t size);
   template <class T>
   void update(const std::vector<T>& v) { update(v.data(), v.size() * sizeof(T)); }
+  template <class T>
+  void update(std::span<T> v) { update(v.data(), v.size_bytes()); }
   std::string hex() const;  // 32 hex digits
 
  private:

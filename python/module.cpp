@@ -36,12 +36,16 @@ experiments::Experiment load(const std::string& path, const py::dict& overrides)
 
 // A numpy view of `data` shaped `shape`, kept alive by `owner` (the VecEnv's Python object).
 template <class T>
-py::array view(const std::vector<T>& data, std::vector<py::ssize_t> shape, py::handle owner) {
+py::array view(std::span<const T> data, std::vector<py::ssize_t> shape, py::handle owner) {
   return py::array_t<T>(shape, data.data(), owner);
+}
+template <class T>
+py::array view(const std::vector<T>& data, std::vector<py::ssize_t> shape, py::handle owner) {
+  return view(std::span<const T>(data), std::move(shape), owner);
 }
 
 // The observations as a dict of views (or of copies, with `copy`).
-py::dict observations(const VecEnv& env, const Observations& o, py::handle owner, bool copy) {
+py::dict observations(const VecEnv& env, const ObservationViews& o, py::handle owner, bool copy) {
   const py::ssize_t E = env.num_envs(), N = env.num_agents();
   const auto& s = env.model().cfg.sensors;
   py::dict out;

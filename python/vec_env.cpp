@@ -45,14 +45,14 @@ VecEnv::VecEnv(const experiments::Experiment& e, int num_envs, std::uint64_t see
   batch_ = std::make_unique<engine::Batch>(m_, seed, num_envs);
   const std::size_t agents = std::size_t(num_envs) * m_.n_agents;
   const auto& s = m_.cfg.sensors;
+  if (reads(Observation::kGray)) final_.gray.resize(agents * s.gray.width * s.gray.height);
+  if (reads(Observation::kDepth)) final_.depth.resize(agents * s.depth.width * s.depth.height);
+  if (reads(Observation::kDetections)) {
+    final_.detections.resize(agents * s.max_detections * engine::kBoxSize);
+    final_.count.resize(agents);
+  }
+  if (reads(Observation::kImu)) final_.imu.resize(agents * engine::kImuSize);
   for (Observations* o : {&obs_, &final_}) {
-    if (reads(Observation::kGray)) o->gray.resize(agents * s.gray.width * s.gray.height);
-    if (reads(Observation::kDepth)) o->depth.resize(agents * s.depth.width * s.depth.height);
-    if (reads(Observation::kDetections)) {
-      o->detections.resize(agents * s.max_detections * engine::kBoxSize);
-      o->count.resize(agents);
-    }
-    if (reads(Observation::kImu)) o->imu.resize(agents * engine::kImuSize);
     if (reads(Observation::kDirection)) o->direction.resize(agents * 3);
     if (reads(Observation::kState)) o->position.resize(agents * 3), o->velocity.resize(agents * 3), o->obstacle.resize(agents * 3);
   }
@@ -83,21 +83,36 @@ void VecEnv::reset(std::optional<std::uint64_t> seed) {
   next_seed_ = seed_ + num_envs();
   std::fill(ended_.begin(), ended_.end(), 0);
   engine::begin_tick(m_, *batch_);
-  for (int e = 0; e < num_envs(); ++e) observe_into(obs_, (*batch_)[e], e);
+  for (int e = 0; e < num_envs(); ++e) observe_into(obs_, (*batch_)[e], e, false);
 }
 
-void VecEnv::observe_into(Observations& o, const engine::Data& d, int e) const {
+ObservationViews VecEnv::obs() const {
+  ObservationViews v{};
+  if (reads(Observation::kGray)) v.gray = batch_->gray();
+  if (reads(Observation::kDepth)) v.depth = batch_->depth();
+  if (reads(Observation::kDetections)) v.detections = batch_->detections(), v.count = batch_->detection_count();
+  if (reads(Observation::kImu)) v.imu = batch_->imu();
+  v.direction = obs_.direction, v.position = obs_.position, v.velocity = obs_.velocity, v.obstacle = obs_.obstacle;
+  return v;
+}
+
+ObservationViews VecEnv::final_obs() const {
+  return {final_.gray, final_.depth, final_.detections, final_.count, final_.imu,
+          final_.direction, final_.position, final_.velocity, final_.obstacle};
+}
+
+void VecEnv::observe_into(Observations& o, const engine::Data& d, int e, bool frames) const {
   const auto& s = m_.cfg.sensors;
   const std::size_t n = m_.n_agents, a0 = std::size_t(e) * n;
-  if (reads(Observation::kGray))
+  if (frames && reads(Observation::kGray))
     std::copy(d.gray.begin(), d.gray.end(), o.gray.begin() + a0 * s.gray.width * s.gray.height);
-  if (reads(Observation::kDepth))
+  if (frames && reads(Observation::kDepth))
     std::copy(d.depth.begin(), d.depth.end(), o.depth.begin() + a0 * s.depth.width * s.depth.height);
-  if (reads(Observation::kDetections)) {
+  if (frames && reads(Observation::kDetections)) {
     std::copy(d.detections.begin(), d.detections.end(), o.detections.begin() + a0 * s.max_detections * engine::kBoxSize);
     std::copy(d.detection_count.begin(), d.detection_count.end(), o.count.begin() + a0);
   }
-  if (reads(Observation::kImu)) std::copy(d.imu.begin(), d.imu.end(), o.imu.begin() + a0 * engine::kImuSize);
+  if (frames && reads(Observation::kImu)) std::copy(d.imu.begin(), d.imu.end(), o.imu.begin() + a0 * engine::kImuSize);
   std::vector<engine::ObstacleRef> near;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t at = 3 * (a0 + i);
@@ -142,11 +157,11 @@ void VecEnv::step(std::span<const double> actions) {
     if (!d.done) continue;
     finished_.push_back({d.seed, engine::episode_metrics(m_, d), engine::wall_s() - started_wall_[e], d.digest.hex()});
     engine::observe(m_, d);  // the terminal observation (the episode's metrics are taken already)
-    observe_into(final_, d, e);
+    observe_into(final_, d, e, true);
     start_episode(e, next_seed_++);
   }
   engine::begin_tick(m_, *batch_);
-  for (int e = 0; e < E; ++e) observe_into(obs_, (*batch_)[e], e);
+  for (int e = 0; e < E; ++e) observe_into(obs_, (*batch_)[e], e, false);
 }
 
 policies::Policy& VecEnv::registered(policies::Policy& p) {

@@ -24,19 +24,28 @@ namespace swarmsim::python {
 enum class Observation { kGray, kDepth, kDetections, kImu, kDirection, kState };
 Observation observation_named(const std::string& name);  // ConfigError for an unknown name
 
-// What the last reset() or step() observed, one slice per (env, agent); only the requested
-// observations are filled. Buffers keep their address for the VecEnv's life.
-struct Observations {
-  std::vector<std::uint8_t> gray;       // (E * N * H * W)
-  std::vector<float> depth;             // (E * N * H * W) m
-  std::vector<float> detections;        // (E * N * K * 4) [x, y, size_x, size_y], zero past the count
-  std::vector<std::int32_t> count;      // (E * N) valid boxes
-  std::vector<float> imu;               // (E * N * 18) v, a, R row-major, direction
-  std::vector<float> direction;         // (E * N * 3) unit vector to the current waypoint
-  std::vector<double> position;         // (E * N * 3) m, world frame (privileged)
-  std::vector<double> velocity;         // (E * N * 3) m/s (privileged)
-  std::vector<double> obstacle;         // (E * N * 3) m, to the nearest obstacle surface point (privileged; 0 without obstacles)
+// Observations, one slice per (env, agent), of the requested kinds (the others are empty).
+template <template <class> class Buf>
+struct ObservationsOf {
+  Buf<std::uint8_t> gray;       // (E * N * H * W)
+  Buf<float> depth;             // (E * N * H * W) m
+  Buf<float> detections;        // (E * N * K * 4) [x, y, size_x, size_y], zero past the count
+  Buf<std::int32_t> count;      // (E * N) valid boxes
+  Buf<float> imu;               // (E * N * 18) v, a, R row-major, direction
+  Buf<float> direction;         // (E * N * 3) unit vector to the current waypoint
+  Buf<double> position;         // (E * N * 3) m, world frame (privileged)
+  Buf<double> velocity;         // (E * N * 3) m/s (privileged)
+  Buf<double> obstacle;         // (E * N * 3) m, to the nearest obstacle surface point (privileged; 0 without one)
 };
+template <class T>
+using Vector = std::vector<T>;
+template <class T>
+using View = std::span<const T>;
+// Owned copies (the terminal observations), and views (the current ones: the frames and IMU
+// are the Batch's own buffers, where the engine renders them; nothing is copied per step).
+using Observations = ObservationsOf<Vector>;
+using ObservationViews = ObservationsOf<View>;
+
 
 class VecEnv {
  public:
@@ -62,8 +71,9 @@ class VecEnv {
   int num_agents() const { return m_.n_agents; }
   const engine::Model& model() const { return m_; }
   bool reads(Observation o) const;
-  const Observations& obs() const { return obs_; }
-  const Observations& final_obs() const { return final_; }  // for the envs with ended[e]
+  // The current observations; valid until the next reset() or step() overwrites them.
+  ObservationViews obs() const;
+  ObservationViews final_obs() const;  // copies of the terminal ones, for the envs with ended[e]
   const std::vector<double>& reward() const { return reward_; }                  // (E * N)
   const std::vector<double>& reward_terms() const { return terms_; }            // (kRewardTerms * E * N)
   const std::vector<std::uint8_t>& terminated() const { return terminated_; }   // (E * N)
@@ -74,7 +84,9 @@ class VecEnv {
   const std::vector<experiments::EpisodeResult>& finished() const { return finished_; }
 
  private:
-  void observe_into(Observations& o, const engine::Data& d, int e) const;
+  // The derived observations (direction, state) of env e into `o`; with `frames`, also copies
+  // of its frames and IMU (the terminal observation, before the reset overwrites them).
+  void observe_into(Observations& o, const engine::Data& d, int e, bool frames) const;
   void start_episode(int e, std::uint64_t seed);
   policies::Policy& registered(policies::Policy& p);
 

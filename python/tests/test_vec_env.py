@@ -63,6 +63,12 @@ def test_observations_have_their_shapes_dtypes_and_content():
     np.testing.assert_allclose(obs["imu"][..., 15:], obs["direction"], atol=1e-7)
     np.testing.assert_allclose(obs["imu"][..., :3], v, atol=1e-7)
     assert 0.5 < obs["depth"].min() and obs["depth"].max() <= 20.0
+    # The frames are the engine's own buffers: the next step renders into the same memory.
+    before = obs["depth"].copy()
+    after, *_ = env.step(env.act(swarmsim.policy("goal", exp)))
+    for name in ("gray", "depth", "detections", "imu"):
+        assert np.shares_memory(after[name], obs[name]), name
+    assert not np.array_equal(obs["depth"], before)
 
 
 def test_views_are_stable_until_the_next_step_which_overwrites_them():

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <utility>
 #include <omp.h>
 
@@ -361,9 +363,9 @@ TEST(Render, NoiseIsSeededAndDropoutRemovesBoxes) {
     return d;
   };
   const Data a = frame(noisy_m, 7), b = frame(noisy_m, 7), c = frame(noisy_m, 8), clean = frame(clean_m, 7);
-  EXPECT_EQ(a.depth, b.depth);
-  EXPECT_NE(a.depth, c.depth);
-  EXPECT_NE(a.depth, clean.depth);
+  EXPECT_TRUE(std::ranges::equal(a.depth, b.depth));
+  EXPECT_FALSE(std::ranges::equal(a.depth, c.depth));
+  EXPECT_FALSE(std::ranges::equal(a.depth, clean.depth));
   EXPECT_EQ(clean.detection_count[0], 1);
   cfg.sensors.depth_noise = 0.0;
   cfg.sensors.detection_dropout = 1.0;

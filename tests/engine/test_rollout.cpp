@@ -75,7 +75,7 @@ TEST(TickTimer, TimedTicksGiveTheSameEpisodesAndCoverEveryStage) {
   }
   for (int e = 0; e < 2; ++e) {
     EXPECT_EQ(timed[e].digest.hex(), plain[e].digest.hex());
-    EXPECT_EQ(timed[e].gray, plain[e].gray);
+    EXPECT_TRUE(std::ranges::equal(timed[e].gray, plain[e].gray));
   }
   for (int s = 0; s < kStageCount; ++s) EXPECT_GT(timer.times.seconds[s], 0) << kStageNames[s];
   EXPECT_GT(timer.times.idle_estimate, 0);

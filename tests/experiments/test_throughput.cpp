@@ -1,6 +1,8 @@
 // StepBench's timed ticks must be engine::tick() untimed: same states, same frames.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <string>
 
 #include "engine/rollout.hpp"
@@ -29,8 +31,8 @@ TEST(Throughput, TimedTickMatchesEngineTick) {
   for (int k = 0; k < w.steps; ++k) engine::tick(plain.model(), plain.batch(), act);
   for (int e = 0; e < w.episodes; ++e) {
     EXPECT_EQ(timed.episodes()[e].digest.hex(), plain.episodes()[e].digest.hex()) << "episode " << e;
-    EXPECT_EQ(timed.episodes()[e].gray, plain.episodes()[e].gray);
-    EXPECT_EQ(timed.episodes()[e].depth, plain.episodes()[e].depth);
+    EXPECT_TRUE(std::ranges::equal(timed.episodes()[e].gray, plain.episodes()[e].gray));
+    EXPECT_TRUE(std::ranges::equal(timed.episodes()[e].depth, plain.episodes()[e].depth));
   }
   EXPECT_EQ(f.agent_steps, 2L * 5 * 4);
   EXPECT_NEAR(f.sim_s, 2 * 4 * 0.1, 1e-9);

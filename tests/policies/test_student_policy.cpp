@@ -13,13 +13,21 @@
 namespace swarmsim::policies {
 namespace {
 
+// The frames of an episode of a model that does not render: the test writes them itself.
+struct Frames {
+  std::vector<float> depth, detections;
+  std::vector<int> count;
+};
+
 // Tick t of every agent's track into d's frames: raw depth at twice the student's resolution,
 // every pixel of a 2x2 block equal to the pooled value, so min-pooling recovers it.
-void feed_tick(const StudentConfig& cfg, const std::vector<Sequence>& track, int t, int K, engine::Data& d) {
+void feed_tick(const StudentConfig& cfg, const std::vector<Sequence>& track, int t, int K, engine::Data& d,
+               Frames& f) {
   const int h = cfg.depth_height, w = cfg.depth_width, raw = 4 * h * w;
-  d.depth.assign(std::size_t(d.n) * raw, 0.0f);
-  d.detections.assign(std::size_t(d.n) * K * 4, 0.0f);
-  d.detection_count.assign(d.n, 0);
+  f.depth.assign(std::size_t(d.n) * raw, 0.0f);
+  f.detections.assign(std::size_t(d.n) * K * 4, 0.0f);
+  f.count.assign(d.n, 0);
+  d.depth = f.depth, d.detections = f.detections, d.detection_count = f.count;
   for (int i = 0; i < d.n; ++i) {
     const Sequence& s = track[i];
     for (int y = 0; y < 2 * h; ++y)
@@ -47,6 +55,7 @@ TEST_P(StudentPolicyFeatures, MatchesWholeSequencePrediction) {
   Trainer trainer(cfg, 2.0, frames_of(m.cfg.sensors));
   const int K = 3, ticks = 13;
   std::vector<engine::Data> eps;
+  std::vector<Frames> frames(2);
   std::vector<std::vector<Sequence>> tracks(2);
   for (int e = 0; e < 2; ++e) {
     m.n_agents = e == 0 ? 2 : 3;
@@ -63,7 +72,7 @@ TEST_P(StudentPolicyFeatures, MatchesWholeSequencePrediction) {
   policy.begin(m, ptrs);
   for (int t = 0; t < ticks; ++t) {
     for (int e = 0; e < 2; ++e) {
-      feed_tick(cfg, tracks[e], t, K, eps[e]);
+      feed_tick(cfg, tracks[e], t, K, eps[e], frames[e]);
     }
     policy.act(m, ptrs);
     for (int e = 0; e < 2; ++e)
@@ -104,6 +113,7 @@ TEST(StudentPolicy, AnAgentsCommandDoesNotDependOnTheBatch) {
   // Actions of the listed episodes stepped together: per episode, ticks x agents.
   auto run = [&](const std::vector<int>& batch) {
     std::vector<engine::Data> eps;
+    std::vector<Frames> frames(batch.size());
     for (std::size_t b = 0; b < batch.size(); ++b) {
       eps.emplace_back(m);
       eps.back().slot = int(b);
@@ -114,7 +124,7 @@ TEST(StudentPolicy, AnAgentsCommandDoesNotDependOnTheBatch) {
     policy.begin(m, ptrs);
     std::vector<std::vector<engine::Vec3>> actions(batch.size());
     for (int t = 0; t < ticks; ++t) {
-      for (std::size_t b = 0; b < batch.size(); ++b) feed_tick(cfg, tracks[batch[b]], t, K, eps[b]);
+      for (std::size_t b = 0; b < batch.size(); ++b) feed_tick(cfg, tracks[batch[b]], t, K, eps[b], frames[b]);
       policy.act(m, ptrs);
       for (std::size_t b = 0; b < batch.size(); ++b)
         for (int i = 0; i < m.n_agents; ++i) actions[b].push_back(eps[b].action[i]);
