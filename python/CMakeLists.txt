@@ -7,7 +7,9 @@ set_target_properties(swarmsim_python PROPERTIES OUTPUT_NAME _core
 target_link_libraries(swarmsim_python PRIVATE swarmsim_cli swarmsim_student)
 configure_file(swarmsim/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/swarmsim/__init__.py COPYONLY)
 
-if(SWARMSIM_BUILD_TESTS AND Python3_EXECUTABLE)
+# Under the sanitizers the module needs libasan preloaded into an uninstrumented interpreter;
+# the C++ it wraps is covered by the GoogleTest suites there.
+if(SWARMSIM_BUILD_TESTS AND Python3_EXECUTABLE AND NOT SWARMSIM_SANITIZE)
   add_test(NAME python_pytest
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_pytest PROPERTIES TIMEOUT 600 ENVIRONMENT
