@@ -49,7 +49,8 @@ py::dict observations(const VecEnv& env, const ObservationViews& o, py::handle o
   const py::ssize_t E = env.num_envs(), N = env.num_agents();
   const auto& s = env.model().cfg.sensors;
   py::dict out;
-  auto put = [&](const char* name, py::array a) { out[name] = copy ? py::array(a.attr("copy")()) : a; };
+  const auto take = [&](py::array a) { return copy ? py::array(a.attr("copy")()) : a; };
+  const auto put = [&](const char* name, py::array a) { out[name] = take(a); };
   if (env.reads(Observation::kGray)) put("gray", view(o.gray, {E, N, s.gray.height, s.gray.width}, owner));
   if (env.reads(Observation::kDepth)) put("depth", view(o.depth, {E, N, s.depth.height, s.depth.width}, owner));
   if (env.reads(Observation::kDetections)) {
@@ -60,9 +61,9 @@ py::dict observations(const VecEnv& env, const ObservationViews& o, py::handle o
   if (env.reads(Observation::kDirection)) put("direction", view(o.direction, {E, N, 3}, owner));
   if (env.reads(Observation::kState)) {
     py::dict state;
-    state["position"] = copy ? py::array(view(o.position, {E, N, 3}, owner).attr("copy")()) : view(o.position, {E, N, 3}, owner);
-    state["velocity"] = copy ? py::array(view(o.velocity, {E, N, 3}, owner).attr("copy")()) : view(o.velocity, {E, N, 3}, owner);
-    state["obstacle"] = copy ? py::array(view(o.obstacle, {E, N, 3}, owner).attr("copy")()) : view(o.obstacle, {E, N, 3}, owner);
+    state["position"] = take(view(o.position, {E, N, 3}, owner));
+    state["velocity"] = take(view(o.velocity, {E, N, 3}, owner));
+    state["obstacle"] = take(view(o.obstacle, {E, N, 3}, owner));
     out["state"] = state;
   }
   return out;
