@@ -83,10 +83,16 @@ struct LimitsConfig {
 struct LosConfig {
   double mu_deg = 0.0;     // deg
   double sigma_deg = 8.0;  // deg, standard deviation of the jitter
+  // Beyond the paper: yaw glances, a sinusoid of this amplitude and period added to the heading
+  // (phase random per agent), so a forward camera sweeps the drones beside it (0 = eq. (2)).
+  double glance_deg = 0.0;     // deg, amplitude
+  double glance_period = 2.0;  // s
   template <class V>
   void visit(V& v) {
     v("mu_deg", mu_deg, Range{-180, 180});
     v("sigma_deg", sigma_deg, Range{0, 180});
+    v("glance_deg", glance_deg, Range{0, 180});
+    v("glance_period", glance_period, Range{0.1, 1000});
   }
 };
 
@@ -94,10 +100,14 @@ struct LosConfig {
 struct FovConfig {
   double omega_deg = 120.0;  // deg, full angular width
   double range = 10.0;       // m, R
+  // s, a drone stays in N_i(t) this long after it left the sector or went behind an obstacle,
+  // while within R (a tracker's memory of what the camera saw; 0 = eq. (1) as written)
+  double memory = 0.0;
   template <class V>
   void visit(V& v) {
     v("omega_deg", omega_deg, Range{1, 360});
     v("range", range, Range{0.1, 1000});
+    v("memory", memory, Range{0, 1000});
   }
 };
 

@@ -1,5 +1,6 @@
 #include "engine/data.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/perception.hpp"
@@ -29,6 +30,7 @@ Data::Data(const Model& m, const Observed* into) : n(m.n_agents) {
   integrators.reserve(un);
   for (int i = 0; i < n; ++i) integrators.emplace_back(m.cfg.quad);
   nb_offset.assign(un + 1, 0);
+  if (m.fov_memory_ticks > 0) seen_step.resize(un * un);
   ref_dir.resize(un);
   inner_pos.resize(un * m.cfg.sim.inner_steps);
   if (into) {
@@ -59,6 +61,7 @@ void reset(const Model& m, Data& d, std::uint64_t seed) {
   d.metrics = MetricSums{};
   d.policy_failures = 0;
   d.digest.reset();
+  std::fill(d.seen_step.begin(), d.seen_step.end(), kNeverSeen);
   const double jitter = m.cfg.sim.start_jitter;
   for (int i = 0; i < d.n; ++i) {
     const RngKey key{seed, static_cast<std::uint64_t>(i), 0, Stream::kStart};

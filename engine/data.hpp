@@ -24,6 +24,8 @@ struct RenderStateDeleter {
 inline constexpr int kImuSize = 18;
 // Floats per detection box: [x, y, size_x, size_y], centre and size normalised to the image.
 inline constexpr int kBoxSize = 4;
+// Data::seen_step before a drone was first seen (far enough back for any fov.memory).
+inline constexpr int kNeverSeen = -(1 << 30);
 
 // Running sums of paper 3.3.1 (eqs. 12-18), updated every control tick.
 struct MetricSums {
@@ -89,6 +91,7 @@ struct Data {
   // Perception, refreshed by observe().
   std::vector<int> nb_offset;  // (n + 1) CSR offsets of N_i(t), eq. (1)
   std::vector<int> nb_index;   // (sum |N_i|) neighbour ids, ascending per agent
+  std::vector<int> seen_step;  // (n * n) [i * n + j]: tick j was last in i's sector; kNeverSeen before
   std::vector<Vec3> ref_dir;   // (n) unit vector to the current migration point
   std::span<float> imu;             // (n * kImuSize) student input, see kImuSize
   std::span<std::uint8_t> gray;     // (n * gray.height * gray.width) 0..255

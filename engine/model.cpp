@@ -27,6 +27,7 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
   m.n_agents = static_cast<int>(scene.starts.size());
   m.dt_inner = cfg.sim.dt_control / cfg.sim.inner_steps;
   m.cos_half_fov = std::cos(0.5 * cfg.fov.omega_deg * M_PI / 180.0);
+  m.fov_memory_ticks = static_cast<int>(std::lround(cfg.fov.memory / cfg.sim.dt_control));
   const auto& mode = cfg.sensors.render;
   m.render_frames = mode == RenderMode::kAlways || (mode == RenderMode::kAuto && policy_reads_frames);
   if (m.render_frames) m.render = build_render_world(cfg, m.scene);

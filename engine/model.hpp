@@ -19,6 +19,7 @@ struct Model {
   int n_agents = 0;             // = scene.starts.size()
   double dt_inner = 0.01;       // s, cfg.sim.dt_control / cfg.sim.inner_steps
   double cos_half_fov = 0.5;    // cos(omega / 2)
+  int fov_memory_ticks = 0;     // cfg.fov.memory in control ticks
   bool render_frames = false;   // observe() renders gray + depth + detections
   std::shared_ptr<const RenderWorld> render;  // null when frames are never rendered
 };

@@ -20,6 +20,18 @@ bool in_fov(const Model& m, const Data& d, int i, int j) {
   return !m.obstacles.blocked(m.scene, d.pos[i], d.pos[j]);
 }
 
+namespace {
+
+// fov.memory: j left i's sector (or went behind an obstacle) at most memory ticks ago and is
+// still within R.
+bool remembered(const Model& m, Data& d, int i, int j) {
+  if (m.fov_memory_ticks == 0 || i == j || d.crashed[j]) return false;
+  return d.step - d.seen_step[static_cast<std::size_t>(i) * d.n + j] <= m.fov_memory_ticks &&
+         (d.pos[j] - d.pos[i]).norm() <= m.cfg.fov.range;
+}
+
+}  // namespace
+
 void neighbour_set(const Model& m, Data& d) {
   // Drones are binned on a grid of cell R, so the cost per agent does not grow with the swarm.
   const double cell = m.cfg.fov.range;
@@ -40,8 +52,15 @@ void neighbour_set(const Model& m, Data& d) {
         for (int dx = -1; dx <= 1; ++dx) {
           const long long k = key(cx + dx, cy + dy);
           auto it = std::lower_bound(bins.begin(), bins.end(), std::make_pair(k, -1));
-          for (; it != bins.end() && it->first == k; ++it)
-            if (in_fov(m, d, i, it->second)) found.push_back(it->second);
+          for (; it != bins.end() && it->first == k; ++it) {
+            const int j = it->second;
+            if (in_fov(m, d, i, j)) {
+              if (m.fov_memory_ticks > 0) d.seen_step[static_cast<std::size_t>(i) * d.n + j] = d.step;
+              found.push_back(j);
+            } else if (remembered(m, d, i, j)) {
+              found.push_back(j);
+            }
+          }
         }
       std::sort(found.begin(), found.end());
     }

@@ -10,6 +10,8 @@ namespace swarmsim::engine {
 // Eq. (1): j is a neighbour of i when ||p_j - p_i|| <= R, the angle between p_ij and the
 // line of sight is <= omega/2, and no obstacle blocks the segment p_i -> p_j.
 bool in_fov(const Model& m, const Data& d, int i, int j);
+// N_i(t) into d.nb_offset / d.nb_index; with fov.memory > 0 it also holds the drones in_fov()
+// at most that long ago that are still within R (and records this tick's sightings).
 void neighbour_set(const Model& m, Data& d);
 
 // Unit vector from the agent to its current migration point (zero when on top of it).

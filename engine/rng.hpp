@@ -18,6 +18,7 @@ enum class Stream : std::uint32_t {
   kShuffle = 6,    // minibatch order
   kScene = 7,      // random forest generator
   kMirror = 8,     // which training chunks are mirrored (student.train.mirror)
+  kGlance = 9,     // phase of each agent's yaw glances (los.glance_deg)
   kUser = 100,     // first stream free for later stages
 };
 

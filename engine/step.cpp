@@ -16,8 +16,9 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Eq. (2): heading along the direction of motion plus N(mu, sigma^2) jitter; below walking
-// speed the commanded direction (then the previous heading) stands in for the velocity.
+// Eq. (2): heading along the direction of motion plus N(mu, sigma^2) jitter (and the glances of
+// los.glance_deg); below walking speed the commanded direction (then the previous heading)
+// stands in for the velocity.
 double line_of_sight(const Model& m, const Data& d, int i) {
   constexpr double kMinSpeed = 0.1;  // m/s
   double base = d.heading[i];
@@ -27,7 +28,11 @@ double line_of_sight(const Model& m, const Data& d, int i) {
     base = std::atan2(d.cmd[i].y(), d.cmd[i].x());
   const RngKey key{d.seed, static_cast<std::uint64_t>(i), static_cast<std::uint64_t>(d.step),
                    Stream::kLos};
-  const double eps = (m.cfg.los.mu_deg + m.cfg.los.sigma_deg * normal(key)) * kDeg;
+  double eps = (m.cfg.los.mu_deg + m.cfg.los.sigma_deg * normal(key)) * kDeg;
+  if (m.cfg.los.glance_deg > 0) {
+    const double phase = 2 * M_PI * uniform(RngKey{d.seed, static_cast<std::uint64_t>(i), 0, Stream::kGlance}, 0);
+    eps += m.cfg.los.glance_deg * kDeg * std::sin(2 * M_PI * d.t / m.cfg.los.glance_period + phase);
+  }
   return std::remainder(base + eps, 2 * M_PI);
 }
 

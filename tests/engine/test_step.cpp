@@ -50,6 +50,37 @@ TEST(Step, GoalSeekingReachesTheWaypointAndSucceeds) {
   EXPECT_NEAR(d.heading[0], M_PI / 2, 0.05);  // line of sight along the motion (+y)
 }
 
+TEST(Step, YawGlancesSweepTheHeadingAndTheBodyFollows) {
+  EngineConfig cfg = quiet();
+  cfg.los.glance_deg = 60;
+  cfg.los.glance_period = 2.0;  // s = 20 ticks
+  const Model m = compile(cfg, open_field(2), false);
+  Data d = make_data(m, 7);
+  double lo = 0, hi = 0, body_lo = 0, body_hi = 0;
+  std::vector<double> offsets;  // heading - motion direction, agent 0, per tick
+  for (int k = 0; k < 60; ++k) {
+    observe(m, d);
+    for (int i = 0; i < d.n; ++i) d.action[i] = Vec3(0, 2, 0);
+    advance(m, d);
+    if (k < 20) continue;  // up to speed: the motion direction is +y
+    const double off = std::remainder(d.heading[0] - M_PI / 2, 2 * M_PI);
+    const Vec3 x = d.att[0] * Vec3::UnitX();
+    const double body = std::remainder(std::atan2(x.y(), x.x()) - M_PI / 2, 2 * M_PI);
+    offsets.push_back(off);
+    lo = std::min(lo, off), hi = std::max(hi, off);
+    body_lo = std::min(body_lo, body), body_hi = std::max(body_hi, body);
+  }
+  // 60 deg sin(pi t + phase), sampled every 0.1 s: the extremes are within 1 - cos(9 deg) of 60.
+  EXPECT_NEAR(hi, M_PI / 3, 0.02);
+  EXPECT_NEAR(lo, -M_PI / 3, 0.02);
+  for (std::size_t k = 20; k < offsets.size(); ++k) EXPECT_NEAR(offsets[k], offsets[k - 20], 1e-3);  // period 2 s
+  // The camera is on the body: it follows the sweep with the attitude loop's small lag.
+  EXPECT_GT(body_hi, 0.8 * M_PI / 3);
+  EXPECT_LT(body_lo, -0.8 * M_PI / 3);
+  // Each agent has its own phase.
+  EXPECT_GT(std::abs(std::remainder(d.heading[0] - d.heading[1], 2 * M_PI)), 1e-3);
+}
+
 TEST(Step, CommandsAreLimitedBeforeTheyFly) {
   EngineConfig cfg = quiet();
   cfg.limits.v_max = 1.5;
@@ -161,6 +192,37 @@ TEST(Perception, FovNeighbourSetFollowsEquationOne) {
   neighbour_set(m, d);
   const std::vector<int> n0(d.nb_index.begin() + d.nb_offset[0], d.nb_index.begin() + d.nb_offset[1]);
   EXPECT_EQ(n0, std::vector<int>{1});
+}
+
+TEST(Perception, FovMemoryHoldsADroneSeenRecentlyWhileWithinRange) {
+  Scene s;
+  s.starts = {{0, 0, 3}, {5, 0, 3}, {0, 6, 3}};
+  s.waypoints = {{100, 0, 3}};
+  EngineConfig cfg = quiet();
+  cfg.fov.omega_deg = 120;
+  cfg.fov.range = 10;
+  cfg.fov.memory = 1.0;  // s = 10 ticks at dt_control 0.1
+  const Model m = compile(cfg, s, false);
+  ASSERT_EQ(m.fov_memory_ticks, 10);
+  Data d = make_data(m, 0);
+  auto n0 = [&] {
+    neighbour_set(m, d);
+    return std::vector<int>(d.nb_index.begin() + d.nb_offset[0], d.nb_index.begin() + d.nb_offset[1]);
+  };
+  d.heading[0] = 0;  // agent 1 ahead; agent 2 beside, never seen
+  EXPECT_EQ(n0(), std::vector<int>{1});
+  d.heading[0] = M_PI;  // turn away: 1 is remembered for 10 ticks, not 11
+  for (d.step = 1; d.step <= 10; ++d.step) EXPECT_EQ(n0(), std::vector<int>{1}) << d.step;
+  EXPECT_TRUE(n0().empty());
+  d.heading[0] = 0;  // seen again at tick 11, then out of range at tick 12 although remembered
+  EXPECT_EQ(n0(), std::vector<int>{1});
+  d.heading[0] = M_PI;
+  d.step = 12;
+  d.pos[1] = Vec3(10.5, 0, 3);
+  EXPECT_TRUE(n0().empty());
+  reset(m, d, 1);  // a new episode forgets
+  d.heading[0] = M_PI;
+  EXPECT_TRUE(n0().empty());
 }
 
 TEST(Perception, ImuCarriesStateAndReferenceDirection) {
