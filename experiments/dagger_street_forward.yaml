@@ -5,6 +5,7 @@ experiment: street_forward.yaml
 set:
   - sim.t_max=60       # s, collection episodes end at success or here
   - student.train.loss=l2
+  - student.tcn_dilations=[1,2,4,8,4]  # receptive field 20 ticks = 2 s, the teacher's fov.memory
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19, fresh seeds 20..39)
 iterations: 3           # DAgger collection rounds with the student after the expert rollouts
 initial_episodes: 10    # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
