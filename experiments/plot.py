@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draws the paper's figures from swarmsim outputs, as PNG.
 
-usage: /usr/bin/python3 experiments/plot.py DIR... [--out FIGDIR] [--all] [--seed N]
+usage: /usr/bin/python3 experiments/plot.py DIR... [--out FIGDIR] [--all] [--seed N] [--tails] [--against KEY]
 
 DIR is a `swarmsim run/eval --out` folder or a `swarmsim sweep --out` folder. For every run folder
 with trajectories (one per scene and policy unless --all) it writes
@@ -14,6 +14,10 @@ and, where `swarmsim collect` wrote results.csv, table1.png: Table 1 as bars (Fi
 episode: distance_tails.png (the share of agent-steps closer than d to the nearest drone and to the
 nearest obstacle, log scale) and a table of their lower quantiles on stdout. d_min_uav and d_min_obs
 are each episode's minimum, the extreme of that distribution; the tails show how the rest compares.
+
+--against KEY (a dotted config key a sweep varies, e.g. fov.omega_deg) draws every Table 1 metric
+against that key, one line per scene and policy, from each run folder's metrics.json and
+config.yaml: <key>_study.png, and prints the same means as a markdown table.
 """
 import argparse
 import json
@@ -215,6 +219,72 @@ def plot_table(csv, out):
     plt.close(fig)
 
 
+def config_value(config, key):
+    value = config
+    for part in key.split("."):
+        if not isinstance(value, dict) or part not in value:
+            return None
+        value = value[part]
+    return value
+
+
+def policy_label(policy):
+    """student:runs/x/student.weights -> student (the weights differ per cell of a study)."""
+    return policy.split(":")[0]
+
+
+def study_rows(roots, key):
+    """(scene, policy, value) -> the episodes of every run folder with metrics.json under roots."""
+    rows = {}
+    for root in roots:
+        for metrics in sorted(root.rglob("metrics.json")):
+            config_path = metrics.parent / "config.yaml"
+            if not config_path.exists():
+                continue
+            config = yaml.safe_load(config_path.read_text())
+            value = config_value(config, key)
+            if value is None:
+                sys.exit(f"plot.py: {config_path} has no key '{key}'")
+            group = (config["scene"]["name"], policy_label(config["policy"]), float(value))
+            rows.setdefault(group, []).extend(json.loads(metrics.read_text())["episodes"])
+    return rows
+
+
+def plot_against(roots, key, out):
+    rows = study_rows(roots, key)
+    if not rows:
+        sys.exit(f"plot.py: no metrics.json under {', '.join(map(str, roots))}")
+    lines = sorted({(scene, policy) for scene, policy, _ in rows})
+    fig, axes = plt.subplots(1, len(METRICS), figsize=(3.2 * len(METRICS), 3.6))
+    print(f"| scene | policy | {key} | " + " | ".join(label for _, label in METRICS) + " | episodes |")
+    print("|" + " --- |" * (len(METRICS) + 4))
+    for scene, policy in lines:
+        values = sorted(v for s, p, v in rows if (s, p) == (scene, policy))
+        stats = {}
+        for v in values:
+            episodes = rows[(scene, policy, v)]
+            cells = []
+            for metric, _ in METRICS:
+                x = np.array([float(e[metric]) for e in episodes if e[metric] is not None], dtype=float)
+                stats.setdefault(metric, []).append((x.mean(), x.std()) if len(x) else (np.nan, 0.0))
+                cells.append(f"{x.mean():.3f} ± {x.std():.3f}" if len(x) else "—")
+            print(f"| {scene} | {policy} | {v:g} | " + " | ".join(cells) + f" | {len(episodes)} |")
+        for ax, (metric, label) in zip(axes, METRICS):
+            mean, std = np.array(stats[metric]).T
+            if np.all(np.isnan(mean)):
+                continue
+            ax.errorbar(values, mean, yerr=std, marker="o", capsize=3, label=f"{scene} / {policy}")
+    for ax, (_, label) in zip(axes, METRICS):
+        ax.set_title(label)
+        ax.set_xlabel(key)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"Table 1 metrics against {key}: mean ± std over episodes")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("dirs", nargs="+", type=Path)
@@ -222,8 +292,16 @@ def main():
     parser.add_argument("--all", action="store_true", help="every run folder, not one per scene and policy")
     parser.add_argument("--seed", type=int, help="the episode to draw (default: each folder's first)")
     parser.add_argument("--tails", action="store_true", help="also compare every run folder's distance tails")
+    parser.add_argument("--against", metavar="KEY", help="draw the metrics against this config key (a sweep axis)")
     args = parser.parse_args()
     written, tail_folders = [], []
+    if args.against:
+        out = args.out or args.dirs[0] / "figures"
+        out.mkdir(parents=True, exist_ok=True)
+        path = out / f"{args.against.split('.')[0]}_study.png"
+        plot_against(args.dirs, args.against, path)
+        print(path)
+        return
     for root in args.dirs:
         if not root.is_dir():
             sys.exit(f"plot.py: {root} is not a folder")

@@ -1,15 +1,24 @@
 #!/bin/bash
-# plot.py draws every figure from a tiny sweep's outputs as non-empty PNGs, and prints the tails table.
+# plot.py draws every figure from a tiny sweep's outputs as non-empty PNGs, and prints the tails
+# table and the metrics against a sweep axis.
 # usage: plot_test.sh SWARMSIM SOURCE_DIR WORK_DIR PYTHON
 set -euo pipefail
 swarmsim=$1 src=$2 work=$3 python=$4
 rm -rf "$work" && mkdir -p "$work"
-"$swarmsim" sweep "$src/tests/experiments/tiny_sweep.yaml" --out "$work/sweep" --cells 'seed-0' >"$work/sweep.log" 2>&1
+"$swarmsim" sweep "$src/tests/experiments/tiny_sweep.yaml" --out "$work/sweep" --cells 'seed-(0|3)' >"$work/sweep.log" 2>&1
 "$swarmsim" collect "$work/sweep" >/dev/null
 "$python" "$src/experiments/plot.py" "$work/sweep" --out "$work/figures" --tails >"$work/plot.log"
 grep -q '| policy-flocking__seed-0__episodes-1 | drone |' "$work/plot.log" ||
   { echo "FAIL: no distance quantiles for the flocking cell"; cat "$work/plot.log"; exit 1; }
-expected="table1.png distance_tails.png"
+# Against the seed axis: one row per (policy, seed), the seed-3 cell's two episodes pooled.
+"$python" "$src/experiments/plot.py" "$work/sweep" --out "$work/figures" --against seed >"$work/against.log"
+for row in '| forest | goal | 0 |' '| forest | goal | 3 |' '| forest | flocking | 0 |' '| forest | flocking | 3 |'; do
+  grep -F "$row" "$work/against.log" | grep -q '| 1 |$\|| 2 |$' ||
+    { echo "FAIL: no row '$row' in the --against table"; cat "$work/against.log"; exit 1; }
+done
+grep -F '| forest | goal | 3 |' "$work/against.log" | grep -q '| 2 |$' ||
+  { echo "FAIL: the seed-3 cell's two episodes are not pooled"; cat "$work/against.log"; exit 1; }
+expected="table1.png distance_tails.png seed_study.png"
 for cell in policy-goal__seed-0__episodes-1 policy-flocking__seed-0__episodes-1; do
   expected+=" ${cell}_trajectories.png ${cell}_distances.png ${cell}_obstacles_speed.png"
 done
