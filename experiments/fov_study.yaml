@@ -4,10 +4,9 @@
 # 180 and 360 are equirectangular at 0.5 deg per pixel (the front hemisphere, the full sphere).
 # d_g and phi_order average over N_i(t), so they are measured over each column's own sector.
 #   swarmsim sweep experiments/fov_study.yaml --out runs/fov_study
-#   swarmsim collect runs/fov_study --out runs/fov_study
-#   /usr/bin/python3 experiments/fov_study.py runs/fov_study   # fov_study.png
-# The teacher's cells need nothing else; the students' are run per FOV with their own weights
-# (experiments/results/fov_study.md has the commands).
+#   /usr/bin/python3 experiments/plot.py runs/fov_study --against fov.omega_deg   # figures/fov_study.png
+# The students' cells are `swarmsim eval` runs per FOV with their own weights, into folders that
+# the same plot.py call takes beside runs/fov_study (experiments/results/forward_cameras.md).
 name: fov_study
 set:
   seed: 0
