@@ -30,7 +30,10 @@ Data::Data(const Model& m, const Observed* into) : n(m.n_agents) {
   integrators.reserve(un);
   for (int i = 0; i < n; ++i) integrators.emplace_back(m.cfg.quad);
   nb_offset.assign(un + 1, 0);
-  if (m.fov_memory_ticks > 0) seen_step.resize(un * un);
+  if (m.fov_memory_ticks > 0) {
+    seen_step.resize(un * un);
+    known_offset.assign(un + 1, 0);
+  }
   ref_dir.resize(un);
   inner_pos.resize(un * m.cfg.sim.inner_steps);
   if (into) {

@@ -91,7 +91,9 @@ struct Data {
   // Perception, refreshed by observe().
   std::vector<int> nb_offset;  // (n + 1) CSR offsets of N_i(t), eq. (1)
   std::vector<int> nb_index;   // (sum |N_i|) neighbour ids, ascending per agent
-  std::vector<int> seen_step;  // (n * n) [i * n + j]: tick j was last in i's sector; kNeverSeen before
+  std::vector<int> known_offset;  // (n + 1) CSR offsets of N_i(t) plus the drones fov.memory holds; empty without it
+  std::vector<int> known_index;   // (sum) their ids, ascending per agent
+  std::vector<int> seen_step;     // (n * n) [i * n + j]: tick j was last in N_i(t); kNeverSeen before
   std::vector<Vec3> ref_dir;   // (n) unit vector to the current migration point
   std::span<float> imu;             // (n * kImuSize) student input, see kImuSize
   std::span<std::uint8_t> gray;     // (n * gray.height * gray.width) 0..255

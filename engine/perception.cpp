@@ -24,10 +24,16 @@ namespace {
 
 // fov.memory: j left i's sector (or went behind an obstacle) at most memory ticks ago and is
 // still within R.
-bool remembered(const Model& m, Data& d, int i, int j) {
-  if (m.fov_memory_ticks == 0 || i == j || d.crashed[j]) return false;
+bool remembered(const Model& m, const Data& d, int i, int j) {
+  if (i == j || d.crashed[j]) return false;
   return d.step - d.seen_step[static_cast<std::size_t>(i) * d.n + j] <= m.fov_memory_ticks &&
          (d.pos[j] - d.pos[i]).norm() <= m.cfg.fov.range;
+}
+
+void append_csr(std::vector<int>& offset, std::vector<int>& index, int i, std::vector<int>& ids) {
+  std::sort(ids.begin(), ids.end());
+  index.insert(index.end(), ids.begin(), ids.end());
+  offset[i + 1] = static_cast<int>(index.size());
 }
 
 }  // namespace
@@ -35,6 +41,7 @@ bool remembered(const Model& m, Data& d, int i, int j) {
 void neighbour_set(const Model& m, Data& d) {
   // Drones are binned on a grid of cell R, so the cost per agent does not grow with the swarm.
   const double cell = m.cfg.fov.range;
+  const bool memory = m.fov_memory_ticks > 0;
   thread_local std::vector<std::pair<long long, int>> bins;
   bins.clear();
   auto key = [&](int cx, int cy) { return (static_cast<long long>(cx) << 32) ^ (cy & 0xffffffffll); };
@@ -43,9 +50,11 @@ void neighbour_set(const Model& m, Data& d) {
   std::sort(bins.begin(), bins.end());
   d.nb_offset.assign(d.n + 1, 0);
   d.nb_index.clear();
-  thread_local std::vector<int> found;
+  d.known_index.clear();
+  thread_local std::vector<int> found, known;
   for (int i = 0; i < d.n; ++i) {
     found.clear();
+    known.clear();
     if (!d.crashed[i]) {
       const int cx = cell_of(d.pos[i].x()), cy = cell_of(d.pos[i].y());
       for (int dy = -1; dy <= 1; ++dy)
@@ -55,18 +64,25 @@ void neighbour_set(const Model& m, Data& d) {
           for (; it != bins.end() && it->first == k; ++it) {
             const int j = it->second;
             if (in_fov(m, d, i, j)) {
-              if (m.fov_memory_ticks > 0) d.seen_step[static_cast<std::size_t>(i) * d.n + j] = d.step;
               found.push_back(j);
-            } else if (remembered(m, d, i, j)) {
-              found.push_back(j);
+              if (memory) d.seen_step[static_cast<std::size_t>(i) * d.n + j] = d.step;
             }
+            if (memory && remembered(m, d, i, j)) known.push_back(j);
           }
         }
-      std::sort(found.begin(), found.end());
     }
-    d.nb_index.insert(d.nb_index.end(), found.begin(), found.end());
-    d.nb_offset[i + 1] = static_cast<int>(d.nb_index.size());
+    append_csr(d.nb_offset, d.nb_index, i, found);
+    if (memory) append_csr(d.known_offset, d.known_index, i, known);
   }
+}
+
+std::span<const int> fov_neighbours(const Data& d, int i) {
+  return {d.nb_index.data() + d.nb_offset[i], d.nb_index.data() + d.nb_offset[i + 1]};
+}
+
+std::span<const int> known_neighbours(const Model& m, const Data& d, int i) {
+  if (m.fov_memory_ticks == 0) return fov_neighbours(d, i);
+  return {d.known_index.data() + d.known_offset[i], d.known_index.data() + d.known_offset[i + 1]};
 }
 
 Vec3 reference_direction(const Model& m, const Data& d, int i) {

@@ -2,6 +2,8 @@
 // and the reference direction (the student's third input).
 #pragma once
 
+#include <span>
+
 #include "engine/data.hpp"
 #include "engine/model.hpp"
 
@@ -10,9 +12,13 @@ namespace swarmsim::engine {
 // Eq. (1): j is a neighbour of i when ||p_j - p_i|| <= R, the angle between p_ij and the
 // line of sight is <= omega/2, and no obstacle blocks the segment p_i -> p_j.
 bool in_fov(const Model& m, const Data& d, int i, int j);
-// N_i(t) into d.nb_offset / d.nb_index; with fov.memory > 0 it also holds the drones in_fov()
-// at most that long ago that are still within R (and records this tick's sightings).
+// N_i(t) into d.nb_offset / d.nb_index. With fov.memory > 0 also d.known_*: N_i(t) plus the
+// drones that were in it at most that long ago and are still within R.
 void neighbour_set(const Model& m, Data& d);
+// N_i(t), eq. (1): what the metrics and rewards average over.
+std::span<const int> fov_neighbours(const Data& d, int i);
+// What agent i knows of: N_i(t) with the drones fov.memory still holds (N_i(t) without it).
+std::span<const int> known_neighbours(const Model& m, const Data& d, int i);
 
 // Unit vector from the agent to its current migration point (zero when on top of it).
 Vec3 reference_direction(const Model& m, const Data& d, int i);

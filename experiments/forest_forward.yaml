@@ -7,12 +7,19 @@
 # The depth camera keeps 90 deg (224x224 square pixels: 90 x 90 deg).
 # The teacher separates (eq. 4) from N_i(t) only, as in the paper; its safety rows (eq. 8) still
 # cover every drone within R (privileged), which keeps it from the drones beside it.
+# Yaw glances (60 deg, 2 s) sweep both cameras over the drones beside, and N_i(t)'s expert copy
+# keeps a drone for 2 s after it was last in view (fov.memory), as in street_forward.yaml.
 scene: ../scenes/forest.yaml
 seed: 0
 episodes: 1
 policy: flocking
 sim:
   t_max: 150.0
+fov:
+  memory: 2.0
+los:
+  glance_deg: 60
+  glance_period: 2.0
 sensors:
   gray:
     projection: pinhole

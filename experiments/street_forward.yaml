@@ -7,9 +7,10 @@
 # The depth camera keeps 90 deg (224x224 square pixels: 90 x 90 deg).
 # The teacher separates (eq. 4) from N_i(t) only, as in the paper; its safety rows (eq. 8) still
 # cover every drone within R (privileged), which keeps it from the drones beside it.
-# Yaw glances (60 deg, 2 s) sweep both cameras over the drones beside, and N_i(t) keeps a drone
-# for 2 s after it was last in view (fov.memory), so the teacher separates from what a 2 s
-# memory could hold; chosen on seeds 1000-1009 (experiments/results/forward_cameras.md).
+# Yaw glances (60 deg, 2 s) sweep both cameras over the drones beside, and the expert's copy of
+# N_i(t) keeps a drone for 2 s after it was last in view (fov.memory; the metrics keep eq. (1)),
+# so the teacher separates from what a 2 s memory could hold; chosen on seeds 1000-1009
+# (experiments/results/forward_cameras.md).
 scene: ../scenes/street.yaml
 seed: 0
 episodes: 1

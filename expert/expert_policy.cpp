@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <span>
 
 #include "engine/perception.hpp"
 
@@ -71,14 +72,15 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   pr.p0 = d.pos[i];
   pr.v0 = d.vel[i];
   pr.goal = engine::to_vec(engine::current_waypoint(m, d, i));
-  // N_i(t), or every flying drone within R; the nearest first (ties by id: both lists ascend).
-  const auto fov_begin = d.nb_index.begin() + d.nb_offset[i], fov_end = d.nb_index.begin() + d.nb_offset[i + 1];
+  // N_i(t) (with the drones fov.memory holds), or every flying drone within R; the nearest
+  // first (ties by id: both lists ascend).
+  const std::span<const int> known = engine::known_neighbours(m, d, i);
   std::vector<int> nb;
   if (cfg.safety_neighbours == NeighbourSet::kRange) {
     for (int j = 0; j < d.n; ++j)
       if (j != i && !d.crashed[j] && (d.pos[j] - pr.p0).norm() <= m.cfg.fov.range) nb.push_back(j);
   } else {
-    nb.assign(fov_begin, fov_end);
+    nb.assign(known.begin(), known.end());
   }
   std::stable_sort(nb.begin(), nb.end(), [&](int a, int b) {
     return (d.pos[a] - pr.p0).squaredNorm() < (d.pos[b] - pr.p0).squaredNorm();
@@ -86,7 +88,7 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   if (static_cast<int>(nb.size()) > cfg.max_neighbours) nb.resize(cfg.max_neighbours);
   const bool separate_all = cfg.separation_neighbours == NeighbourSet::kRange;
   for (int j : nb)
-    pr.neighbours.push_back({d.pos[j], d.vel[j], separate_all || std::binary_search(fov_begin, fov_end, j)});
+    pr.neighbours.push_back({d.pos[j], d.vel[j], separate_all || std::binary_search(known.begin(), known.end(), j)});
   if (!m.obstacles.empty() && cfg.max_obstacles > 0) {
     std::vector<engine::ObstacleRef> refs;
     m.obstacles.near(m.scene, pr.p0, cfg.obstacle_range, refs);

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/perception.hpp"
@@ -205,9 +206,12 @@ TEST(Perception, FovMemoryHoldsADroneSeenRecentlyWhileWithinRange) {
   const Model m = compile(cfg, s, false);
   ASSERT_EQ(m.fov_memory_ticks, 10);
   Data d = make_data(m, 0);
-  auto n0 = [&] {
+  auto n0 = [&] {  // what agent 0 knows of; N_i(t) itself never remembers
     neighbour_set(m, d);
-    return std::vector<int>(d.nb_index.begin() + d.nb_offset[0], d.nb_index.begin() + d.nb_offset[1]);
+    const std::span<const int> known = known_neighbours(m, d, 0), fov = fov_neighbours(d, 0);
+    EXPECT_TRUE(std::includes(known.begin(), known.end(), fov.begin(), fov.end()));
+    EXPECT_EQ(fov.size(), in_fov(m, d, 0, 1) ? 1u : 0u);
+    return std::vector<int>(known.begin(), known.end());
   };
   d.heading[0] = 0;  // agent 1 ahead; agent 2 beside, never seen
   EXPECT_EQ(n0(), std::vector<int>{1});
