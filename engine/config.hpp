@@ -132,12 +132,18 @@ struct CameraConfig {
 enum class RenderMode { kAuto, kAlways, kNever };
 constexpr std::array<const char*, 3> enum_names(RenderMode) { return {"auto", "always", "never"}; }
 
+// auto: the gray camera casts every pixel only when something reads the gray pixels themselves,
+// else only where a drone can appear (the detections are the same); full forces every pixel.
+enum class GrayFrame { kAuto, kFull };
+constexpr std::array<const char*, 2> enum_names(GrayFrame) { return {"auto", "full"}; }
+
 // The Embree ISA pinned for determinism (auto: the widest the CPU has).
 enum class Isa { kAuto, kSse42, kAvx2, kAvx512 };
 constexpr std::array<const char*, 4> enum_names(Isa) { return {"auto", "sse4.2", "avx2", "avx512"}; }
 
 struct SensorConfig {
   RenderMode render = RenderMode::kAuto;
+  GrayFrame gray_frame = GrayFrame::kAuto;
   // The paper's resolutions (section 3); the shipped experiments detect drones on a panorama.
   CameraConfig gray{.width = 720, .height = 540, .hfov_deg = 90.0};
   CameraConfig depth{.width = 224, .height = 224, .hfov_deg = 90.0};
@@ -157,6 +163,7 @@ struct SensorConfig {
   template <class V>
   void visit(V& v) {
     v("render", render);
+    v("gray_frame", gray_frame);
     v("gray", gray);
     v("depth", depth);
     v("max_range", max_range, Range{0.1, 1e4});

@@ -8,7 +8,7 @@
 
 namespace swarmsim::engine {
 
-Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_frames) {
+Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_frames, bool gray_read) {
   if (scene.starts.empty()) throw ConfigError("scene '" + scene.name + "': no start positions");
   if (scene.waypoints.empty()) throw ConfigError("scene '" + scene.name + "': no waypoints");
   if (cfg.quad.thrust_max <= cfg.quad.mass * kGravity)
@@ -29,6 +29,7 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
   m.cos_half_fov = std::cos(0.5 * cfg.fov.omega_deg * M_PI / 180.0);
   const auto& mode = cfg.sensors.render;
   m.render_frames = mode == RenderMode::kAlways || (mode == RenderMode::kAuto && policy_reads_frames);
+  m.gray_drones_only = m.render_frames && !gray_read && cfg.sensors.gray_frame == GrayFrame::kAuto;
   if (m.render_frames) m.render = build_render_world(cfg, m.scene);
   return m;
 }

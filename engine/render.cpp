@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 
 #include "engine/rng.hpp"
@@ -34,7 +35,8 @@ struct RenderWorld {
 // The drones are spheres intersected per ray beside the static BVH (a handful per camera after
 // culling), so an episode needs no Embree scene of its own and nothing is rebuilt per tick.
 struct RenderState {
-  std::vector<float> centres;  // (n * 3) m, drone positions at the last move_drones()
+  std::vector<float> centres;      // (n * 3) m, drone positions at the last move_drones()
+  std::vector<std::uint64_t> rays;  // (n) rays cast by each agent's cameras since make_render_state
 };
 
 void RenderStateDeleter::operator()(RenderState* r) const { delete r; }
@@ -184,7 +186,8 @@ struct Packet<4> {
 // What a lane's ray hit, when not a drone (drones are their index j >= 0).
 enum LaneHit : int { kSky = -1, kGround = -2, kStatic = -3 };
 
-// A drone sphere seen by one camera and a pixel rectangle that holds its whole image.
+// A drone sphere seen by one camera and a pixel rectangle that holds its image (a drone across
+// a panorama's seam has one on either side). No ray outside these rectangles can hit the drone.
 struct DroneInView {
   float oc[3];         // m, camera centre minus sphere centre
   int x0, x1, y0, y1;  // px, inclusive
@@ -212,32 +215,50 @@ void drones_in_view(const RenderWorld& w, const RenderState& r, const CameraRays
     if (t + rad <= cam.tnear || t - rad >= cam.tfar) continue;
     DroneInView v{{static_cast<float>(-rel[0]), static_cast<float>(-rel[1]), static_cast<float>(-rel[2])},
                   0, cam.width - 1, 0, cam.height - 1, j};
-    if (cam.tnear > 0) {
-      const double tn = std::max(t - rad, double(cam.tnear)), tf = t + rad;
-      double u0, u1;
-      if (cam.cylindrical) {  // azimuth interval of the sphere's disc in the fwd-right plane
-        const double az = std::atan2(x, z), half = std::asin(std::min(1.0, rad / rho));
-        u0 = az - half, u1 = az + half;
-        if (rad >= rho || u0 < -M_PI || u1 > M_PI) u0 = -cam.half_width, u1 = cam.half_width;  // wraps around
-      } else {
-        u0 = std::min((x - rad) / tn, (x - rad) / tf), u1 = std::max((x + rad) / tn, (x + rad) / tf);
-      }
-      double v0, v1;
-      if (cam.equirectangular) {  // elevation interval of the sphere's disc
-        const double el = std::atan2(y, rho), half = std::asin(std::min(1.0, rad / dist));
-        v0 = el - half, v1 = el + half;
-      } else {
-        v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
-      }
-      // Pixel centres: u(px) = (px + 0.5) du - half_width, v(py) = half_height - (py + 0.5) dv.
-      auto px = [](double p, int size) { return static_cast<int>(std::clamp(p - 0.5, -1.0, double(size))); };
-      v.x0 = std::max(v.x0, px(std::floor((u0 + cam.half_width) / cam.du), cam.width));
-      v.x1 = std::min(v.x1, px(std::ceil((u1 + cam.half_width) / cam.du), cam.width));
-      v.y0 = std::max(v.y0, px(std::floor((cam.half_height - v1) / cam.dv), cam.height));
-      v.y1 = std::min(v.y1, px(std::ceil((cam.half_height - v0) / cam.dv), cam.height));
-      if (v.x0 > v.x1 || v.y0 > v.y1) continue;
+    if (cam.tnear <= 0) {
+      out.push_back(v);
+      continue;
     }
-    out.push_back(v);
+    const double tn = std::max(t - rad, double(cam.tnear)), tf = t + rad;
+    double v0, v1;
+    if (cam.equirectangular) {  // elevation interval of the sphere's disc
+      const double el = std::atan2(y, rho), half = std::asin(std::min(1.0, rad / dist));
+      v0 = el - half, v1 = el + half;
+    } else {
+      v0 = std::min((y - rad) / tn, (y - rad) / tf), v1 = std::max((y + rad) / tn, (y + rad) / tf);
+    }
+    // u intervals: one, or two where a cylindrical view's azimuth interval crosses +-pi behind
+    // the camera (the seam of a panorama), so a drone there costs its own columns only.
+    double span[2][2];
+    int spans = 1;
+    if (cam.cylindrical) {  // azimuth interval of the sphere's disc in the fwd-right plane
+      const double az = std::atan2(x, z), half = std::asin(std::min(1.0, rad / rho));
+      const double u0 = az - half, u1 = az + half;
+      if (rad >= rho) {  // the camera is above or below the disc: every azimuth
+        span[0][0] = -cam.half_width, span[0][1] = cam.half_width;
+      } else if (u0 < -M_PI || u1 > M_PI) {
+        const double shift = u0 < -M_PI ? 2 * M_PI : 0.0;
+        span[0][0] = u0 + shift, span[0][1] = M_PI;
+        span[1][0] = -M_PI, span[1][1] = u1 + shift - 2 * M_PI;
+        spans = 2;
+      } else {
+        span[0][0] = u0, span[0][1] = u1;
+      }
+    } else {
+      span[0][0] = std::min((x - rad) / tn, (x - rad) / tf), span[0][1] = std::max((x + rad) / tn, (x + rad) / tf);
+    }
+    // Pixel centres: u(px) = (px + 0.5) du - half_width, v(py) = half_height - (py + 0.5) dv;
+    // a pixel left out lies at least half a pixel outside the interval.
+    auto px = [](double p, int size) { return static_cast<int>(std::clamp(p - 0.5, -1.0, double(size))); };
+    v.y0 = std::max(v.y0, px(std::floor((cam.half_height - v1) / cam.dv), cam.height));
+    v.y1 = std::min(v.y1, px(std::ceil((cam.half_height - v0) / cam.dv), cam.height));
+    if (v.y0 > v.y1) continue;
+    for (int k = 0; k < spans; ++k) {
+      DroneInView part = v;
+      part.x0 = std::max(v.x0, px(std::floor((span[k][0] + cam.half_width) / cam.du), cam.width));
+      part.x1 = std::min(v.x1, px(std::ceil((span[k][1] + cam.half_width) / cam.du), cam.width));
+      if (part.x0 <= part.x1) out.push_back(part);
+    }
   }
 }
 
@@ -264,10 +285,12 @@ void clip_sphere(const float* dx, const float* dy, const float* dz, const float 
 // Traces every pixel of agent `self`'s camera `cam` in coherent tiles; on_tile(rayhit, hit,
 // px0, py0) sees each packet, lane l covering pixel (px0 + l % tw, py0 + l / tw) when that lies
 // inside the image, hit[l] a LaneHit or a drone index, rayhit.ray.tfar the depth along the axis,
-// rayhit.hit.primID 0 unless a triangle was hit.
+// rayhit.hit.primID 0 unless a triangle was hit. `drones_only`: only the tiles that meet a
+// drone's rectangle, which are the only ones a drone can show in; each is the same packet as in
+// the whole frame, so its pixels are the same bits. Returns the number of pixels traced.
 template <int N, class OnTile>
-void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& cam, int self,
-                 OnTile&& on_tile) {
+long trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& cam, int self,
+                 bool drones_only, OnTile&& on_tile) {
   using P = Packet<N>;
   alignas(64) typename P::RayHit rh;
   alignas(64) int valid[N];
@@ -306,14 +329,21 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
   const float oz = cam.org[2], tnear = cam.tnear, tfar = cam.tfar;
   alignas(64) int all_valid[N];
   std::fill(all_valid, all_valid + N, -1);
+  long traced = 0;
   for (int py0 = 0; py0 < cam.height; py0 += P::th) {
     band.clear();
     for (const auto& v : seen)
       if (v.y1 >= py0 && v.y0 < py0 + P::th) band.push_back(&v);
+    if (drones_only && band.empty()) continue;
     const float *rx = &row[py0], *ry = &row[ny + py0], *rz = &row[2 * ny + py0], *rs = &scale[py0];
     for (int px0 = 0; px0 < cam.width; px0 += P::tw) {
+      if (drones_only && std::none_of(band.begin(), band.end(), [&](const DroneInView* v) {
+            return v->x1 >= px0 && v->x0 < px0 + P::tw;
+          }))
+        continue;
       const float *cx = &col[px0], *cy = &col[nx + px0], *cz = &col[2 * nx + px0];
       const bool whole = px0 + P::tw <= cam.width && py0 + P::th <= cam.height;
+      traced += whole ? N : (std::min(P::tw, cam.width - px0) * std::min(P::th, cam.height - py0));
       if (!whole)
         for (int l = 0; l < N; ++l)
           valid[l] = px0 + l % P::tw < cam.width && py0 + l / P::tw < cam.height ? -1 : 0;
@@ -341,6 +371,7 @@ void trace_tiles(const RenderWorld& w, const RenderState& r, const CameraRays& c
       on_tile(rh, hit, px0, py0);
     }
   }
+  return traced;
 }
 
 // Calls f(lane, pixel index) for the lanes of the tile at (px0, py0) that lie inside the image.
@@ -485,8 +516,13 @@ std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& 
   world(m);
   std::unique_ptr<RenderState, RenderStateDeleter> r(new RenderState);
   r->centres.assign(3 * static_cast<std::size_t>(n_agents), 0.0f);
+  r->rays.assign(static_cast<std::size_t>(n_agents), 0);
   for (int j = 0; j < n_agents; ++j) r->centres[3 * j + 2] = -1e6f;  // parked far below ground until moved
   return r;
+}
+
+std::uint64_t rays_cast(const Data& d) {
+  return d.render ? std::accumulate(d.render->rays.begin(), d.render->rays.end(), std::uint64_t{0}) : 0;
 }
 
 void move_drones(const Model& m, Data& d) {
@@ -524,9 +560,12 @@ void render_gray(const Model& m, Data& d, int i) {
   std::uint8_t* gray = gray_of(m, d, i).data();
   const std::uint8_t* tri_gray = w.tri_gray.data();
   const std::uint8_t drone = w.drone_gray, ground = w.ground_gray, sky = w.sky_gray;
+  // Pixels left untraced read as sky: not a drone, which is all the detector asks of them.
+  if (m.gray_drones_only) std::fill_n(gray, static_cast<std::size_t>(gc.width) * gc.height, sky);
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(w, *d.render, gc, i, [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
+    d.render->rays[i] += trace_tiles<N>(w, *d.render, gc, i, m.gray_drones_only,
+                                        [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
       alignas(64) std::uint8_t g[N];  // shaded first: byte stores into the frame alias everything
       for (int l = 0; l < N; ++l) {
         const std::uint8_t tri = tri_gray[rh.hit.primID[l]];
@@ -546,7 +585,8 @@ void render_depth(const Model& m, Data& d, int i) {
   const std::size_t npx = frame.size();
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(w, *d.render, dc, i, [&](const typename P::RayHit& rh, const int*, int px0, int py0) {
+    d.render->rays[i] += trace_tiles<N>(w, *d.render, dc, i, false,
+                                        [&](const typename P::RayHit& rh, const int*, int px0, int py0) {
       // A miss leaves tfar at the ground or max_range.
       for_pixels<N>(dc, px0, py0, [&](int l, int p) { depth[p] = rh.ray.tfar[l]; });
     });
@@ -568,7 +608,7 @@ void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& id
   ids.assign(static_cast<std::size_t>(gc.width) * gc.height, -1);
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    trace_tiles<N>(w, *d.render, gc, i, [&](const typename P::RayHit&, const int* hit, int px0, int py0) {
+    trace_tiles<N>(w, *d.render, gc, i, false, [&](const typename P::RayHit&, const int* hit, int px0, int py0) {
       for_pixels<N>(gc, px0, py0, [&](int l, int p) {
         if (hit[l] >= 0) ids[p] = hit[l];
       });

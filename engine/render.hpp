@@ -30,9 +30,14 @@ int render_packet_width(const RenderWorld& world);
 // (each camera tests only the drones whose image rectangle covers the tile).
 std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& m, int n_agents);
 void move_drones(const Model& m, Data& d);        // episode-level, once per tick before rendering
-void render_agent(const Model& m, Data& d, int i); // fills d.gray, d.depth for agent i
+// Fills d.gray, d.depth for agent i. With m.gray_drones_only the gray camera casts only the tiles
+// a drone can show in and the rest of d.gray is sky: the drone pixels, hence the detections, are
+// those of the whole frame.
+void render_agent(const Model& m, Data& d, int i);
 void render_gray(const Model& m, Data& d, int i);  // the two halves of render_agent
 void render_depth(const Model& m, Data& d, int i);
+// Gray and depth rays cast by all agents of `d` since the episode's render state was made.
+std::uint64_t rays_cast(const Data& d);
 
 // Ground truth for scoring the detector only: the drone index each gray pixel of agent i
 // shows (-1 for anything else), traced on the scene of the last move_drones().
