@@ -30,7 +30,7 @@ void BM_Collect(benchmark::State& state) {
   auto e = experiments::load_experiment(SWARMSIM_SOURCE_DIR "/experiments/forest.yaml",
                                         {"sim.t_max=" + std::to_string(kSeconds)});
   e.expert.workers = threads;
-  const engine::Model m = experiments::compile_model(e, true);
+  const engine::Model m = experiments::compile_model(e, true, false);
   expert::ExpertPolicy expert(e.expert);
   ExpertLabeller labeller(expert);
   // An untrained student: inference costs the same as a trained one; xi = 0 keeps the expert flying.

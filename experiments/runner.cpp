@@ -10,15 +10,15 @@
 
 namespace swarmsim::experiments {
 
-engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool force_render) {
+engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool gray_read, bool force_render) {
   engine::EngineConfig cfg = e.engine;
   if (force_render) cfg.sensors.render = engine::RenderMode::kAlways;
-  return engine::compile(cfg, e.scene, policy_reads_frames);
+  return engine::compile(cfg, e.scene, policy_reads_frames, gray_read || force_render);
 }
 
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt) {
   using Clock = std::chrono::steady_clock;
-  const engine::Model m = compile_model(e, policy.reads_frames(), opt.frame_digest);
+  const engine::Model m = compile_model(e, policy.reads_frames(), policy.reads_gray(), opt.frame_digest);
   RunOutput out;
   out.episodes.resize(e.episodes);
   if (opt.trajectories) out.trajectories.assign(e.episodes, trajectory_header());

@@ -26,7 +26,7 @@ struct RunOutput {
   std::string isa;                        // Embree ISA when frames were rendered
 };
 
-engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool force_render = false);
+engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool gray_read, bool force_render = false);
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt);
 
 // Runs with the experiment's policy and writes config.yaml, trajectories, metrics.json and

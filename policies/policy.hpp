@@ -15,6 +15,9 @@ class Policy {
   virtual std::string name() const = 0;
   // True when the policy reads d.gray / d.depth / d.detections (the model then renders them).
   virtual bool reads_frames() const { return false; }
+  // True when it reads the gray pixels (d.gray), not only the detections found in them; only
+  // then does the gray camera cast every pixel (sensors.gray_frame: auto).
+  virtual bool reads_gray() const { return reads_frames(); }
   // Throws engine::ConfigError when the policy cannot run on `cfg` (callers check before they
   // write anything); begin() checks again.
   virtual void check(const engine::EngineConfig& cfg) const {}

@@ -21,6 +21,7 @@ class StudentPolicy : public Policy {
 
   std::string name() const override { return "student"; }
   bool reads_frames() const override { return true; }
+  bool reads_gray() const override { return false; }  // the detections, through ObservationEncoder
   // The cameras it was trained on, and depth frames at least as large as its input.
   void check(const engine::EngineConfig& cfg) const override;
   void begin(const engine::Model& m, std::span<engine::Data* const> episodes) override;

@@ -39,7 +39,7 @@ VecEnv::VecEnv(const experiments::Experiment& e, int num_envs, std::uint64_t see
   if (threads > 0) omp_set_num_threads(threads);
   for (const auto& name : observations) reads_[static_cast<int>(observation_named(name))] = true;
   const bool frames = reads(Observation::kGray) || reads(Observation::kDepth) || reads(Observation::kDetections);
-  m_ = experiments::compile_model(e_, frames);
+  m_ = experiments::compile_model(e_, frames, reads(Observation::kGray));
   if (frames && !m_.render_frames)
     throw engine::ConfigError(e_.file + ": key 'sensors.render': never, but frame observations were asked for");
   batch_ = std::make_unique<engine::Batch>(m_, seed, num_envs);
@@ -181,6 +181,8 @@ policies::Policy& VecEnv::registered(policies::Policy& p) {
 void VecEnv::act(policies::Policy& policy, std::span<double> out) {
   if (policy.reads_frames() && !m_.render_frames)
     throw engine::ConfigError("policy " + policy.name() + " reads frames: ask for gray, depth or detections observations");
+  if (policy.reads_gray() && m_.gray_drones_only)
+    throw engine::ConfigError("policy " + policy.name() + " reads the gray frame: ask for the gray observation");
   registered(policy).act(m_, batch_->all());
   for (int e = 0; e < num_envs(); ++e)
     for (int i = 0; i < m_.n_agents; ++i)

@@ -71,6 +71,21 @@ def test_observations_have_their_shapes_dtypes_and_content():
     assert not np.array_equal(obs["depth"], before)
 
 
+def test_gray_observation_is_the_whole_frame_and_detections_match_without_it():
+    exp = swarmsim.Experiment(FOREST, overrides={"sim.t_max": 1})
+    whole = swarmsim.VecEnv(exp, num_envs=1, seed=3, observations=["gray", "detections"])
+    boxes = swarmsim.VecEnv(exp, num_envs=1, seed=3, observations=["detections"])
+    goal = swarmsim.policy("goal", exp)
+    a, b = whole.reset()[0], boxes.reset()[0]
+    assert b["detection_count"].sum() > 0
+    for _ in range(5):
+        # The gray frame asked for is whole: ground, trees and sky, not only the drones' tiles.
+        assert len(np.unique(a["gray"][0, 0])) > 3
+        assert np.array_equal(a["detections"], b["detections"])
+        assert np.array_equal(a["detection_count"], b["detection_count"])
+        a, b = whole.step(whole.act(goal))[0], boxes.step(boxes.act(goal))[0]
+
+
 def test_views_are_stable_until_the_next_step_which_overwrites_them():
     exp = swarmsim.Experiment(STREET)
     env = swarmsim.VecEnv(exp, num_envs=2, observations=["state"])

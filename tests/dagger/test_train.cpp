@@ -33,7 +33,7 @@ struct Small {
              "student.train.batch_chunks=4", "student.train.chunk_ticks=10",
              "student.train.val_fraction=0.2", "student.train.patience=100",
              "student.train.lr=3e-3"})),
-        m(experiments::compile_model(e, true)) {
+        m(experiments::compile_model(e, true, false)) {
     setup.model = &m;
     setup.expert = e.expert;
     setup.student = e.student;

@@ -98,7 +98,7 @@ TEST(GoldenDigests, StepBench) {
 // executed-by-expert flags and the episodes' own digests.
 TEST(GoldenDigests, DaggerCollector) {
   const Experiment e = load_experiment(kSrc + "/experiments/street.yaml", {"sim.t_max=2"});
-  const engine::Model m = compile_model(e, /*policy_reads_frames=*/true);
+  const engine::Model m = compile_model(e, /*policy_reads_frames=*/true, /*gray_read=*/false);
   policies::StudentPolicy student(kSrc + "/policies/models/street.weights");
   expert::ExpertPolicy expert(e.expert);
   dagger::ExpertLabeller labeller(expert);
