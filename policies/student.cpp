@@ -1,7 +1,5 @@
 #include "policies/student.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 
 #include "engine/config_io.hpp"
@@ -13,7 +11,7 @@ StudentPolicy::StudentPolicy(const std::string& weights_path)
     : StudentPolicy(load_weights(weights_path), weights_path) {}
 
 StudentPolicy::StudentPolicy(Weights w, std::string source)
-    : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.output_scale) {}
+    : w_(std::move(w)), source_(std::move(source)), net_(w_.config, w_.output_scale), encoder_(w_.config) {}
 
 void StudentPolicy::check(const engine::EngineConfig& cfg) const {
   if (w_.frames) check_frames(*w_.frames, cfg.sensors, source_);
@@ -40,35 +38,31 @@ void StudentPolicy::begin(const engine::Model& m, std::span<engine::Data* const>
 
 void StudentPolicy::act(const engine::Model& m, std::span<engine::Data* const> live) {
   const int pixels = w_.config.depth_height * w_.config.depth_width;
-  columns_.clear();
-  for (engine::Data* d : live)
-    for (int i = 0; i < d->n; ++i) columns_.emplace_back(d, i);
-  const int total = static_cast<int>(columns_.size());
-  const int n_shares = std::clamp(omp_get_max_threads(), 1, std::max(total, 1));
-  while (static_cast<int>(shares_.size()) < n_shares) shares_.emplace_back(w_.config);
-#pragma omp parallel for schedule(static, 1)
-  for (int s = 0; s < n_shares; ++s) {
-    Share& sh = shares_[s];
-    const int c0 = total * s / n_shares, c1 = total * (s + 1) / n_shares, n = c1 - c0;
-    int boxes = 0;
-    for (int c = c0; c < c1; ++c) boxes += columns_[c].first->detection_count[columns_[c].second];
-    reset_inputs(sh.in, n, boxes, features_.size(), pixels);
-    sh.rings.resize(n);
-    sh.ticks.resize(n);
-    for (int k = 0; k < n; ++k) {
-      const auto [d, i] = columns_[c0 + k];
-      fill_column(sh.in, w_.stats, features_, k, sh.encoder(m, *d, i));
-      sh.rings[k] = history_.at(d->slot).data() + std::size_t(i) * net_.history_size();
-      sh.ticks[k] = ticks_[d->slot];
-    }
-    net_.step(w_.params.data(), sh.in, std::span<float* const>(sh.rings), std::span<const int>(sh.ticks),
-              sh.tape);
-    for (int k = 0; k < n; ++k) {
-      const auto [d, i] = columns_[c0 + k];
-      d->action[i] = engine::Vec3(sh.tape.out(0, k), sh.tape.out(1, k), sh.tape.out(2, k));
+  int columns = 0, boxes = 0;
+  for (const engine::Data* d : live) {
+    columns += d->n;
+    for (int i = 0; i < d->n; ++i) boxes += d->detection_count[i];
+  }
+  reset_inputs(in_, columns, boxes, features_.size(), pixels);
+  rings_.resize(columns);
+  col_ticks_.resize(columns);
+  int c = 0;
+  for (engine::Data* d : live) {
+    float* hist = history_.at(d->slot).data();
+    for (int i = 0; i < d->n; ++i, ++c) {
+      fill_column(in_, w_.stats, features_, c, encoder_(m, *d, i));
+      rings_[c] = hist + std::size_t(i) * net_.history_size();
+      col_ticks_[c] = ticks_[d->slot];
     }
   }
-  for (engine::Data* d : live) ++ticks_[d->slot];
+  net_.step(w_.params.data(), in_, std::span<float* const>(rings_), std::span<const int>(col_ticks_),
+            tape_);
+  c = 0;
+  for (engine::Data* d : live) {
+    for (int i = 0; i < d->n; ++i, ++c)
+      d->action[i] = engine::Vec3(tape_.out(0, c), tape_.out(1, c), tape_.out(2, c));
+    ++ticks_[d->slot];
+  }
 }
 
 }  // namespace swarmsim::policies

@@ -35,21 +35,14 @@ class StudentPolicy : public Policy {
   Weights w_;
   std::string source_;  // where the weights came from, for error messages
   nn::Network net_;
+  ObservationEncoder encoder_;  // an agent's observations -> its input tick
   BoxFeatures features_;  // how the detection branch reads boxes on the experiment's gray camera
   std::vector<std::vector<float>> history_;  // [slot] (n * history_size) past TCN inputs
   std::vector<int> ticks_;                   // [slot] ticks acted so far
-  // One per thread: a contiguous share of the batch's columns. An agent's command depends on its
-  // own column alone (Product::kPerColumn), so how the batch is shared changes no bit.
-  struct Share {
-    explicit Share(const StudentConfig& cfg) : encoder(cfg) {}
-    ObservationEncoder encoder;  // an agent's observations -> its input tick
-    nn::Inputs<float> in;
-    nn::Tape<float> tape;
-    std::vector<float*> rings;   // (columns) each column's TCN history
-    std::vector<int> ticks;      // (columns) ticks each column's agent has acted
-  };
-  std::vector<Share> shares_;
-  std::vector<std::pair<engine::Data*, int>> columns_;  // (episode, agent) of each batch column
+  nn::Inputs<float> in_;
+  nn::Tape<float> tape_;
+  std::vector<float*> rings_;
+  std::vector<int> col_ticks_;
 };
 
 }  // namespace swarmsim::policies
