@@ -1,11 +1,13 @@
 // DAgger collection speed (issue 6): agent-steps per second collected with the expert labelling
 // every step and the student evaluated as one batch, in the forest at full frame size, with 1 and
 // 2 threads (OpenMP threads = expert worker processes); counters give the share of wall time in
-// rendering, expert, student, recording, dynamics and HDF5 output.
+// rendering, expert, student, recording, dynamics and HDF5 output. The second argument 1 renders
+// whole gray frames (sensors.gray_frame: full), as collection did before issue 26.
 #include <omp.h>
 
 #include <chrono>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -27,8 +29,9 @@ constexpr double kSeconds = 6.0;
 void BM_Collect(benchmark::State& state) {
   const int threads = int(state.range(0));
   omp_set_num_threads(threads);
-  auto e = experiments::load_experiment(SWARMSIM_SOURCE_DIR "/experiments/forest.yaml",
-                                        {"sim.t_max=" + std::to_string(kSeconds)});
+  std::vector<std::string> set{"sim.t_max=" + std::to_string(kSeconds)};
+  if (state.range(1)) set.push_back("sensors.gray_frame=full");
+  auto e = experiments::load_experiment(SWARMSIM_SOURCE_DIR "/experiments/forest.yaml", set);
   e.expert.workers = threads;
   const engine::Model m = experiments::compile_model(e, true, false);
   expert::ExpertPolicy expert(e.expert);
@@ -68,7 +71,10 @@ void BM_Collect(benchmark::State& state) {
   // Wall time of 20 forest episodes x 5 drones x 60 s at this rate (the issue's iteration target).
   state.counters["iteration_20x60s_min"] = 20.0 * 5 * 600 / (double(total.agent_steps) / wall_s) / 60.0;
 }
-BENCHMARK(BM_Collect)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_Collect)
+    ->ArgNames({"T", "full"})
+    ->Args({1, 0})->Args({2, 0})->Args({2, 1})
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 }  // namespace swarmsim::dagger

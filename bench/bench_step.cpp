@@ -12,6 +12,7 @@
 #include <omp.h>
 
 #include <Eigen/Core>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -37,16 +38,18 @@ struct Point {
   Frames frames = kPaper;
   int steps = 10;     // ticks per iteration
   bool labels = false;  // expert labelling on top of the policy
+  bool full_gray = false;  // sensors.gray_frame=full: every gray pixel, not only the drones'
 
   std::string name() const {
     return policy + (labels ? "+labels" : "") + "/n:" + std::to_string(agents ? agents : 5) +
            (agents ? "grid" : "") + "/E:" + std::to_string(episodes) + "/T:" + std::to_string(threads) +
-           (frames == kPaper ? "/720x360+224" : "/160x80+64");
+           (frames == kPaper ? "/720x360+224" : "/160x80+64") + (full_gray ? "/full" : "");
   }
 };
 
 experiments::Experiment load(const Point& p) {
   std::vector<std::string> set{"sensors.render=always", "sim.stop_on_crash=false"};
+  if (p.full_gray) set.push_back("sensors.gray_frame=full");
   if (p.frames == kSmall)
     set.insert(set.end(), {"sensors.gray.width=160", "sensors.gray.height=80",
                            "sensors.depth.width=64", "sensors.depth.height=64"});
@@ -103,6 +106,7 @@ void BM_Step(benchmark::State& state, Point p) {
   if (all.worker_cpu_s > 0)  // the expert's solves, in its worker processes
     state.counters["expert_worker_cpu_us"] = 1e6 * all.worker_cpu_s / static_cast<double>(all.agent_steps);
   state.counters["crashed"] = all.crashes;
+  state.counters["rays/agent_step"] = all.rays / static_cast<double>(all.agent_steps);
   set_label(state, b);
 }
 
@@ -220,8 +224,14 @@ void raw_point(const Point& p) {
 }
 
 const bool registered = [] {
-  // 1. Policies at the paper's workload: forest, 5 drones, full frames, 2 threads.
+  // Idle libgomp threads spin unless told otherwise; on a shared machine that decides the figures.
+  const char* wait = std::getenv("OMP_WAIT_POLICY");
+  benchmark::AddCustomContext("OMP_WAIT_POLICY", wait ? wait : "unset");
+  // 1. Policies at the paper's workload: forest, 5 drones, both frames, 2 threads; the gray
+  //    camera casts the drones' footprints (nothing reads its pixels), and for the student and
+  //    flocking also every pixel (/full), the ratio that issue 26 reads.
   for (const char* policy : {"goal", "flocking", "student", "expert"}) step_point({.policy = policy});
+  for (const char* policy : {"flocking", "student"}) step_point({.policy = policy, .full_gray = true});
   step_point({.policy = "student", .labels = true});
   step_point({.policy = "student", .episodes = 8, .steps = 5});
   step_point({.policy = "student", .threads = 1});

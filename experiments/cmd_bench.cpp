@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "experiments/commands.hpp"
 #include "experiments/throughput.hpp"
@@ -15,6 +16,7 @@ struct BenchCommand {
   Workload work;
   int repeat = 3;
   int warmup = 1;
+  bool compare_full = false;  // alternate each run with one of whole gray frames
 };
 
 }  // namespace
@@ -34,19 +36,33 @@ void add_bench_command(CLI::App& app) {
   cmd->add_flag("--expert-labels", b->work.expert_labels, "the expert also plans every agent (DAgger labelling)");
   cmd->add_option("--repeat", b->repeat, "timed runs")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--warmup", b->warmup, "untimed runs first")->check(CLI::NonNegativeNumber)->capture_default_str();
+  cmd->add_flag("--compare-full", b->compare_full,
+                "alternate every run with the same run on whole gray frames (sensors.gray_frame=full)");
   cmd->callback([b] {
     // --episodes is the lockstep batch here, not the experiment's episode count.
     b->work.episodes = b->exp.episodes.value_or(1);
     // The full step renders for every policy; --set sensors.render=auto measures without frames.
     b->exp.overrides.insert(b->exp.overrides.begin(), "sensors.render=always");
-    const Experiment e = load(b->exp);
-    StepBench bench(e, b->work);
-    for (int k = 0; k < b->warmup; ++k) bench.run();
-    for (int k = 0; k < b->repeat; ++k) {
-      nlohmann::json j = bench.report(bench.run());
-      j["run"] = k;
-      std::cout << j.dump() << std::endl;
+    std::vector<std::unique_ptr<StepBench>> benches;
+    benches.push_back(std::make_unique<StepBench>(load(b->exp), b->work));
+    if (b->compare_full) {
+      ExperimentOptions full = b->exp;
+      full.overrides.push_back("sensors.gray_frame=full");
+      benches.push_back(std::make_unique<StepBench>(load(full), b->work));
     }
+    for (auto& bench : benches)
+      for (int k = 0; k < b->warmup; ++k) bench->run();
+    // Interleaved, so a neighbour's load falls on both alike.
+    std::vector<double> wall(benches.size(), 0.0);
+    for (int k = 0; k < b->repeat; ++k)
+      for (std::size_t v = 0; v < benches.size(); ++v) {
+        const Figures f = benches[v]->run();
+        wall[v] += f.wall_s;
+        nlohmann::json j = benches[v]->report(f);
+        j["run"] = k;
+        std::cout << j.dump() << std::endl;
+      }
+    if (b->compare_full) std::cout << nlohmann::json{{"speedup_vs_full", wall[1] / wall[0]}}.dump() << std::endl;
   });
 }
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -77,7 +78,7 @@ double load_average() {
 
 Figures& Figures::operator+=(const Figures& o) {
   wall_s += o.wall_s, cpu_s += o.cpu_s, worker_cpu_s += o.worker_cpu_s;
-  agent_steps += o.agent_steps, sim_s += o.sim_s, times += o.times;
+  agent_steps += o.agent_steps, sim_s += o.sim_s, times += o.times, rays += o.rays;
   expert_s += o.expert_s, expert_cpu_s += o.expert_cpu_s;
   crashes = o.crashes;
   return *this;
@@ -138,7 +139,7 @@ StepBench::StepBench(const Experiment& e, const Workload& w) : e_(e), w_(w) {
     labeller_ = std::make_unique<expert::ExpertPolicy>(e_.expert);
   }
   if (auto* s = dynamic_cast<policies::StudentPolicy*>(policy_.get())) student_macs_ = s->network().macs_per_step(0);
-  m_ = compile_model(e_, policy_->reads_frames());
+  m_ = compile_model(e_, policy_->reads_frames(), policy_->reads_gray());
   batch_ = std::make_unique<engine::Batch>(m_, e_.seed, w.episodes);
 }
 
@@ -166,6 +167,12 @@ Figures StepBench::run() {
     if (labeller_) expert_part([&] { labeller_->plan(m_, live); });
   };
   const double workers0 = children_cpu_s();
+  const auto rays_now = [&] {
+    double n = 0;
+    for (const auto& d : batch_->episodes()) n += static_cast<double>(engine::rays_cast(d));
+    return n;
+  };
+  const double rays0 = rays_now();
   for (int k = 0; k < w_.steps; ++k) {
     for (const auto& d : batch_->episodes())
       if (!d.done) f.agent_steps += d.n, f.sim_s += m_.cfg.sim.dt_control;
@@ -175,6 +182,7 @@ Figures StepBench::run() {
     f.cpu_s += cpu_now(CLOCK_PROCESS_CPUTIME_ID) - c0;
   }
   f.times = timer.times;
+  f.rays = rays_now() - rays0;
   f.worker_cpu_s = children_cpu_s() - workers0;
   if ((policy_is_expert_ || labeller_) && !expert_in_process) {
     // The solves of a tick spread over the workers (assumes they balance); the calling thread
@@ -208,6 +216,7 @@ nlohmann::json StepBench::report(const Figures& f) const {
       {"threads", static_cast<int>(threads)},
       {"isa", m_.render ? engine::render_isa(*m_.render) : "none"},
       {"render", m_.render_frames},
+      {"gray_frame", m_.gray_drones_only ? "drones" : "full"},
       {"gray", {s.gray.width, s.gray.height}},
       {"depth", {s.depth.width, s.depth.height}},
       {"dt_control", m_.cfg.sim.dt_control},
@@ -216,6 +225,7 @@ nlohmann::json StepBench::report(const Figures& f) const {
       {"agent_steps_per_s", f.agent_steps / f.wall_s},
       {"us_per_agent_step", 1e6 * f.wall_s / static_cast<double>(f.agent_steps)},
       {"real_time_factor", f.sim_s / f.wall_s},
+      {"rays_per_agent_step", f.rays / static_cast<double>(f.agent_steps)},
       {"shares", shares},
       {"cpu_s", f.cpu_s},
       {"cpu_shares", cpu_shares},
@@ -225,6 +235,9 @@ nlohmann::json StepBench::report(const Figures& f) const {
       {"idle_estimate_agent_steps_per_s", f.agent_steps / f.times.idle_estimate},
       {"idle_estimate_real_time_factor", f.sim_s / f.times.idle_estimate},
       {"load1", load_average()},
+      // libgomp's idle threads spin unless told otherwise, which on a shared machine takes the
+      // core from the thread that works (bench/README.md).
+      {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "unset"},
       {"crashes", f.crashes},
   };
   if (student_macs_ > 0) j["student_macs_per_step"] = student_macs_;

@@ -50,6 +50,7 @@ struct Figures {
   double expert_s = 0;     // s, wall of the act stage spent by the expert (policy or labeller)
   double expert_cpu_s = 0; // s, the calling thread's CPU of that part
   int crashes = 0;         // crashed agents at the end of the run (their dynamics are skipped)
+  double rays = 0;         // gray + depth rays cast over the timed ticks
   Figures& operator+=(const Figures& o);
   // s, wall (or thread CPU) of a reported stage.
   double seconds(ReportStage s) const;
