@@ -39,6 +39,9 @@ TEST(ConfigIo, WrongTypeAndOutOfRangeAreRejected) {
   EXPECT_NE(error_of("quad: {inertia: [1, 2]}\n").find("list of 3"), std::string::npos);
   EXPECT_NE(error_of("quad: {method: rk4}\n").find("not one of"), std::string::npos);
   EXPECT_NE(error_of("sim: 3\n").find("expected a mapping"), std::string::npos);
+  EXPECT_NE(error_of("sensors: {gray_frame: drones}\n").find("sensors.gray_frame': 'drones' is not one of: auto, full"),
+            std::string::npos);
+  EXPECT_EQ(parse("sensors: {gray_frame: full}\n").sensors.gray_frame, GrayFrame::kFull);
 }
 
 TEST(ConfigIo, OverridesCreateNestedKeysAndWin) {
