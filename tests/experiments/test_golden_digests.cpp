@@ -124,5 +124,20 @@ TEST(GoldenDigests, DaggerCollector) {
   expect_golden({h.hex(), engine::render_isa(*m.render)}, {{"avx512", "d4e078d72bc5e73ae3f736489ad56175"}});
 }
 
+// The students read the gray camera through the detector only, so they run on drone footprints;
+// whole gray frames must give the same episodes (and the model must really differ).
+TEST(GoldenDigests, FootprintsAndWholeFramesFlyTheSameEpisodes) {
+  for (const char* scene : {"street", "forest"}) {
+    const std::string weights = "student:" + kSrc + "/policies/models/" + scene + ".weights";
+    const std::vector<std::string> set = {"episodes=2", "seed=21", "sim.t_max=8"};
+    std::vector<std::string> full = set;
+    full.push_back("sensors.gray_frame=full");
+    const Experiment e = load_experiment(kSrc + "/experiments/" + scene + ".yaml", set);
+    EXPECT_TRUE(compile_model(e, true, make_policy(e, weights)->reads_gray()).gray_drones_only);
+    EXPECT_EQ(digest_of(std::string(scene) + ".yaml", weights, set).digest,
+              digest_of(std::string(scene) + ".yaml", weights, full).digest) << scene;
+  }
+}
+
 }  // namespace
 }  // namespace swarmsim::experiments
