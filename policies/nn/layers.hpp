@@ -30,10 +30,11 @@ using RowVec = Eigen::Matrix<T, 1, Eigen::Dynamic>;
 // the batch size and the column's place in it (inference: an agent's command must not depend on
 // how many agents share the batch). Eigen sums a product's last few columns, and a one-column
 // product, in another order than the rest, so kPerColumn multiplies panels of kProductPanel
-// columns, the last one zero-padded. bench_student, idle: 81 us per agent-step at batch 100
-// (one GEMM: 72), 168 at batch 5 (83), 629 at batch 1 (100).
+// columns, the last one zero-padded. 8 columns sum like 16 (the golden digests were pinned with
+// 16) and waste less of a small batch: bench_student, load1 ~5, 106-134 us per agent-step at
+// batch 5 (16: 140-174), 326-398 at batch 1 (547-651), 89-118 at batch 100 (84-114).
 enum class Product { kBatched, kPerColumn };
-inline constexpr Eigen::Index kProductPanel = 16;
+inline constexpr Eigen::Index kProductPanel = 8;
 
 // y = W x, or y += W x when `accumulate`.
 template <class T, class WXpr, class XXpr, class YXpr>

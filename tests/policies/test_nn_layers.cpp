@@ -227,5 +227,24 @@ TEST(NnLayers, ReshapesAreInversePermutations) {
   EXPECT_EQ(unflat, seq);
 }
 
+// Product::kPerColumn gives each column the bits of a 16-column panel product, the panels the
+// shipped weights' digests were pinned with, whatever kProductPanel is and wherever the column sits.
+TEST(Product, PerColumnEqualsSixteenColumnPanelsBitForBit) {
+  for (const auto& [rows, inner] : {std::pair{128, 18}, {64, 128}, {128, 384}, {3, 64}, {128, 768}, {32, 4}})
+    for (const int cols : {1, 5, 8, 13, 40}) {
+      const Mat<float> W = random_matrix(rows, inner, 11).cast<float>();
+      const Mat<float> x = random_matrix(inner, cols, 12).cast<float>();
+      Mat<float> y(rows, cols);
+      multiply<float>(W, x, y, false, Product::kPerColumn);
+      for (int c = 0; c < cols; ++c) {
+        Mat<float> panel = Mat<float>::Zero(inner, 16);
+        panel.col(c % 16) = x.col(c);
+        const Mat<float> ref = W * panel;
+        for (int r = 0; r < rows; ++r)
+          ASSERT_EQ(ref(r, c % 16), y(r, c)) << rows << "x" << inner << " column " << c << " of " << cols;
+      }
+    }
+}
+
 }  // namespace
 }  // namespace swarmsim::policies::nn
