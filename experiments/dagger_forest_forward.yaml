@@ -1,15 +1,11 @@
 # DAgger for a forest student on the paper's forward cameras (issue 24; experiments/forest_forward.yaml).
 #   swarmsim train experiments/dagger_forest_forward.yaml --out runs/dagger_forest_forward
 # then: swarmsim eval experiments/forest_forward.yaml --policy student:runs/dagger_forest_forward/student.weights
-# The teacher keeps 0.2 m more margin than the eval's expert, as experiments/dagger_forest.yaml does
-# (10/10 on seeds 1000-1009 with the glances; without the margins 7/10, drones into trees).
 experiment: forest_forward.yaml
 set:
   - sim.t_max=110       # s, collection episodes end at success or here
   - student.train.loss=l2
   - student.tcn_dilations=[1,2,4,8,4]  # receptive field 20 ticks = 2 s, the teacher's fov.memory
-  - expert.d_agent_safety=1.6   # m, the eval's expert keeps 1.4
-  - expert.d_obs_safety=2.0     # m, the eval's expert keeps 1.8
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19, fresh seeds 20..39)
 iterations: 6           # DAgger collection rounds with the student after the expert rollouts
 initial_episodes: 8     # iteration 0: expert rollouts (whole episodes, up to sim.t_max)

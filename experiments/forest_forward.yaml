@@ -9,6 +9,8 @@
 # cover every drone within R (privileged), which keeps it from the drones beside it.
 # Yaw glances (60 deg, 2 s) sweep both cameras over the drones beside, and N_i(t)'s expert copy
 # keeps a drone for 2 s after it was last in view (fov.memory), as in street_forward.yaml.
+# With them the teacher keeps 0.2 m more margin (the panorama students' DAgger teacher): at the
+# Table 1 margins it flew 7/10 on seeds 1000-1009 (drones into trees), with these 10/10.
 scene: ../scenes/forest.yaml
 seed: 0
 episodes: 1
@@ -33,3 +35,5 @@ sensors:
     height: 224
 expert:
   separation_neighbours: fov
+  d_agent_safety: 1.6   # m, eq. (8)
+  d_obs_safety: 2.0     # m, eq. (9)
