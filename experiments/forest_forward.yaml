@@ -10,7 +10,8 @@
 # Yaw glances (60 deg, 2 s) sweep both cameras over the drones beside, and N_i(t)'s expert copy
 # keeps a drone for 2 s after it was last in view (fov.memory), as in street_forward.yaml.
 # With them the teacher keeps 0.2 m more margin (the panorama students' DAgger teacher): at the
-# Table 1 margins it flew 7/10 on seeds 1000-1009 (drones into trees), with these 10/10.
+# Table 1 margins it flew 7/10 on seeds 1000-1009 (drones into trees), with these 10/10, but
+# 17/20 on seeds 0-19 (three time-outs): not yet a forest teacher (results/forward_cameras.md).
 scene: ../scenes/forest.yaml
 seed: 0
 episodes: 1
