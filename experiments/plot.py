@@ -278,7 +278,7 @@ def plot_against(roots, key, out):
         ax.set_title(label)
         ax.set_xlabel(key)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=7)
+    next(ax for ax in axes if ax.lines).legend(fontsize=7)  # the first panel may be empty (no obstacles)
     fig.suptitle(f"Table 1 metrics against {key}: mean ± std over episodes")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
