@@ -76,6 +76,16 @@ TEST(GoldenDigests, ForestStudent) {
                 {{"avx512", "9ba2a867a772b2bdabdf63f4d5591aa3"}});
 }
 
+// The paper's forward cameras: yaw glances, fov.memory's known set in the expert, pinhole frames.
+TEST(GoldenDigests, ExpertStreetForward) {
+  expect_golden(digest_of("street_forward.yaml", "expert", kOne), {{"none", "8a00cf154983dcf928d4f3b74e7ccc7b"}});
+}
+
+TEST(GoldenDigests, StreetForwardStudent) {
+  expect_golden(digest_of("street_forward.yaml", "student:" + kSrc + "/policies/models/street_forward.weights", kTwo),
+                {{"avx512", "6403e82a5b01cc9604895dcc4e8473f8"}});
+}
+
 TEST(GoldenDigests, FrameDigest) {
   expect_golden(digest_of("forest.yaml", "flocking", kOne, /*frames=*/true), {{"avx512", "02d65faf2383873ae7dcf9216c52b782"}});
 }
