@@ -136,7 +136,9 @@ TEST_P(Footprint, DetectionsAreBitIdenticalToTheWholeFrame) {
   // The frames must exercise what they claim to: many drones seen, panoramas across the seam.
   EXPECT_GT(frames_with_drones, kFrames * a.n / 4);
   EXPECT_GT(boxes, kFrames);
-  if (wraps) EXPECT_GT(seam_boxes, 0);
+  if (wraps) {
+    EXPECT_GT(seam_boxes, 0);
+  }
   EXPECT_LT(drone_rays, whole_rays / 4);
 }
 
