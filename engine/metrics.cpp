@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+
+#include "engine/perception.hpp"
 
 namespace swarmsim::engine {
 
@@ -17,17 +20,16 @@ void accumulate_metrics(const Model& m, Data& d) {
       s.d_min_obs = std::min(s.d_min_obs, m.obstacles.distance(m.scene, d.pos[i], s.d_min_obs));
     for (int j = i + 1; j < d.n; ++j)
       if (!d.crashed[j]) s.d_min_uav = std::min(s.d_min_uav, (d.pos[j] - d.pos[i]).norm());
-    const int begin = d.nb_offset[i], end = d.nb_offset[i + 1];
-    if (begin == end) continue;
+    const std::span<const int> nb = fov_neighbours(d, i);
+    if (nb.empty()) continue;
     double dist = 0, align = 0;
-    for (int k = begin; k < end; ++k) {
-      const int j = d.nb_index[k];
+    for (int j : nb) {
       dist += (d.pos[j] - d.pos[i]).norm();
       const double norms = d.vel[i].norm() * d.vel[j].norm();
       align += norms > 1e-9 ? d.vel[i].dot(d.vel[j]) / norms : 1.0;
     }
-    group += dist / (end - begin);
-    order += align / (end - begin);
+    group += dist / static_cast<double>(nb.size());
+    order += align / static_cast<double>(nb.size());
     ++with_neighbours;
   }
   if (with_neighbours > 0) {

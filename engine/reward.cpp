@@ -1,6 +1,7 @@
 #include "engine/reward.hpp"
 
 #include <cmath>
+#include <span>
 
 #include "engine/perception.hpp"
 
@@ -12,14 +13,13 @@ std::array<double, kRewardTerms> reward_terms(const Model& m, const Data& d, int
   const RewardConfig& c = m.cfg.reward;
   std::array<double, kRewardTerms> r{};
   if (before.crashed) return r;
-  const int n0 = d.nb_offset[i], n1 = d.nb_offset[i + 1];
-  if (n1 > n0) {
+  if (const std::span<const int> nb = fov_neighbours(d, i); !nb.empty()) {
     double sep = 0;
-    for (int k = n0; k < n1; ++k) {
-      const double a = (d.pos[i] - d.pos[d.nb_index[k]]).squaredNorm() - c.d_ref * c.d_ref;
+    for (int j : nb) {
+      const double a = (d.pos[i] - d.pos[j]).squaredNorm() - c.d_ref * c.d_ref;
       sep += a * a;
     }
-    r[kSeparation] = -c.w_sep * sep / (n1 - n0);
+    r[kSeparation] = -c.w_sep * sep / static_cast<double>(nb.size());
   }
   const Vec3 to_goal = to_vec(current_waypoint(m, d, i)) - d.pos[i];
   const Vec3 v_star = c.v_ref * to_goal / std::sqrt(to_goal.squaredNorm() + c.goal_smoothing * c.goal_smoothing);

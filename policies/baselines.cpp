@@ -32,7 +32,7 @@ Vec3 FlockingPolicy::command(const engine::Model& m, const engine::Data& d, int 
     for (int j = 0; j < d.n; ++j)
       if (j != i && !d.crashed[j] && (d.pos[j] - p).norm() <= m.cfg.fov.range) react(j);
   } else {
-    for (int k = d.nb_offset[i]; k < d.nb_offset[i + 1]; ++k) react(d.nb_index[k]);
+    for (int j : engine::fov_neighbours(d, i)) react(j);
   }
   if (count > 0) social += cfg_.k_align * (mean_v / count - d.vel[i]);
   thread_local std::vector<engine::ObstacleRef> near;
