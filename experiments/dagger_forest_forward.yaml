@@ -7,7 +7,7 @@ set:
   - student.train.loss=l2
   - student.tcn_dilations=[1,2,4,8,4]  # receptive field 20 ticks = 2 s, the teacher's fov.memory
 seed: 1000              # collection episodes use seeds 1000+ (the eval uses 0..19, fresh seeds 20..39)
-iterations: 6           # DAgger collection rounds with the student after the expert rollouts
+iterations: 10          # DAgger collection rounds with the student after the expert rollouts
 initial_episodes: 8     # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
 episodes: 8             # episodes per DAgger iteration
 parallel_episodes: 8

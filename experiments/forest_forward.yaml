@@ -9,9 +9,11 @@
 # cover every drone within R (privileged), which keeps it from the drones beside it.
 # Yaw glances (60 deg, 2 s) sweep both cameras over the drones beside, and N_i(t)'s expert copy
 # keeps a drone for 2 s after it was last in view (fov.memory), as in street_forward.yaml.
-# With them the teacher keeps 0.2 m more margin (the panorama students' DAgger teacher): at the
-# Table 1 margins it flew 7/10 on seeds 1000-1009 (drones into trees), with these 10/10, but
-# 17/20 on seeds 0-19 (three time-outs): not yet a forest teacher (results/forward_cameras.md).
+# With them the teacher keeps 0.2 m more margin (the panorama students' DAgger teacher), and it
+# separates only from drones flying towards its own migration point: at the turn-around point
+# the drones that reached it fly back through the same 1 m gap between trees, and eq. (4)'s
+# pull took a drone still short of the point home with them (time-outs in 3 of 20 episodes).
+# Chosen on seeds 1000-1019: 20/20 (results/forward_cameras.md).
 scene: ../scenes/forest.yaml
 seed: 0
 episodes: 1
@@ -38,3 +40,4 @@ expert:
   separation_neighbours: fov
   d_agent_safety: 1.6   # m, eq. (8)
   d_obs_safety: 2.0     # m, eq. (9)
+  separation_same_way: true

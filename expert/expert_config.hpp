@@ -113,6 +113,10 @@ struct ExpertConfig {
   // safety set. With "fov" a neighbour beside or behind was kept off only by its safety rows,
   // which switch on at d_agent_safety: labels students could not imitate (they see all around).
   NeighbourSet separation_neighbours = NeighbourSet::kRange;
+  // Separate only from drones flying towards this drone's migration point (v_j . (goal - p_i) > 0):
+  // where a group turned back at a point, eq. (4)'s pull took a drone still short of it home with
+  // them (forward cameras, forest). Drones flying the other way keep their safety rows.
+  bool separation_same_way = false;
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
@@ -148,6 +152,7 @@ struct ExpertConfig {
     v("obstacle_penalty", obstacle_penalty, Range{0, 1e9});
     v("safety_neighbours", safety_neighbours);
     v("separation_neighbours", separation_neighbours);
+    v("separation_same_way", separation_same_way);
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});

@@ -87,8 +87,11 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   });
   if (static_cast<int>(nb.size()) > cfg.max_neighbours) nb.resize(cfg.max_neighbours);
   const bool separate_all = cfg.separation_neighbours == NeighbourSet::kRange;
-  for (int j : nb)
-    pr.neighbours.push_back({d.pos[j], d.vel[j], separate_all || std::binary_search(known.begin(), known.end(), j)});
+  auto separates = [&](int j) {
+    if (cfg.separation_same_way && d.vel[j].dot(pr.goal - pr.p0) <= 0) return false;
+    return separate_all || std::binary_search(known.begin(), known.end(), j);
+  };
+  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j)});
   if (!m.obstacles.empty() && cfg.max_obstacles > 0) {
     std::vector<engine::ObstacleRef> refs;
     m.obstacles.near(m.scene, pr.p0, cfg.obstacle_range, refs);

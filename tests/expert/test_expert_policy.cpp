@@ -104,6 +104,29 @@ TEST(ExpertPolicy, SeparationOverRangeSeparatesFromEverySafetyNeighbour) {
   EXPECT_GT(unseen, 0);
 }
 
+// separation_same_way: a drone flying away from i's migration point leaves eq. (4) but keeps
+// its safety rows; one flying towards it stays.
+TEST(ExpertPolicy, SeparationSameWayDropsDronesFlyingTheOtherWay) {
+  const engine::Model m = forest();
+  engine::Data d = engine::make_data(m, 3);
+  const engine::Vec3 to_goal = engine::to_vec(engine::current_waypoint(m, d, 0)) - d.pos[0];
+  for (int j = 0; j < d.n; ++j) d.vel[j] = (j % 2 ? -0.5 : 0.5) * to_goal.normalized();
+  engine::observe(m, d);
+  ExpertConfig all, same_way;
+  same_way.separation_same_way = true;
+  const Problem a = make_problem(all, m, d, 0, WarmStart{});
+  const Problem b = make_problem(same_way, m, d, 0, WarmStart{});
+  ASSERT_EQ(a.neighbours.size(), b.neighbours.size());
+  int dropped = 0;
+  for (std::size_t k = 0; k < b.neighbours.size(); ++k) {
+    const bool away = b.neighbours[k].v.dot(to_goal) < 0;
+    EXPECT_TRUE(a.neighbours[k].seen);
+    EXPECT_EQ(b.neighbours[k].seen, !away) << "neighbour " << k;
+    dropped += away;
+  }
+  EXPECT_GT(dropped, 0);
+}
+
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
   const engine::Model m = forest();
   ExpertConfig cfg;
