@@ -27,7 +27,7 @@ void add_bench_command(CLI::App& app) {
       "bench", "step throughput: one JSON line per run (agent-steps/s, real-time factor, stage shares)");
   add_experiment_options(cmd, b->exp, /*with_policy=*/false);
   cmd->add_option("--policy", b->work.policy,
-                  "goal | flocking | expert | student (random weights) | student:WEIGHTS")
+                  "goal | flocking | expert | student (random weights) | student:WEIGHTS | rl:ACTOR")
       ->capture_default_str();
   cmd->add_option("--steps", b->work.steps, "ticks per run, each run from the same reset")
       ->check(CLI::PositiveNumber)->capture_default_str();

@@ -20,7 +20,7 @@ void add_experiment_options(CLI::App* cmd, ExperimentOptions& o, bool with_polic
   cmd->add_option("--seed", o.seed, "seed of the first episode (episode k runs seed + k)");
   cmd->add_option("--episodes", o.episodes, "number of episodes")->check(CLI::PositiveNumber);
   if (with_policy)
-    cmd->add_option("--policy", o.policy, "goal | flocking | expert | student:WEIGHTS");
+    cmd->add_option("--policy", o.policy, "goal | flocking | expert | student:WEIGHTS | rl:ACTOR");
   cmd->add_option("--threads", o.threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
 }
 

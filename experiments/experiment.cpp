@@ -35,10 +35,11 @@ Experiment load_experiment(const std::string& file, const std::vector<std::strin
   e.scene = std::move(scene);
   e.file = file;
   const auto& p = e.policy;
-  const bool known = p == "goal" || p == "flocking" || p == "expert" || p.rfind("student:", 0) == 0;
+  const bool known = p == "goal" || p == "flocking" || p == "expert" || p.rfind("student:", 0) == 0 ||
+                     p.rfind("rl:", 0) == 0;
   if (!known)
     throw ConfigError(file + ": key 'policy': '" + p +
-                      "' is not one of goal, flocking, expert, student:WEIGHTS");
+                      "' is not one of goal, flocking, expert, student:WEIGHTS, rl:ACTOR");
   return e;
 }
 

@@ -1,4 +1,4 @@
-// "--policy goal|flocking|expert|student:WEIGHTS" -> a policy built from the experiment's sections.
+// "--policy goal|flocking|expert|student:WEIGHTS|rl:ACTOR" -> a policy built from the experiment's sections.
 #pragma once
 
 #include <memory>

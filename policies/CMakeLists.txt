@@ -4,13 +4,16 @@ add_library(swarmsim_policies
 target_link_libraries(swarmsim_policies PUBLIC swarmsim_engine)
 
 # The student network (issue 5): Eigen layers with backward passes, training, weight files,
-# the student Policy. Eigen's own threading is off: parallelism is ours, over fixed tasks.
+# the student Policy; the RL actor (issue 27) shares its encoder and file helpers. Eigen's own threading is off: parallelism is ours, over fixed tasks.
 add_library(swarmsim_student
+  binary_file.cpp
   encoder.cpp
+  features.cpp
   nn/layers.cpp
   nn/network.cpp
   nn/sample.cpp
   nn/trainer.cpp
+  rl_actor.cpp
   student.cpp
   weights.cpp
 )

@@ -1,68 +1,19 @@
 #include "policies/weights.hpp"
 
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <iterator>
 #include <optional>
 
-#include <xxhash.h>
-
 #include "engine/config_io.hpp"
+#include "policies/binary_file.hpp"
 #include "policies/nn/network.hpp"
 
 namespace swarmsim::policies {
 
 namespace {
 
-template <class T>
-void put(std::string& out, const T& v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-
-void put_floats(std::string& out, const float* v, std::size_t n) {
-  out.append(reinterpret_cast<const char*>(v), n * sizeof(float));
-}
-
-// Sequential reader over the file bytes; running past the end is a truncated file.
-struct Reader {
-  const std::string& bytes;
-  const std::string& path;
-  std::size_t at = 0;
-  std::size_t end;
-  void need(std::size_t n) const {
-    if (end - at < n) throw engine::ConfigError(path + ": truncated student weight file");
-  }
-  template <class T>
-  T get() {
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, bytes.data() + at, sizeof(T));
-    at += sizeof(T);
-    return v;
-  }
-  // A u64 length, then that many bytes.
-  std::string get_block() {
-    const auto n = get<std::uint64_t>();
-    need(n);
-    at += n;
-    return bytes.substr(at - n, n);
-  }
-  void get_floats(float* v, std::size_t n) {
-    if (n > (end - at) / sizeof(float)) need(n * sizeof(float));
-    std::memcpy(v, bytes.data() + at, n * sizeof(float));
-    at += n * sizeof(float);
-  }
-};
-
-template <class T>
-T parse_block(const std::string& yaml, const std::string& path, const std::string& what) {
-  try {
-    return engine::read_config<T>(YAML::Load(yaml), path + " (embedded " + what + ")");
-  } catch (const YAML::Exception& e) {
-    throw engine::ConfigError(path + ": unreadable embedded " + what + ": " + e.what());
-  }
-}
+using binary::put;
+using binary::parse_block;
+using binary::put_floats;
+const std::string kWhat = "student weight file";
 
 // Box mean and std, depth mean and std, IMU mean and std.
 std::size_t stats_floats(const StudentConfig& c) { return 2 * std::size_t(nn::box_features(c)) + 2 + 2 * engine::kImuSize; }
@@ -129,11 +80,12 @@ Frames frames_of(const engine::SensorConfig& s) {
           .mount_pitch_deg = s.mount_pitch_deg};
 }
 
-void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source) {
+void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source,
+                  const std::string& who) {
   const YAML::Node want = YAML::Load(engine::write_config(trained));
   const YAML::Node have = YAML::Load(engine::write_config(frames_of(experiment)));
   if (const auto d = first_difference(have, want))
-    throw engine::ConfigError("sensors." + d->key + ": the experiment has " + d->have + ", the student (" +
+    throw engine::ConfigError("sensors." + d->key + ": the experiment has " + d->have + ", the " + who + " (" +
                               source + ") was trained with " + d->want);
 }
 
@@ -144,11 +96,8 @@ void save_weights(const std::string& path, const Weights& w) {
                               " parameters for an architecture of " + std::to_string(net.size()));
   std::string out(kWeightsMagic, sizeof(kWeightsMagic));
   put(out, kWeightsVersion);
-  for (const std::string& yaml : {engine::write_config(w.config),
-                                  w.frames ? engine::write_config(*w.frames) : std::string()}) {
-    put(out, std::uint64_t(yaml.size()));
-    out += yaml;
-  }
+  binary::put_block(out, engine::write_config(w.config));
+  binary::put_block(out, w.frames ? engine::write_config(*w.frames) : std::string());
   put(out, w.output_scale);
   const std::vector<float> stats = pack_stats(w.stats);
   if (stats.size() != stats_floats(w.config))
@@ -158,36 +107,17 @@ void save_weights(const std::string& path, const Weights& w) {
   put_floats(out, stats.data(), stats.size());
   put(out, std::uint64_t(w.params.size()));
   put_floats(out, w.params.data(), w.params.size());
-  put(out, std::uint64_t(XXH3_64bits(out.data(), out.size())));
-
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(out.data(), std::streamsize(out.size()));
-    if (!f) throw engine::ConfigError(path + ": cannot write student weight file");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw engine::ConfigError(path + ": cannot move the student weight file into place");
+  binary::write_checked(path, std::move(out), kWhat);
 }
 
 Weights load_weights(const std::string& path, const StudentConfig* expect) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw engine::ConfigError(path + ": cannot open student weight file");
-  const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  if (bytes.size() < sizeof(kWeightsMagic) ||
-      std::memcmp(bytes.data(), kWeightsMagic, sizeof(kWeightsMagic)) != 0)
-    throw engine::ConfigError(path + ": not a student weight file (bad magic)");
-  Reader r{bytes, path, sizeof(kWeightsMagic), bytes.size()};
+  const std::string bytes = binary::read_magic(path, kWeightsMagic, kWhat);
+  binary::Reader r{bytes, path, kWhat};
   const auto version = r.get<std::uint32_t>();
   if (version != 1 && version != kWeightsVersion)
     throw engine::ConfigError(path + ": student weight file version " + std::to_string(version) +
                               ", this build reads versions 1 to " + std::to_string(kWeightsVersion));
-  if (bytes.size() < r.at + 8) throw engine::ConfigError(path + ": truncated student weight file");
-  r.end = bytes.size() - 8;  // the checksum trails everything it covers
-  std::uint64_t stored;
-  std::memcpy(&stored, bytes.data() + r.end, 8);
-  if (stored != XXH3_64bits(bytes.data(), r.end))
-    throw engine::ConfigError(path + ": student weight file is corrupt or truncated (checksum mismatch)");
+  r.check_sum();
 
   Weights w;
   w.config = parse_block<StudentConfig>(r.get_block(), path, "student config");
@@ -206,7 +136,7 @@ Weights load_weights(const std::string& path, const StudentConfig* expect) {
                               std::to_string(net.size()));
   w.params.resize(n);
   r.get_floats(w.params.data(), n);
-  if (r.at != r.end) throw engine::ConfigError(path + ": trailing bytes in student weight file");
+  r.finish();
 
   if (expect)
     if (const auto d = first_difference(architecture(w.config), architecture(*expect)))

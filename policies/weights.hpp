@@ -48,8 +48,9 @@ struct Frames {
 };
 Frames frames_of(const engine::SensorConfig& s);
 // Throws engine::ConfigError naming `source` and the first sensors key of Frames where
-// `experiment` differs from what the student was trained on.
-void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source);
+// `experiment` differs from what the `who` (student, RL actor) was trained on.
+void check_frames(const Frames& trained, const engine::SensorConfig& experiment, const std::string& source,
+                  const std::string& who = "student");
 
 struct Weights {
   StudentConfig config;       // architecture (and the training settings it was made with)

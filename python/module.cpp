@@ -13,6 +13,7 @@
 #include "experiments/policy_factory.hpp"
 #include "experiments/results.hpp"
 #include "experiments/runner.hpp"
+#include "policies/rl_actor.hpp"
 #include "python/vec_env.hpp"
 
 namespace py = pybind11;
@@ -59,6 +60,7 @@ py::dict observations(const VecEnv& env, const ObservationViews& o, py::handle o
   }
   if (env.reads(Observation::kImu)) put("imu", view(o.imu, {E, N, engine::kImuSize}, owner));
   if (env.reads(Observation::kDirection)) put("direction", view(o.direction, {E, N, 3}, owner));
+  if (env.reads(Observation::kFeatures)) put("features", view(o.features, {E, N, env.feature_size()}, owner));
   if (env.reads(Observation::kState)) {
     py::dict state;
     state["position"] = take(view(o.position, {E, N, 3}, owner));
@@ -134,8 +136,10 @@ PYBIND11_MODULE(_core, m) {
       "spec"_a, "experiment"_a, "A built-in policy: goal | flocking | expert | student:WEIGHTS.");
 
   py::class_<VecEnv>(m, "VecEnv")
-      .def(py::init<const experiments::Experiment&, int, std::uint64_t, int, const std::vector<std::string>&>(),
-           "experiment"_a, "num_envs"_a, "seed"_a, "threads"_a, "observations"_a)
+      .def(py::init<const experiments::Experiment&, int, std::uint64_t, int, const std::vector<std::string>&,
+                    const std::string&>(),
+           "experiment"_a, "num_envs"_a, "seed"_a, "threads"_a, "observations"_a, "features"_a = "")
+      .def_property_readonly("feature_layout", [](const VecEnv& env) { return engine::write_config(env.feature_layout()); })
       .def_property_readonly("num_envs", &VecEnv::num_envs)
       .def_property_readonly("num_agents", &VecEnv::num_agents)
       .def("reset", [](VecEnv& env, std::optional<std::uint64_t> seed) {
@@ -202,6 +206,47 @@ PYBIND11_MODULE(_core, m) {
         return python::write_results(e, label, first, out);
       }, "experiment"_a, "label"_a, "episodes"_a, "out"_a);
 
+  m.def(
+      "save_actor",
+      [](const std::string& path, const experiments::Experiment& e, const std::string& layout,
+         const std::string& algorithm, const std::string& activation, std::vector<int> sizes, double action_scale,
+         float clip, std::vector<float> mean, std::vector<float> std, std::vector<float> params) {
+        policies::Actor a;
+        a.layout = engine::read_config<policies::FeatureLayout>(YAML::Load(layout), "features");
+        a.frames = policies::frames_of(e.engine.sensors);
+        a.algorithm = algorithm;
+        if (activation != "tanh" && activation != "relu")
+          throw engine::ConfigError("activation: '" + activation + "' is not one of tanh, relu");
+        a.activation = activation == "tanh" ? policies::Activation::kTanh : policies::Activation::kRelu;
+        a.sizes = std::move(sizes);
+        a.action_scale = action_scale;
+        a.clip = clip;
+        a.mean = std::move(mean);
+        a.std = std::move(std);
+        a.params = std::move(params);
+        policies::save_actor(path, a);
+      },
+      "path"_a, "experiment"_a, "layout"_a, "algorithm"_a, "activation"_a, "sizes"_a, "action_scale"_a, "clip"_a,
+      "mean"_a, "std"_a, "params"_a,
+      "Writes an RL actor file (policies/rl_actor.hpp) for `swarmsim eval --policy rl:FILE`, recording the "
+      "experiment's sensors; params per layer: W (out x in, row-major), then b.");
+  m.def(
+      "load_actor",
+      [](const std::string& path) {
+        const policies::Actor a = policies::load_actor(path);
+        py::dict out;
+        out["layout"] = engine::write_config(a.layout);
+        out["algorithm"] = a.algorithm;
+        out["activation"] = a.activation == policies::Activation::kTanh ? "tanh" : "relu";
+        out["sizes"] = a.sizes;
+        out["action_scale"] = a.action_scale;
+        out["clip"] = a.clip;
+        out["mean"] = py::array_t<float>(py::ssize_t(a.mean.size()), a.mean.data());
+        out["std"] = py::array_t<float>(py::ssize_t(a.std.size()), a.std.data());
+        out["params"] = py::array_t<float>(py::ssize_t(a.params.size()), a.params.data());
+        return out;
+      },
+      "path"_a, "An RL actor file's contents; refuses bad files with ValueError, as the CLI does.");
   m.def("combine_digests", &engine::combine_digests, "digests"_a,
         "Folds episode digests (in seed order) into one, as `swarmsim digest` prints it.");
   m.def(

@@ -15,7 +15,8 @@
 namespace swarmsim::python {
 
 namespace {
-constexpr const char* kObservationNames[] = {"gray", "depth", "detections", "imu", "direction", "state"};
+constexpr const char* kObservationNames[] = {"gray", "depth", "detections", "imu", "direction", "state", "features"};
+constexpr int kObservations = 7;
 constexpr double kObstacleRange = 20.0;  // m, obstacles farther than this read as none (zero vector)
 
 template <class T>
@@ -25,20 +26,28 @@ void put3(std::vector<T>& out, std::size_t at, const engine::Vec3& v) {
 }  // namespace
 
 Observation observation_named(const std::string& name) {
-  for (int k = 0; k < 6; ++k)
+  for (int k = 0; k < kObservations; ++k)
     if (name == kObservationNames[k]) return static_cast<Observation>(k);
   throw engine::ConfigError("observations: '" + name +
-                            "' is not one of: gray, depth, detections, imu, direction, state");
+                            "' is not one of: gray, depth, detections, imu, direction, state, features");
 }
 
 VecEnv::VecEnv(const experiments::Experiment& e, int num_envs, std::uint64_t seed, int threads,
-               const std::vector<std::string>& observations)
-    : e_(e), reads_(6, false), seed_(seed) {
+               const std::vector<std::string>& observations, const std::string& features)
+    : e_(e), reads_(kObservations, false), seed_(seed) {
   if (num_envs < 1 || num_envs > 4096) throw engine::ConfigError("num_envs: must be in [1, 4096]");
   if (threads < 0) throw engine::ConfigError("threads: must be >= 0 (0: the OpenMP default)");
   if (threads > 0) omp_set_num_threads(threads);
   for (const auto& name : observations) reads_[static_cast<int>(observation_named(name))] = true;
-  const bool frames = reads(Observation::kGray) || reads(Observation::kDepth) || reads(Observation::kDetections);
+  if (!features.empty()) {
+    try {
+      layout_ = engine::read_config<policies::FeatureLayout>(YAML::Load(features), "features");
+    } catch (const YAML::Exception& x) {
+      throw engine::ConfigError(std::string("features: unreadable layout: ") + x.what());
+    }
+  }
+  const bool frames = reads(Observation::kGray) || reads(Observation::kDepth) || reads(Observation::kDetections) ||
+                      reads(Observation::kFeatures);
   m_ = experiments::compile_model(e_, frames, reads(Observation::kGray));
   if (frames && !m_.render_frames)
     throw engine::ConfigError(e_.file + ": key 'sensors.render': never, but frame observations were asked for");
@@ -52,8 +61,10 @@ VecEnv::VecEnv(const experiments::Experiment& e, int num_envs, std::uint64_t see
     final_.count.resize(agents);
   }
   if (reads(Observation::kImu)) final_.imu.resize(agents * engine::kImuSize);
+  if (reads(Observation::kFeatures)) features_ = std::make_unique<policies::FeatureEncoder>(layout_, s.gray);
   for (Observations* o : {&obs_, &final_}) {
     if (reads(Observation::kDirection)) o->direction.resize(agents * 3);
+    if (reads(Observation::kFeatures)) o->features.resize(agents * feature_size());
     if (reads(Observation::kState)) o->position.resize(agents * 3), o->velocity.resize(agents * 3), o->obstacle.resize(agents * 3);
   }
   reward_.resize(agents);
@@ -93,12 +104,13 @@ ObservationViews VecEnv::obs() const {
   if (reads(Observation::kDetections)) v.detections = batch_->detections(), v.count = batch_->detection_count();
   if (reads(Observation::kImu)) v.imu = batch_->imu();
   v.direction = obs_.direction, v.position = obs_.position, v.velocity = obs_.velocity, v.obstacle = obs_.obstacle;
+  v.features = obs_.features;
   return v;
 }
 
 ObservationViews VecEnv::final_obs() const {
   return {final_.gray, final_.depth, final_.detections, final_.count, final_.imu,
-          final_.direction, final_.position, final_.velocity, final_.obstacle};
+          final_.direction, final_.position, final_.velocity, final_.obstacle, final_.features};
 }
 
 void VecEnv::observe_into(Observations& o, const engine::Data& d, int e, bool frames) const {
@@ -117,6 +129,7 @@ void VecEnv::observe_into(Observations& o, const engine::Data& d, int e, bool fr
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t at = 3 * (a0 + i);
     if (reads(Observation::kDirection)) put3(o.direction, at, d.ref_dir[i]);
+    if (features_) (*features_)(m_, d, int(i), o.features.data() + (a0 + i) * feature_size());
     if (!reads(Observation::kState)) continue;
     put3(o.position, at, d.pos[i]);
     put3(o.velocity, at, d.vel[i]);

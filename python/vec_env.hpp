@@ -16,12 +16,13 @@
 #include "experiments/experiment.hpp"
 #include "experiments/results.hpp"
 #include "expert/expert_policy.hpp"
+#include "policies/features.hpp"
 #include "policies/policy.hpp"
 
 namespace swarmsim::python {
 
 // The observations a VecEnv can hand out, by name.
-enum class Observation { kGray, kDepth, kDetections, kImu, kDirection, kState };
+enum class Observation { kGray, kDepth, kDetections, kImu, kDirection, kState, kFeatures };
 Observation observation_named(const std::string& name);  // ConfigError for an unknown name
 
 // Observations, one slice per (env, agent), of the requested kinds (the others are empty).
@@ -36,6 +37,7 @@ struct ObservationsOf {
   Buf<double> position;         // (E * N * 3) m, world frame (privileged)
   Buf<double> velocity;         // (E * N * 3) m/s (privileged)
   Buf<double> obstacle;         // (E * N * 3) m, to the nearest obstacle surface point (privileged; 0 without one)
+  Buf<float> features;          // (E * N * F) policies::FeatureEncoder's vector (what the RL actor reads)
 };
 template <class T>
 using Vector = std::vector<T>;
@@ -49,8 +51,9 @@ using ObservationViews = ObservationsOf<View>;
 
 class VecEnv {
  public:
+  // `features`: the policies::FeatureLayout of the "features" observation, as YAML (empty: defaults).
   VecEnv(const experiments::Experiment& e, int num_envs, std::uint64_t seed, int threads,
-         const std::vector<std::string>& observations);
+         const std::vector<std::string>& observations, const std::string& features = "");
   ~VecEnv();
 
   // Every env starts a new episode: env k from seed + k (the seed given, else the last one),
@@ -71,6 +74,8 @@ class VecEnv {
   int num_agents() const { return m_.n_agents; }
   const engine::Model& model() const { return m_; }
   bool reads(Observation o) const;
+  const policies::FeatureLayout& feature_layout() const { return layout_; }
+  int feature_size() const { return policies::feature_size(layout_); }
   // The current observations; valid until the next reset() or step() overwrites them.
   ObservationViews obs() const;
   ObservationViews final_obs() const;  // copies of the terminal ones, for the envs with ended[e]
@@ -94,6 +99,8 @@ class VecEnv {
   engine::Model m_;
   std::unique_ptr<engine::Batch> batch_;
   std::vector<bool> reads_;
+  policies::FeatureLayout layout_;
+  std::unique_ptr<policies::FeatureEncoder> features_;  // with the features observation
   std::uint64_t seed_ = 0, next_seed_ = 0;
   std::vector<std::uint64_t> seeds_;
   std::vector<double> started_wall_;  // s, when each env's episode started

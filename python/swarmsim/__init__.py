@@ -26,7 +26,7 @@ except ImportError:  # pragma: no cover - gymnasium is not a Debian package
 
 
 def policy(spec: str, experiment: Experiment) -> Policy:
-    """A built-in C++ policy: "goal", "flocking", "expert" or "student:WEIGHTS"."""
+    """A built-in C++ policy: "goal", "flocking", "expert", "student:WEIGHTS" or "rl:ACTOR"."""
     return _core.policy(spec, experiment)
 
 
@@ -50,9 +50,11 @@ class VecEnv:
                 and hasattr(_gym.vector, "AutoresetMode") else "SameStep"}
 
     def __init__(self, experiment: Experiment, num_envs: int = 1, seed: int = 0, threads: int = 0,
-                 observations=("detections", "depth", "imu", "direction")):
+                 observations=("detections", "depth", "imu", "direction"), features=None):
         self.experiment = experiment
-        self._env = _core.VecEnv(experiment, int(num_envs), int(seed), int(threads), list(observations))
+        layout = "" if not features else "{" + ", ".join(f"{k}: {v}" for k, v in features.items()) + "}"
+        self._env = _core.VecEnv(experiment, int(num_envs), int(seed), int(threads), list(observations), layout)
+        self.feature_layout = self._env.feature_layout  # YAML of the "features" observation's layout
         self.num_envs = self._env.num_envs
         self.num_agents = self._env.num_agents
         self.observation_names = tuple(observations)

@@ -7,6 +7,11 @@ swarmsim_test(test_student
           test_student_policy.cpp
   LIBS swarmsim_student PkgConfig::XXHASH)
 
+# The RL actor (issue 27): its feature vector, files and Policy.
+swarmsim_test(test_rl_actor
+  SOURCES test_features.cpp test_rl_actor.cpp
+  LIBS swarmsim_student PkgConfig::XXHASH)
+
 # The same network in PyTorch (policies/tools/torch_crosscheck.py): outputs and gradients on the
 # same weights and inputs. SKIPPED (exit 77) when torch is not importable.
 add_executable(student_crosscheck_dump crosscheck_dump.cpp)

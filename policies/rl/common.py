@@ -1,0 +1,322 @@
+"""What the three trainers (ppo.py, sac.py, ddpg.py) share: the swarm as a batch of
+parameter-sharing actors, normalisers, the actor MLP and its export to the C++ actor file
+(`swarmsim eval EXP --policy rl:FILE`), atomic checkpoints and the learning-curve log.
+
+Every drone is one actor of the batch: it sees only its own `features` observation (computed in
+C++ by policies::FeatureEncoder: IMU, direction, the largest detected boxes, the pooled depth;
+never privileged state) and all drones share one set of parameters. Critics read the same
+features (decentralised), so nothing privileged enters training either.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import random
+import time
+
+import numpy as np
+import torch
+from torch import nn
+
+import swarmsim
+from swarmsim import _core
+
+# Training episodes start from seed TRAIN_SEED_BASE + 100000 * seed + k: never the evaluation
+# seeds 0-19 nor the selection seeds 500-519.
+TRAIN_SEED_BASE = 1_000_000
+CLIP = 10.0  # normalised features are clamped to [-CLIP, CLIP], in training and in the C++ actor
+
+
+def seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
+    torch.set_num_threads(1)
+
+
+def parse_overrides(items) -> dict:
+    """["sim.t_max=60", ...] -> {"sim.t_max": "60"} for swarmsim.Experiment."""
+    out = {}
+    for item in items or []:
+        key, _, value = item.partition("=")
+        out[key] = value
+    return out
+
+
+class SwarmEnv:
+    """E episodes of N drones as a batch of B = E * N actors, each acting on its own features.
+
+    Actions are in [-1, 1]^3 per actor, scaled by the experiment's v_max (the C++ actor's
+    action_scale). step() returns per actor: next features (already the new episode's where an
+    episode ended: same-step autoreset), reward, terminated, truncated, and the terminal features
+    of the actors whose episode ended (for bootstrapping truncations).
+    """
+
+    def __init__(self, exp_path: str, num_envs: int, seed: int, overrides=None, features=None,
+                 episodes_started: int = 0):
+        self.exp = swarmsim.Experiment(exp_path, overrides=overrides or {})
+        self.exp_path = exp_path
+        self.overrides = dict(overrides or {})
+        first = TRAIN_SEED_BASE + 100_000 * seed + episodes_started
+        self.env = swarmsim.VecEnv(self.exp, num_envs=num_envs, seed=first, threads=1,
+                                   observations=["features"], features=features)
+        self.layout = self.env.feature_layout
+        self.E, self.N = self.env.num_envs, self.env.num_agents
+        self.B = self.E * self.N
+        self.scale = self.exp.v_max
+        self.episodes_started = episodes_started + self.E
+        obs, _ = self.env.reset()
+        self.obs = obs["features"].reshape(self.B, -1).copy()
+        self.F = self.obs.shape[1]
+        self.returns = np.zeros(self.E)  # running episode return, mean over the env's agents
+        self.finished = 0  # episodes of env.metrics() already reported
+
+    def step(self, actions: np.ndarray):
+        a = np.clip(actions, -1.0, 1.0).reshape(self.E, self.N, 3) * self.scale
+        obs, reward, terminated, truncated, info = self.env.step(a)
+        reward = reward.reshape(self.B)
+        self.returns += reward.reshape(self.E, self.N).mean(axis=1)
+        final = None
+        episodes = []
+        if "final_obs" in info:
+            ended = info["_final_obs"]
+            final = np.repeat(ended, self.N), info["final_obs"]["features"].reshape(self.B, -1)
+            metrics = self.env.metrics()["episodes"]
+            new = metrics[self.finished:]
+            self.finished = len(metrics)
+            for e in np.flatnonzero(ended):
+                episodes.append({"return": float(self.returns[e])})
+                self.returns[e] = 0.0
+            for ep, m in zip(episodes, new):  # same order: both in the order the episodes ended
+                ep["success"] = bool(m["success"])
+                ep["crashes"] = int(m["crashes"])
+            self.episodes_started += int(ended.sum())
+        self.obs = obs["features"].reshape(self.B, -1).copy()
+        return self.obs, reward, terminated.reshape(self.B), truncated.reshape(self.B), final, episodes
+
+
+class RunningMeanStd:
+    """Running mean and variance (Welford over batches), float64; state as plain arrays."""
+
+    def __init__(self, shape=()):
+        self.mean = np.zeros(shape)
+        self.var = np.ones(shape)
+        self.count = 1e-4
+
+    def update(self, x: np.ndarray) -> None:
+        mean, var, n = x.mean(axis=0), x.var(axis=0), x.shape[0]
+        delta = mean - self.mean
+        total = self.count + n
+        self.mean = self.mean + delta * n / total
+        self.var = (self.var * self.count + var * n + delta ** 2 * self.count * n / total) / total
+        self.count = total
+
+    def std(self) -> np.ndarray:
+        return np.sqrt(self.var + 1e-8)
+
+    def state(self) -> dict:
+        return {"mean": self.mean, "var": self.var, "count": self.count}
+
+    def load(self, s: dict) -> None:
+        self.mean, self.var, self.count = s["mean"], s["var"], s["count"]
+
+
+class FeatureNormalizer:
+    """clamp((x - mean) / std, -CLIP, CLIP) with the statistics frozen as float32 at use, the
+    numbers the exported C++ actor applies."""
+
+    def __init__(self, size: int):
+        self.rms = RunningMeanStd((size,))
+
+    def stats(self):
+        return self.rms.mean.astype(np.float32), self.rms.std().astype(np.float32)
+
+    def __call__(self, x: np.ndarray, update: bool = False) -> np.ndarray:
+        if update:
+            self.rms.update(x)
+        mean, std = self.stats()
+        return np.clip((x - mean) / std, -CLIP, CLIP).astype(np.float32)
+
+
+def mlp(sizes, activation: str, last_std: float | None = None) -> nn.Sequential:
+    """Linear layers of `sizes` with `activation` between them (orthogonal init as CleanRL's PPO
+    when last_std is given, torch's default otherwise)."""
+    act = {"tanh": nn.Tanh, "relu": nn.ReLU}[activation]
+    layers = []
+    for k in range(len(sizes) - 1):
+        lin = nn.Linear(sizes[k], sizes[k + 1])
+        if last_std is not None:
+            nn.init.orthogonal_(lin.weight, last_std if k == len(sizes) - 2 else np.sqrt(2))
+            nn.init.constant_(lin.bias, 0.0)
+        layers.append(lin)
+        if k < len(sizes) - 2:
+            layers.append(act())
+    return nn.Sequential(*layers)
+
+
+def linear_layers(net: nn.Sequential):
+    return [m for m in net if isinstance(m, nn.Linear)]
+
+
+def export_actor(path: str, env: SwarmEnv, algorithm: str, activation: str, net: nn.Sequential,
+                 normalizer: FeatureNormalizer) -> None:
+    """The deterministic actor scale * tanh(net(normalised features)) as a C++ actor file."""
+    layers = linear_layers(net)
+    sizes = [layers[0].in_features] + [lin.out_features for lin in layers]
+    params = []
+    for lin in layers:
+        params.append(lin.weight.detach().cpu().float().numpy().reshape(-1))  # (out, in) row-major
+        params.append(lin.bias.detach().cpu().float().numpy())
+    mean, std = normalizer.stats()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    _core.save_actor(path, env.exp, env.layout, algorithm, activation, sizes, float(env.scale), CLIP,
+                     mean.tolist(), std.tolist(), np.concatenate(params).tolist())
+
+
+class TorchActor:
+    """An actor file read back into PyTorch (float64): the reference the C++ actor is checked against."""
+
+    def __init__(self, path: str):
+        a = _core.load_actor(path)
+        self.sizes, self.activation, self.scale = a["sizes"], a["activation"], a["action_scale"]
+        self.clip = float(a["clip"])
+        self.mean = torch.tensor(a["mean"], dtype=torch.float64)
+        self.std = torch.tensor(a["std"], dtype=torch.float64)
+        self.net = mlp(self.sizes, self.activation).double()
+        p, at = torch.tensor(a["params"], dtype=torch.float64), 0
+        with torch.no_grad():
+            for lin in linear_layers(self.net):
+                n = lin.weight.numel()
+                lin.weight.copy_(p[at:at + n].reshape(lin.weight.shape))
+                at += n
+                lin.bias.copy_(p[at:at + lin.out_features])
+                at += lin.out_features
+
+    def __call__(self, features: np.ndarray) -> np.ndarray:
+        x = torch.as_tensor(np.asarray(features, dtype=np.float32)).double()
+        x = ((x - self.mean) / self.std).clamp(-self.clip, self.clip)
+        with torch.no_grad():
+            return (self.scale * torch.tanh(self.net(x))).numpy()
+
+
+def save_checkpoint(path: str, state: dict) -> None:
+    """torch.save to a temporary file, then rename: a crash never leaves half a checkpoint."""
+    tmp = path + ".tmp"
+    torch.save(state, tmp)
+    os.replace(tmp, path)
+
+
+def load_checkpoint(path: str) -> dict:
+    return torch.load(path, weights_only=False)
+
+
+def rng_state() -> dict:
+    return {"torch": torch.get_rng_state(), "numpy": np.random.get_state(), "python": random.getstate()}
+
+
+def set_rng_state(s: dict) -> None:
+    torch.set_rng_state(s["torch"])
+    np.random.set_state(s["numpy"])
+    random.setstate(s["python"])
+
+
+class Progress:
+    """The learning curve (CSV, one row per report) and a progress line on stdout."""
+
+    FIELDS = ["agent_steps", "episodes", "return", "success", "crash", "agent_steps_per_s", "wall_s"]
+
+    def __init__(self, out: str, resume_steps: int | None = None, window: int = 20):
+        self.path = os.path.join(out, "curve.csv")
+        self.window = window
+        self.recent: list[dict] = []
+        self.episodes = 0
+        rows = []
+        if resume_steps is not None and os.path.exists(self.path):
+            with open(self.path) as f:  # keep the rows up to the checkpoint: the rest is redone
+                rows = [r for r in csv.DictReader(f) if int(r["agent_steps"]) <= resume_steps]
+        with open(self.path, "w", newline="") as f:
+            w = csv.DictWriter(f, self.FIELDS)
+            w.writeheader()
+            w.writerows(rows)
+        self.t0 = time.time()
+        self.wall0 = float(rows[-1]["wall_s"]) if rows else 0.0
+        self.last_steps = resume_steps or 0
+        self.last_t = self.t0
+
+    def add(self, episodes) -> None:
+        self.recent = (self.recent + list(episodes))[-self.window:]
+        self.episodes += len(episodes)
+
+    def report(self, agent_steps: int, extra: str = "") -> dict:
+        now = time.time()
+        rate = (agent_steps - self.last_steps) / max(now - self.last_t, 1e-9)
+        self.last_steps, self.last_t = agent_steps, now
+        mean = lambda k: float(np.mean([e[k] for e in self.recent])) if self.recent else float("nan")
+        row = {"agent_steps": agent_steps, "episodes": self.episodes, "return": mean("return"),
+               "success": mean("success"), "crash": mean("crashes"), "agent_steps_per_s": rate,
+               "wall_s": self.wall0 + now - self.t0}
+        with open(self.path, "a", newline="") as f:
+            csv.DictWriter(f, self.FIELDS).writerow(row)
+        print(f"agent-steps {agent_steps:>9d}  episodes {self.episodes:>5d}  return {row['return']:9.2f}  "
+              f"success {row['success']:.2f}  crash {row['crash']:.2f}  agent-steps/s {rate:7.1f}  {extra}",
+              flush=True)
+        return row
+
+
+def add_common_args(p) -> None:
+    p.add_argument("--exp", default="experiments/street.yaml", help="experiment YAML")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="experiment override for training (e.g. sim.t_max=60); the actor's sensors are recorded")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--out", required=True, help="run folder: checkpoint.pt, curve.csv, actor.bin")
+    p.add_argument("--budget-steps", type=int, default=1_000_000, help="agent-steps to train for")
+    p.add_argument("--budget-minutes", type=float, default=0.0, help="stop after this wall time too (0: no limit)")
+    p.add_argument("--num-envs", type=int, default=8, help="episodes stepped in lockstep")
+    p.add_argument("--checkpoint-minutes", type=float, default=5.0)
+    p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.pt")
+
+
+class Replay:
+    """A ring buffer of per-actor transitions (raw features: normalised when sampled, with the
+    statistics of that moment), for the off-policy trainers."""
+
+    def __init__(self, capacity: int, features: int):
+        self.obs = np.zeros((capacity, features), np.float32)
+        self.next_obs = np.zeros((capacity, features), np.float32)
+        self.act = np.zeros((capacity, 3), np.float32)
+        self.rew = np.zeros(capacity, np.float32)
+        self.done = np.zeros(capacity, np.float32)
+        self.capacity, self.size, self.at = capacity, 0, 0
+
+    def add(self, obs, act, rew, next_obs, done) -> None:
+        for k in range(len(obs)):  # a batch may wrap around the ring
+            i = self.at
+            self.obs[i], self.act[i], self.rew[i], self.next_obs[i], self.done[i] = obs[k], act[k], rew[k], next_obs[k], done[k]
+            self.at = (i + 1) % self.capacity
+            self.size = min(self.size + 1, self.capacity)
+
+    def sample(self, n: int, rng: np.random.Generator):
+        idx = rng.integers(0, self.size, n)
+        return self.obs[idx], self.act[idx], self.rew[idx], self.next_obs[idx], self.done[idx]
+
+    def state(self) -> dict:
+        s = slice(0, self.size)
+        return {"obs": self.obs[s], "next_obs": self.next_obs[s], "act": self.act[s], "rew": self.rew[s],
+                "done": self.done[s], "at": self.at}
+
+    def load(self, s: dict) -> None:
+        n = len(s["rew"])
+        self.obs[:n], self.next_obs[:n], self.act[:n], self.rew[:n], self.done[:n] = (
+            s["obs"], s["next_obs"], s["act"], s["rew"], s["done"])
+        self.size, self.at = n, s["at"]
+
+
+def transition_targets(env_obs_next: np.ndarray, final, term: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The next features to store per actor (the terminal ones where its episode ended, not the
+    new episode's) and the done flag that stops bootstrapping (termination only: a truncation
+    at t_max bootstraps)."""
+    nxt = env_obs_next.copy()
+    if final is not None:
+        nxt[final[0]] = final[1][final[0]]
+    return nxt, term.astype(np.float32)

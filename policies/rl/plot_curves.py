@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Learning curves of the RL baselines, one figure per scene: mean episode return and success
+(over the last 20 episodes of each report) against agent-steps, one line per run.
+
+    /usr/bin/python3 policies/rl/plot_curves.py --scene street runs/rl/*_street_s*
+        --out experiments/results/rl_street.png
+
+A run folder is named ALGO_SCENE_sSEED (its curve.csv is what the trainers write).
+"""
+
+import argparse
+import csv
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+COLOURS = {"ppo": "tab:blue", "sac": "tab:orange", "ddpg": "tab:green", "td3": "tab:red"}
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("runs", nargs="+", help="run folders holding curve.csv")
+    p.add_argument("--scene", required=True)
+    p.add_argument("--out", required=True)
+    args = p.parse_args()
+    fig, (ax_r, ax_s) = plt.subplots(1, 2, figsize=(11, 4))
+    for run in sorted(args.runs):
+        path = os.path.join(run, "curve.csv")
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            rows = [r for r in csv.DictReader(f) if r["return"] != "nan"]
+        if not rows:
+            continue
+        label = os.path.basename(run.rstrip("/"))
+        colour = COLOURS.get(label.split("_")[0])
+        x = [int(r["agent_steps"]) for r in rows]
+        ax_r.plot(x, [float(r["return"]) for r in rows], label=label, color=colour)
+        ax_s.plot(x, [float(r["success"]) for r in rows], label=label, color=colour)
+    ax_r.set(xlabel="agent-steps", ylabel="episode return (mean over drones, last 20 episodes)",
+             title=f"{args.scene}: return")
+    ax_s.set(xlabel="agent-steps", ylabel="episode success (last 20 episodes)", title=f"{args.scene}: success",
+             ylim=(-0.05, 1.05))
+    for ax in (ax_r, ax_s):
+        ax.grid(alpha=0.3)
+    ax_s.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=110)
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

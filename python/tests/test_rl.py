@@ -1,0 +1,128 @@
+"""The RL baselines (policies/rl/): the features observation, the C++ actor against PyTorch on
+recorded observations, and each trainer end to end at a few hundred agent-steps with resume."""
+import csv
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+
+import swarmsim
+
+SRC = os.environ["SWARMSIM_SOURCE_DIR"]
+CLI = os.environ["SWARMSIM_CLI"]
+STREET = os.path.join(SRC, "experiments", "street.yaml")
+SMALL = {"sensors.gray.width": 96, "sensors.gray.height": 48, "sensors.depth.width": 32,
+         "sensors.depth.height": 32, "sim.t_max": 2}
+SMALL_SET = [f"{k}={v}" for k, v in SMALL.items()]
+sys.path.insert(0, os.path.join(SRC, "policies", "rl"))
+import common  # noqa: E402
+import ddpg  # noqa: E402
+import ppo  # noqa: E402
+import sac  # noqa: E402
+
+
+def test_features_observation_is_the_encoders_vector():
+    exp = swarmsim.Experiment(STREET, overrides=SMALL)
+    env = swarmsim.VecEnv(exp, num_envs=2, seed=3, observations=["features", "imu", "detections"])
+    obs, _ = env.reset()
+    assert obs["features"].shape == (2, 5, 18 + 4 * 6 + 64) and obs["features"].dtype == np.float32
+    np.testing.assert_array_equal(obs["features"][..., :18], obs["imu"])
+    flags = obs["features"][..., 18:42].reshape(2, 5, 4, 6)[..., 5]
+    np.testing.assert_array_equal(flags.sum(-1), np.minimum(obs["detection_count"], 4))
+    small = swarmsim.VecEnv(exp, num_envs=1, observations=["features"], features={"depth_height": 2, "boxes": 1})
+    assert small.reset()[0]["features"].shape == (1, 5, 18 + 6 + 2 * 8)
+    with pytest.raises(ValueError, match="boxes"):
+        swarmsim.VecEnv(exp, observations=["features"], features={"boxes": -1})
+
+
+def random_actor(tmp_path, activation):
+    """An exported actor with random weights and feature statistics from a few real ticks."""
+    env = common.SwarmEnv(STREET, 2, 0, SMALL)
+    norm = common.FeatureNormalizer(env.F)
+    for _ in range(5):
+        norm(env.obs, update=True)
+        env.step(np.random.default_rng(0).uniform(-1, 1, (env.B, 3)))
+    torch.manual_seed(0)
+    net = common.mlp([env.F, 32, 32, 3], activation, last_std=1.0)
+    path = str(tmp_path / f"actor_{activation}.bin")
+    common.export_actor(path, env, "test", activation, net, norm)
+    return path, net, norm
+
+
+@pytest.mark.parametrize("activation", ["tanh", "relu"])
+def test_cpp_actor_equals_pytorch_on_recorded_observations(tmp_path, activation):
+    path, net, norm = random_actor(tmp_path, activation)
+    exp = swarmsim.Experiment(STREET, overrides=SMALL)
+    cpp = swarmsim.policy("rl:" + path, exp)
+    ref = common.TorchActor(path)
+    env = swarmsim.VecEnv(exp, num_envs=3, seed=7, observations=["features"])
+    obs, _ = env.reset()
+    worst = 0.0
+    for _ in range(30):  # through an autoreset (t_max 2 s)
+        features = obs["features"].copy()
+        a = env.act(cpp)
+        want = ref(features.reshape(-1, features.shape[-1])).reshape(a.shape)
+        worst = max(worst, float(np.abs(a - want).max()))
+        with torch.no_grad():  # the float32 training network, as trained
+            train = exp.v_max * torch.tanh(net(torch.from_numpy(norm(features.reshape(-1, features.shape[-1])))))
+        np.testing.assert_allclose(a.reshape(-1, 3), train.numpy(), atol=1e-5)
+        obs, *_ = env.step(a)
+    assert worst < 1e-6, worst
+    assert len(env.digest()) >= 3
+
+
+def test_refuses_bad_actor_files(tmp_path):
+    path, _, _ = random_actor(tmp_path, "tanh")
+    exp = swarmsim.Experiment(STREET, overrides=SMALL)
+    b = bytearray(open(path, "rb").read())
+    b[len(b) // 2] ^= 1
+    bad = tmp_path / "bad.bin"
+    bad.write_bytes(bytes(b))
+    with pytest.raises(ValueError, match="checksum mismatch"):
+        swarmsim.policy(f"rl:{bad}", exp)
+    r = subprocess.run([CLI, "eval", STREET, "--policy", f"rl:{bad}", "--episodes", "1", "--out", str(tmp_path / "e")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and str(bad) in r.stderr and "checksum mismatch" in r.stderr
+    other = swarmsim.Experiment(STREET, overrides={**SMALL, "sensors.max_range": 10})
+    with pytest.raises(ValueError, match="RL actor"):
+        swarmsim.policy("rl:" + path, other)
+
+
+def rows(out):
+    with open(os.path.join(out, "curve.csv")) as f:
+        return list(csv.DictReader(f))
+
+
+TRAINERS = {
+    "ppo": (ppo, ["--num-steps", "20", "--minibatches", "2", "--update-epochs", "2", "--hidden", "16"], 100, 300),
+    "sac": (sac, ["--learning-starts", "100", "--batch-size", "32", "--report-steps", "100", "--hidden", "16"], 200, 400),
+    "ddpg": (ddpg, ["--learning-starts", "100", "--batch-size", "32", "--report-steps", "100", "--hidden", "16"], 200, 400),
+    "td3": (ddpg, ["--td3", "1", "--learning-starts", "100", "--batch-size", "32", "--report-steps", "100",
+                   "--hidden", "16"], 200, 400),
+}
+
+
+@pytest.mark.parametrize("name", list(TRAINERS))
+def test_trainer_end_to_end_with_resume(tmp_path, name):
+    module, extra, first, total = TRAINERS[name]
+    out = str(tmp_path / name)
+    base = ["--exp", STREET, "--seed", "3", "--out", out, "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []),
+            *extra]
+    module.main(base + ["--budget-steps", str(first)])
+    ckpt = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))
+    assert ckpt["agent_steps"] >= first
+    module.main(base + ["--budget-steps", str(total), "--resume"])
+    again = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))
+    assert again["agent_steps"] >= total > ckpt["agent_steps"]
+    assert again["episodes_started"] > ckpt["episodes_started"]  # resumed runs fly fresh seeds
+    steps = [int(r["agent_steps"]) for r in rows(out)]
+    assert steps == sorted(steps) and steps[-1] >= total - 100
+    actor = os.path.join(out, "actor.bin")
+    r = subprocess.run([CLI, "eval", STREET, "--policy", "rl:" + actor, "--episodes", "1", "--out",
+                        str(tmp_path / "eval"), *sum((["--set", s] for s in SMALL_SET), [])],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert os.path.exists(tmp_path / "eval" / "metrics.json")
