@@ -19,3 +19,14 @@ sensors:
     hfov_deg: 360
     width: 720
     height: 360
+# Rewards for learners (Python VecEnv, policies/rl/; nothing else reads them). The expert's cost
+# weights make every per-tick reward negative, so with a crash penalty of 10 an early crash
+# scores better than hovering or flying slowly; separation (quartic in distance) and control
+# outweigh migration once drones spread out or brake hard.
+# Here a crash (500) costs more than hovering's discounted migration cost (~4.2 / (1 - 0.99)),
+# and flying the route well (about -110 per drone with flocking) beats both.
+reward:
+  w_sep: 0.005
+  w_u: 0.01
+  crash_penalty: 500
+  waypoint_bonus: 10
