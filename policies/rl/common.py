@@ -320,3 +320,91 @@ def transition_targets(env_obs_next: np.ndarray, final, term: np.ndarray) -> tup
     if final is not None:
         nxt[final[0]] = final[1][final[0]]
     return nxt, term.astype(np.float32)
+
+
+class Clock:
+    """The wall-time budget (--budget-minutes) and the checkpoint period (--checkpoint-minutes)."""
+
+    def __init__(self, args):
+        self.start = self.last = time.time()
+        self.budget_s, self.period_s = 60 * args.budget_minutes, 60 * args.checkpoint_minutes
+
+    def out_of_time(self) -> bool:
+        return bool(self.budget_s) and time.time() - self.start > self.budget_s
+
+    def checkpoint_due(self) -> bool:
+        if time.time() - self.last <= self.period_s:
+            return False
+        self.last = time.time()
+        return True
+
+
+def off_policy_loop(args, env: SwarmEnv, replay: Replay, obs_norm: FeatureNormalizer, progress: Progress,
+                    counters: dict, rng: np.random.Generator, explore, update, checkpoint, status) -> None:
+    """SAC's and DDPG's collection loop: uniform actions for the first args.learning_starts
+    agent-steps, then explore(normalised features) -> actions in [-1, 1]; every tick stores the
+    B transitions and, once learning, runs args.updates_per_step update() calls. counters holds
+    "agent_steps" and "grad_steps" (what checkpoint() saves); status() adds to the progress line."""
+    clock = Clock(args)
+    next_report = counters["agent_steps"] + args.report_steps
+    collect_s = update_s = 0.0
+    n_collect = n_update = 0
+    while counters["agent_steps"] < args.budget_steps and not clock.out_of_time():
+        t0 = time.time()
+        obs = env.obs
+        if counters["agent_steps"] < args.learning_starts:
+            act = rng.uniform(-1, 1, (env.B, 3)).astype(np.float32)
+        else:
+            with torch.no_grad():
+                act = explore(torch.from_numpy(obs_norm(obs)))
+        obs_norm.rms.update(obs)
+        nxt, reward, term, trunc, final, episodes = env.step(act)
+        stored_next, done = transition_targets(nxt, final, term)
+        replay.add(obs, act, reward, stored_next, done)
+        progress.add(episodes)
+        counters["agent_steps"] += env.B
+        collect_s += time.time() - t0
+        n_collect += env.B
+        if counters["agent_steps"] >= args.learning_starts:
+            t0 = time.time()
+            for _ in range(args.updates_per_step):
+                update()
+                counters["grad_steps"] += 1
+            update_s += time.time() - t0
+            n_update += args.updates_per_step * args.batch_size
+        if counters["agent_steps"] >= next_report:
+            next_report += args.report_steps
+            progress.report(counters["agent_steps"], f"{status()}collect {n_collect / max(collect_s, 1e-9):.0f}/s  "
+                                                     f"update {n_update / max(update_s, 1e-9):.0f} samples/s")
+            collect_s = update_s = 0.0
+            n_collect = n_update = 0
+        if clock.checkpoint_due():
+            checkpoint()
+    checkpoint()
+    print(f"wrote {os.path.join(args.out, 'actor.bin')}", flush=True)
+
+
+def off_policy_state(modules: dict, obs_norm: FeatureNormalizer, replay: Replay, counters: dict,
+                     rng: np.random.Generator, env: SwarmEnv, args) -> dict:
+    """What an off-policy checkpoint holds: every network, optimiser and tensor of `modules`, the
+    normaliser, the replay buffer, the counters and every RNG state."""
+    state = {k: (v.detach().clone() if isinstance(v, torch.Tensor) else v.state_dict()) for k, v in modules.items()}
+    return {"modules": state, "obs_rms": obs_norm.rms.state(), "replay": replay.state(), **counters,
+            "rng": rng_state(), "np_rng": rng.bit_generator.state, "episodes_started": env.episodes_started,
+            "args": vars(args)}
+
+
+def restore_off_policy(ckpt: dict, modules: dict, obs_norm: FeatureNormalizer, replay: Replay,
+                       rng: np.random.Generator) -> dict:
+    """Loads off_policy_state() back; returns the counters."""
+    for k, v in modules.items():
+        if isinstance(v, torch.Tensor):
+            with torch.no_grad():
+                v.copy_(ckpt["modules"][k])
+        else:
+            v.load_state_dict(ckpt["modules"][k])
+    obs_norm.rms.load(ckpt["obs_rms"])
+    replay.load(ckpt["replay"])
+    set_rng_state(ckpt["rng"])
+    rng.bit_generator.state = ckpt["np_rng"]
+    return {"agent_steps": ckpt["agent_steps"], "grad_steps": ckpt["grad_steps"]}

@@ -15,7 +15,6 @@ The actor is deterministic, v_max * tanh(mu(features)); Gaussian exploration noi
 import argparse
 import os
 import sys
-import time
 
 import numpy as np
 import torch
@@ -56,7 +55,7 @@ def main(argv=None):
     ckpt = common.load_checkpoint(ckpt_path) if args.resume and os.path.exists(ckpt_path) else None
     env = common.SwarmEnv(args.exp, args.num_envs, args.seed, common.parse_overrides(args.set),
                           episodes_started=ckpt["episodes_started"] if ckpt else 0)
-    B, F = env.B, env.F
+    F = env.F
     n_q = 2 if args.td3 else 1
     actor, actor_target = (common.mlp([F, *args.hidden, 3], "relu") for _ in range(2))
     qs = [common.mlp([F + 3, *args.hidden, 1], "relu") for _ in range(n_q)]
@@ -68,30 +67,16 @@ def main(argv=None):
     a_opt = torch.optim.Adam(actor.parameters(), lr=args.lr)
     obs_norm = common.FeatureNormalizer(F)
     replay = common.Replay(args.buffer_size, F)
-    steps, grad_steps = 0, 0
+    modules = {"actor": actor, "actor_target": actor_target, "q_opt": q_opt, "a_opt": a_opt,
+               **{f"q{k}": q for k, q in enumerate(qs)}, **{f"q{k}_target": q for k, q in enumerate(q_targets)}}
+    counters = {"agent_steps": 0, "grad_steps": 0}
     if ckpt:
-        actor.load_state_dict(ckpt["actor"])
-        actor_target.load_state_dict(ckpt["actor_target"])
-        for k in range(n_q):
-            qs[k].load_state_dict(ckpt["q"][k])
-            q_targets[k].load_state_dict(ckpt["q_target"][k])
-        q_opt.load_state_dict(ckpt["q_opt"])
-        a_opt.load_state_dict(ckpt["a_opt"])
-        obs_norm.rms.load(ckpt["obs_rms"])
-        replay.load(ckpt["replay"])
-        steps, grad_steps = ckpt["agent_steps"], ckpt["grad_steps"]
-        common.set_rng_state(ckpt["rng"])
-        rng.bit_generator.state = ckpt["np_rng"]
-        print(f"resumed {ckpt_path} at {steps} agent-steps", flush=True)
-    progress = common.Progress(args.out, resume_steps=steps if ckpt else None)
+        counters = common.restore_off_policy(ckpt, modules, obs_norm, replay, rng)
+        print(f"resumed {ckpt_path} at {counters['agent_steps']} agent-steps", flush=True)
+    progress = common.Progress(args.out, resume_steps=counters["agent_steps"] if ckpt else None)
 
     def checkpoint():
-        common.save_checkpoint(ckpt_path, {
-            "actor": actor.state_dict(), "actor_target": actor_target.state_dict(), "q": [q.state_dict() for q in qs],
-            "q_target": [q.state_dict() for q in q_targets], "q_opt": q_opt.state_dict(), "a_opt": a_opt.state_dict(),
-            "obs_rms": obs_norm.rms.state(), "replay": replay.state(), "agent_steps": steps,
-            "grad_steps": grad_steps, "rng": common.rng_state(), "np_rng": rng.bit_generator.state,
-            "episodes_started": env.episodes_started, "args": vars(args)})
+        common.save_checkpoint(ckpt_path, common.off_policy_state(modules, obs_norm, replay, counters, rng, env, args))
         common.export_actor(os.path.join(args.out, "actor.bin"), env, name, "relu", actor, obs_norm)
 
     def update():
@@ -111,7 +96,7 @@ def main(argv=None):
         q_opt.zero_grad()
         q_loss.backward()
         q_opt.step()
-        if grad_steps % (args.policy_frequency if args.td3 else 1) == 0:
+        if counters["grad_steps"] % (args.policy_frequency if args.td3 else 1) == 0:
             a_loss = -qs[0](torch.cat([o, torch.tanh(actor(o))], -1)).mean()
             a_opt.zero_grad()
             a_loss.backward()
@@ -121,46 +106,12 @@ def main(argv=None):
                     for p, pt in zip(net.parameters(), tgt.parameters()):
                         pt.mul_(1 - args.tau).add_(args.tau * p)
 
-    start, last_ckpt, next_report = time.time(), time.time(), steps + args.report_steps
-    collect_s = update_s = 0.0
-    n_collect = n_update = 0
-    while steps < args.budget_steps:
-        if args.budget_minutes and time.time() - start > 60 * args.budget_minutes:
-            break
-        t0 = time.time()
-        obs = env.obs
-        if steps < args.learning_starts:
-            act = rng.uniform(-1, 1, (B, 3)).astype(np.float32)
-        else:
-            with torch.no_grad():
-                act = torch.tanh(actor(torch.from_numpy(obs_norm(obs)))).numpy()
-            act = np.clip(act + rng.normal(0, args.exploration_noise, act.shape), -1, 1).astype(np.float32)
-        obs_norm.rms.update(obs)
-        nxt, reward, term, trunc, final, episodes = env.step(act)
-        stored_next, done = common.transition_targets(nxt, final, term)
-        replay.add(obs, act, reward, stored_next, done)
-        progress.add(episodes)
-        steps += B
-        collect_s += time.time() - t0
-        n_collect += B
-        if steps >= args.learning_starts:
-            t0 = time.time()
-            for _ in range(args.updates_per_step):
-                update()
-                grad_steps += 1
-            update_s += time.time() - t0
-            n_update += args.updates_per_step * args.batch_size
-        if steps >= next_report:
-            next_report += args.report_steps
-            progress.report(steps, f"collect {n_collect / max(collect_s, 1e-9):.0f}/s  "
-                                   f"update {n_update / max(update_s, 1e-9):.0f} samples/s")
-            collect_s = update_s = 0.0
-            n_collect = n_update = 0
-        if time.time() - last_ckpt > 60 * args.checkpoint_minutes:
-            checkpoint()
-            last_ckpt = time.time()
-    checkpoint()
-    print(f"wrote {os.path.join(args.out, 'actor.bin')}", flush=True)
+    def explore(x):
+        act = torch.tanh(actor(x)).numpy()
+        return np.clip(act + rng.normal(0, args.exploration_noise, act.shape), -1, 1).astype(np.float32)
+
+    common.off_policy_loop(args, env, replay, obs_norm, progress, counters, rng, explore=explore, update=update,
+                           checkpoint=checkpoint, status=lambda: "")
 
 
 if __name__ == "__main__":

@@ -61,6 +61,27 @@ class Agent(nn.Module):
         return u, dist.log_prob(u).sum(-1), dist.entropy().sum(-1), self.value(x)
 
 
+def update(agent, opt, args, b_obs, b_u, b_logp, b_adv, b_ret):
+    """args.update_epochs passes of minibatch steps on the clipped surrogate and the value loss."""
+    batch = len(b_obs)
+    mb = batch // args.minibatches
+    for _ in range(args.update_epochs):
+        perm = torch.randperm(batch)
+        for k in range(0, batch, mb):
+            idx = perm[k:k + mb]
+            _, logp, ent, v = agent.act(b_obs[idx], b_u[idx])
+            ratio = (logp - b_logp[idx]).exp()
+            a = b_adv[idx]
+            a = (a - a.mean()) / (a.std() + 1e-8)
+            pg = torch.max(-a * ratio, -a * ratio.clamp(1 - args.clip_coef, 1 + args.clip_coef)).mean()
+            vloss = 0.5 * ((v - b_ret[idx]) ** 2).mean()
+            loss = pg - args.ent_coef * ent.mean() + args.vf_coef * vloss
+            opt.zero_grad()
+            loss.backward()
+            nn.utils.clip_grad_norm_(agent.parameters(), args.max_grad_norm)
+            opt.step()
+
+
 def main(argv=None):
     args = parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
@@ -102,13 +123,11 @@ def main(argv=None):
     rew_buf = np.zeros((T, B))
     done_buf = np.zeros((T, B))
     val_buf = torch.zeros((T, B))
-    start, last_ckpt = time.time(), time.time()
+    clock = common.Clock(args)
     next_obs = obs_norm(env.obs, update=True)
     next_done = np.zeros(B)
     collect_s = update_s = 0.0
-    while updates < total_updates:
-        if args.budget_minutes and time.time() - start > 60 * args.budget_minutes:
-            break
+    while updates < total_updates and not clock.out_of_time():
         if args.anneal_lr:
             opt.param_groups[0]["lr"] = args.lr * (1.0 - updates / total_updates)
         t0 = time.time()
@@ -153,30 +172,14 @@ def main(argv=None):
         b_u, b_logp = u_buf.reshape(batch, 3), logp_buf.reshape(batch)
         b_adv = torch.from_numpy(adv.reshape(batch)).float()
         b_ret = torch.from_numpy(returns.reshape(batch)).float()
-        mb = batch // args.minibatches
-        for _ in range(args.update_epochs):
-            perm = torch.randperm(batch)
-            for k in range(0, batch, mb):
-                idx = perm[k:k + mb]
-                _, logp, ent, v = agent.act(b_obs[idx], b_u[idx])
-                ratio = (logp - b_logp[idx]).exp()
-                a = b_adv[idx]
-                a = (a - a.mean()) / (a.std() + 1e-8)
-                pg = torch.max(-a * ratio, -a * ratio.clamp(1 - args.clip_coef, 1 + args.clip_coef)).mean()
-                vloss = 0.5 * ((v - b_ret[idx]) ** 2).mean()
-                loss = pg - args.ent_coef * ent.mean() + args.vf_coef * vloss
-                opt.zero_grad()
-                loss.backward()
-                nn.utils.clip_grad_norm_(agent.parameters(), args.max_grad_norm)
-                opt.step()
+        update(agent, opt, args, b_obs, b_u, b_logp, b_adv, b_ret)
         updates += 1
         update_s += time.time() - t0
         progress.report(steps, f"std {agent.actor_logstd.exp().mean().item():.3f}  "
                                f"collect {batch / max(collect_s, 1e-9):.0f}/s  update {batch / max(update_s, 1e-9):.0f}/s")
         collect_s = update_s = 0.0
-        if time.time() - last_ckpt > 60 * args.checkpoint_minutes:
+        if clock.checkpoint_due():
             checkpoint()
-            last_ckpt = time.time()
     checkpoint()
     print(f"wrote {os.path.join(args.out, 'actor.bin')}", flush=True)
 

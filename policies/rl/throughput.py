@@ -99,18 +99,7 @@ def main():
         adv, ret = torch.randn(batch), torch.randn(batch)
         opt = torch.optim.Adam(agent.parameters(), lr=a.lr, eps=1e-5)
         t0 = time.time()
-        mb = batch // a.minibatches
-        for _ in range(a.update_epochs):
-            perm = torch.randperm(batch)
-            for k in range(0, batch, mb):
-                idx = perm[k:k + mb]
-                _, lp, ent, v = agent.act(obs[idx], u[idx])
-                ratio = (lp - logp[idx]).exp()
-                pg = torch.max(-adv[idx] * ratio, -adv[idx] * ratio.clamp(0.8, 1.2)).mean()
-                loss = pg + 0.5 * ((v - ret[idx]) ** 2).mean()
-                opt.zero_grad()
-                loss.backward()
-                opt.step()
+        ppo.update(agent, opt, a, obs, u, logp, adv, ret)
         rows.append(("ppo update (10 epochs x 8 minibatches)", "rollout agent-steps/s", batch / (time.time() - t0)))
     rows.append(("sac update (batch 256, 256x256)", "samples/s", off_policy_rate("sac", env.F, 100)))
     rows.append(("ddpg/td3 update (batch 256, 256x256)", "samples/s", off_policy_rate("ddpg", env.F, 100)))
