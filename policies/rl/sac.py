@@ -33,7 +33,8 @@ def parse_args(argv=None):
     p.add_argument("--buffer-size", type=int, default=200_000, help="transitions (agent-steps) kept")
     p.add_argument("--batch-size", type=int, default=256)
     p.add_argument("--learning-starts", type=int, default=10_000, help="agent-steps of uniform actions first")
-    p.add_argument("--updates-per-step", type=int, default=2, help="gradient steps per lockstep tick (E * N agent-steps)")
+    p.add_argument("--updates-per-step", type=int, default=1,
+                   help="gradient steps per lockstep tick (E * N agent-steps; 256 samples per 40 new ones at E=8)")
     p.add_argument("--gamma", type=float, default=0.99)
     p.add_argument("--tau", type=float, default=0.005)
     p.add_argument("--policy-lr", type=float, default=3e-4)
@@ -42,7 +43,8 @@ def parse_args(argv=None):
     p.add_argument("--alpha", type=float, default=0.2, help="initial entropy coefficient")
     p.add_argument("--autotune", type=int, default=1)
     p.add_argument("--reward-scale", type=float, default=1.0, help="rewards are multiplied by this for learning")
-    p.add_argument("--hidden", type=int, nargs="+", default=[256, 256])
+    p.add_argument("--hidden", type=int, nargs="+", default=[128, 128],
+                   help="CleanRL uses 256 256; 128 128 keeps updates near the engine's collection rate on one core")
     p.add_argument("--report-steps", type=int, default=10_000)
     return p.parse_args(argv)
 

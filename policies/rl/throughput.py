@@ -10,7 +10,7 @@ Rows (items/s):
 - collect: SwarmEnv.step with the PPO actor choosing every action from the features
   observation (render, features, Python, torch forward), agent-steps/s
 - ppo update: one PPO update of a rollout (10 epochs x 8 minibatches), agent-steps of rollout/s
-- sac update, ddpg update: gradient steps of batch 256, samples/s
+- sac update, ddpg update: gradient steps of batch 256 at the trainers' default sizes, samples/s
 """
 
 import argparse
@@ -44,9 +44,10 @@ def off_policy_rate(trainer, F, batches):
     code: a short run with learning_starts = 0 on a tiny experiment would time the engine too, so
     the update is rebuilt here from the same modules."""
     import torch.nn.functional as Fn
-    hidden = [256, 256]
+    import ddpg
+    import sac
+    hidden = (sac if trainer == "sac" else ddpg).parse_args(["--out", "unused"]).hidden
     if trainer == "sac":
-        import sac
         actor = sac.Actor(F, hidden)
     else:
         actor = common.mlp([F, *hidden, 3], "relu")
@@ -101,8 +102,8 @@ def main():
         t0 = time.time()
         ppo.update(agent, opt, a, obs, u, logp, adv, ret)
         rows.append(("ppo update (10 epochs x 8 minibatches)", "rollout agent-steps/s", batch / (time.time() - t0)))
-    rows.append(("sac update (batch 256, 256x256)", "samples/s", off_policy_rate("sac", env.F, 100)))
-    rows.append(("ddpg/td3 update (batch 256, 256x256)", "samples/s", off_policy_rate("ddpg", env.F, 100)))
+    rows.append(("sac update (batch 256, its default hidden layers)", "samples/s", off_policy_rate("sac", env.F, 100)))
+    rows.append(("ddpg/td3 update (batch 256, its default hidden layers)", "samples/s", off_policy_rate("ddpg", env.F, 100)))
     print(f"{os.path.basename(args.exp)}, E={args.num_envs} x {env.N} drones, {args.steps} ticks, 1 thread")
     print("| workload | unit | items/s |\n| --- | --- | ---: |")
     for name, unit, rate in rows:
