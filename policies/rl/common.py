@@ -230,7 +230,6 @@ class Progress:
         self.path = os.path.join(out, "curve.csv")
         self.window = window
         self.recent: list[dict] = []
-        self.episodes = 0
         rows = []
         if resume_steps is not None and os.path.exists(self.path):
             with open(self.path) as f:  # keep the rows up to the checkpoint: the rest is redone
@@ -240,6 +239,7 @@ class Progress:
             w.writeheader()
             w.writerows(rows)
         self.t0 = time.time()
+        self.episodes = int(rows[-1]["episodes"]) if rows else 0
         self.wall0 = float(rows[-1]["wall_s"]) if rows else 0.0
         self.last_steps = resume_steps or 0
         self.last_t = self.t0

@@ -120,6 +120,8 @@ def test_trainer_end_to_end_with_resume(tmp_path, name):
     assert again["episodes_started"] > ckpt["episodes_started"]  # resumed runs fly fresh seeds
     steps = [int(r["agent_steps"]) for r in rows(out)]
     assert steps == sorted(steps) and steps[-1] >= total - 100
+    episodes = [int(r["episodes"]) for r in rows(out)]
+    assert episodes == sorted(episodes) and episodes[-1] > 0
     actor = os.path.join(out, "actor.bin")
     r = subprocess.run([CLI, "eval", STREET, "--policy", "rl:" + actor, "--episodes", "1", "--out",
                         str(tmp_path / "eval"), *sum((["--set", s] for s in SMALL_SET), [])],
