@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Learning curves of the RL baselines, one figure per scene: mean episode return and success
-(over the last 20 episodes of each report) against agent-steps, one line per run.
+(over the last 20 episodes of each report) against agent-steps, one line per run, and the mean
+episode length (s), estimated as agent-steps per finished episode / drones * 0.1 s over 20 reports
+(every episode ends by success, crash or t_max, so longer means flying on for longer).
 
     /usr/bin/python3 policies/rl/plot_curves.py --scene street runs/rl/*_street_s*
         --out experiments/results/rl_street.png
@@ -25,8 +27,9 @@ def main():
     p.add_argument("runs", nargs="+", help="run folders holding curve.csv")
     p.add_argument("--scene", required=True)
     p.add_argument("--out", required=True)
+    p.add_argument("--drones", type=int, default=5)
     args = p.parse_args()
-    fig, (ax_r, ax_s) = plt.subplots(1, 2, figsize=(11, 4))
+    fig, (ax_r, ax_s, ax_l) = plt.subplots(1, 3, figsize=(16, 4))
     for run in sorted(args.runs):
         path = os.path.join(run, "curve.csv")
         if not os.path.exists(path):
@@ -40,11 +43,17 @@ def main():
         x = [int(r["agent_steps"]) for r in rows]
         ax_r.plot(x, [float(r["return"]) for r in rows], label=label, color=colour)
         ax_s.plot(x, [float(r["success"]) for r in rows], label=label, color=colour)
+        ep = [int(r["episodes"]) for r in rows]
+        w = 20
+        lx = [x[k] for k in range(w, len(rows)) if ep[k] > ep[k - w]]
+        ly = [(x[k] - x[k - w]) / (ep[k] - ep[k - w]) / args.drones * 0.1 for k in range(w, len(rows)) if ep[k] > ep[k - w]]
+        ax_l.plot(lx, ly, label=label, color=colour)
     ax_r.set(xlabel="agent-steps", ylabel="episode return (mean over drones, last 20 episodes)",
              title=f"{args.scene}: return")
     ax_s.set(xlabel="agent-steps", ylabel="episode success (last 20 episodes)", title=f"{args.scene}: success",
              ylim=(-0.05, 1.05))
-    for ax in (ax_r, ax_s):
+    ax_l.set(xlabel="agent-steps", ylabel="mean episode length (s)", title=f"{args.scene}: time flown")
+    for ax in (ax_r, ax_s, ax_l):
         ax.grid(alpha=0.3)
     ax_s.legend(fontsize=8)
     fig.tight_layout()
