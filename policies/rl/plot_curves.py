@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Learning curves of the RL baselines, one figure per scene: mean episode return and success
 (over the last 20 episodes of each report) against agent-steps, one line per run, and the mean
-episode length (s), estimated as agent-steps per finished episode / drones * 0.1 s over 20 reports
+episode length (s), estimated as agent-steps per finished episode / drones * 0.1 s over 100k agent-steps
 (every episode ends by success, crash or t_max, so longer means flying on for longer).
 
     /usr/bin/python3 policies/rl/plot_curves.py --scene street runs/rl/*_street_s*
@@ -19,6 +19,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+WINDOW = 100_000  # agent-steps over which the episode length is estimated
 COLOURS = {"ppo": "tab:blue", "sac": "tab:orange", "ddpg": "tab:green", "td3": "tab:red"}
 
 
@@ -44,9 +45,13 @@ def main():
         ax_r.plot(x, [float(r["return"]) for r in rows], label=label, color=colour)
         ax_s.plot(x, [float(r["success"]) for r in rows], label=label, color=colour)
         ep = [int(r["episodes"]) for r in rows]
-        w = 20
-        lx = [x[k] for k in range(w, len(rows)) if ep[k] > ep[k - w]]
-        ly = [(x[k] - x[k - w]) / (ep[k] - ep[k - w]) / args.drones * 0.1 for k in range(w, len(rows)) if ep[k] > ep[k - w]]
+        lx, ly, j = [], [], 0
+        for k in range(len(rows)):
+            while x[k] - x[j + 1] >= WINDOW if j + 1 < k else False:
+                j += 1
+            if x[k] - x[j] >= WINDOW and ep[k] > ep[j]:
+                lx.append(x[k])
+                ly.append((x[k] - x[j]) / (ep[k] - ep[j]) / args.drones * 0.1)
         ax_l.plot(lx, ly, label=label, color=colour)
     ax_r.set(xlabel="agent-steps", ylabel="episode return (mean over drones, last 20 episodes)",
              title=f"{args.scene}: return")
