@@ -1,15 +1,15 @@
 #include "dagger/dataset.hpp"
 
-#include <fcntl.h>
 #include <hdf5.h>
-#include <unistd.h>
 #include <xxhash.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <tuple>
+#include <utility>
 
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 
 namespace swarmsim::dagger {
@@ -36,6 +36,11 @@ class Handle {
   }
   hid_t get() const { return id_; }
   bool ok() const { return id_ >= 0; }
+  // Closes now; a file's close writes its last blocks, so its result matters.
+  herr_t close() {
+    const hid_t id = std::exchange(id_, hid_t(-1));
+    return id >= 0 ? close_(id) : 0;
+  }
 
  private:
   hid_t id_;
@@ -44,7 +49,9 @@ class Handle {
 
 struct Io {
   std::string file;
+  bool writing = false;  // a failed write is a WriteError (full disk), a failed read bad input
   [[noreturn]] void fail(const std::string& what) const {
+    if (writing) throw engine::WriteError(file + ": " + what);
     throw ConfigError(file + ": " + what);
   }
   hid_t check(hid_t id, const std::string& what) const {
@@ -194,13 +201,6 @@ std::string demo_name(const Demo& d) {
   return "demo_" + std::to_string(d.episode) + "_" + std::to_string(d.agent);
 }
 
-void fsync_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
 }  // namespace
 
 std::string iteration_file(const std::string& dir, int iteration) {
@@ -210,50 +210,55 @@ std::string iteration_file(const std::string& dir, int iteration) {
 void write_iteration(const std::string& dir, const IterationData& data) {
   silence_hdf5();
   const std::string final_path = iteration_file(dir, data.iteration);
-  const std::string tmp = final_path + ".tmp";
+  const std::string tmp = engine::temporary_path(final_path);
   fs::create_directories(fs::path(final_path).parent_path());
-  const Io io{tmp};
-  {
+  const Io io{tmp, /*writing=*/true};
+  try {
     Handle file(io.check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "cannot create"),
                 H5Fclose);
-    Handle root(io.check(H5Gcreate2(file.get(), "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate data"),
-                H5Gclose);
-    long long total = 0;
-    for (const Demo& d : data.demos) {
-      const auto& s = d.seq;
-      const hsize_t T = hsize_t(s.ticks);
-      const hsize_t H = hsize_t(data.depth_height), W = hsize_t(data.depth_width);
-      if (s.depth.size() != T * H * W || s.actions.size() != T * 3 || d.executed_expert.size() != T)
-        io.fail("demo " + demo_name(d) + ": arrays do not match its " + std::to_string(T) + " ticks");
-      Handle g(io.check(H5Gcreate2(root.get(), demo_name(d).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                        "H5Gcreate " + demo_name(d)),
-               H5Gclose);
-      Handle obs(io.check(H5Gcreate2(g.get(), "obs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate obs"),
+    {
+      Handle root(
+          io.check(H5Gcreate2(file.get(), "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate data"),
+          H5Gclose);
+      long long total = 0;
+      for (const Demo& d : data.demos) {
+        const auto& s = d.seq;
+        const hsize_t T = hsize_t(s.ticks);
+        const hsize_t H = hsize_t(data.depth_height), W = hsize_t(data.depth_width);
+        if (s.depth.size() != T * H * W || s.actions.size() != T * 3 || d.executed_expert.size() != T)
+          io.fail("demo " + demo_name(d) + ": arrays do not match its " + std::to_string(T) + " ticks");
+        Handle g(io.check(H5Gcreate2(root.get(), demo_name(d).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                          "H5Gcreate " + demo_name(d)),
                  H5Gclose);
-      write_dataset(io, obs.get(), "detections", {T, hsize_t(s.max_boxes), 4}, s.detections, false);
-      write_dataset(io, obs.get(), "detection_count", {T}, s.detection_count, false);
-      write_dataset(io, obs.get(), "depth", {T, H, W}, s.depth, true);
-      write_dataset(io, obs.get(), "imu", {T, hsize_t(engine::kImuSize)}, s.imu, false);
-      write_dataset(io, g.get(), "actions", {T, 3}, s.actions, false);
-      write_dataset(io, g.get(), "executed_expert", {T}, d.executed_expert, false);
-      write_attr<int>(io, g.get(), "num_samples", s.ticks);
-      write_attr<int>(io, g.get(), "episode", d.episode);
-      write_attr<int>(io, g.get(), "agent", d.agent);
-      write_attr<std::uint64_t>(io, g.get(), "seed", d.seed);
-      write_attr<std::uint8_t>(io, g.get(), "success", d.success ? 1 : 0);
-      total += s.ticks;
+        Handle obs(io.check(H5Gcreate2(g.get(), "obs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate obs"),
+                   H5Gclose);
+        write_dataset(io, obs.get(), "detections", {T, hsize_t(s.max_boxes), 4}, s.detections, false);
+        write_dataset(io, obs.get(), "detection_count", {T}, s.detection_count, false);
+        write_dataset(io, obs.get(), "depth", {T, H, W}, s.depth, true);
+        write_dataset(io, obs.get(), "imu", {T, hsize_t(engine::kImuSize)}, s.imu, false);
+        write_dataset(io, g.get(), "actions", {T, 3}, s.actions, false);
+        write_dataset(io, g.get(), "executed_expert", {T}, d.executed_expert, false);
+        write_attr<int>(io, g.get(), "num_samples", s.ticks);
+        write_attr<int>(io, g.get(), "episode", d.episode);
+        write_attr<int>(io, g.get(), "agent", d.agent);
+        write_attr<std::uint64_t>(io, g.get(), "seed", d.seed);
+        write_attr<std::uint8_t>(io, g.get(), "success", d.success ? 1 : 0);
+        total += s.ticks;
+      }
+      write_attr<int>(io, root.get(), "iteration", data.iteration);
+      write_attr<std::uint64_t>(io, root.get(), "seed", data.seed);
+      write_attr<std::uint64_t>(io, root.get(), "total", std::uint64_t(total));
+      write_attr<int>(io, root.get(), "num_demos", int(data.demos.size()));
+      write_attr<std::uint64_t>(io, root.get(), "checksum", checksum(data.demos));
+      write_string_attr(io, root.get(), "config", data.config);
     }
-    write_attr<int>(io, root.get(), "iteration", data.iteration);
-    write_attr<std::uint64_t>(io, root.get(), "seed", data.seed);
-    write_attr<std::uint64_t>(io, root.get(), "total", std::uint64_t(total));
-    write_attr<int>(io, root.get(), "num_demos", int(data.demos.size()));
-    write_attr<std::uint64_t>(io, root.get(), "checksum", checksum(data.demos));
-    write_string_attr(io, root.get(), "config", data.config);
+    io.ok(file.close(), "cannot finish the file (disk full or file-size limit?)");
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);  // never leave a partial dataset behind, even under the temporary name
+    throw;
   }
-  fsync_file(tmp);
-  std::error_code ec;
-  fs::rename(tmp, final_path, ec);
-  if (ec) throw ConfigError(final_path + ": cannot rename the finished file: " + ec.message());
+  engine::commit_file(tmp, final_path);
 }
 
 IterationData read_iteration(const std::string& path) {

@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "dagger/dataset.hpp"
+#include "engine/atomic_file.hpp"
 #include "engine/digest.hpp"
 #include "expert/expert_policy.hpp"
 #include "policies/student.hpp"
@@ -31,18 +32,7 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-// Temporary file + rename: a reader sees the old file or the new one, never half of one.
-void write_atomic(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw ConfigError(tmp.string() + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) throw ConfigError(p.string() + ": cannot rename into place: " + ec.message());
-}
+void write_atomic(const fs::path& p, const std::string& text) { engine::write_file_atomic(p.string(), text); }
 
 fs::path weights_file(const std::string& out, int round) {
   return fs::path(out) / "checkpoints" / ("round_" + std::to_string(round) + ".weights");

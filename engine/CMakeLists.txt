@@ -1,5 +1,6 @@
 add_library(swarmsim_engine
   batch.cpp
+  atomic_file.cpp
   config_io.cpp
   data.cpp
   detector.cpp

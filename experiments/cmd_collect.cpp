@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "engine/atomic_file.hpp"
 #include "experiments/collect.hpp"
 #include "experiments/commands.hpp"
 
@@ -24,8 +25,8 @@ void add_collect_command(CLI::App& app) {
     const fs::path out = o->out.empty() ? fs::path(o->dirs.front()) : fs::path(o->out);
     fs::create_directories(out);
     const std::string md = results_markdown(cells);
-    write_file_atomic((out / "results.csv").string(), results_csv(cells));
-    write_file_atomic((out / "results.md").string(), md);
+    engine::write_file_atomic((out / "results.csv").string(), results_csv(cells));
+    engine::write_file_atomic((out / "results.md").string(), md);
     std::cout << md << "wrote " << (out / "results.csv").string() << " and " << (out / "results.md").string()
               << "\n";
   });

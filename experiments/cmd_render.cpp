@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/atomic_file.hpp"
 #include "engine/detector.hpp"
 #include "engine/render.hpp"
 #include "engine/rollout.hpp"
@@ -142,10 +143,10 @@ void render_command(const RenderCommand& c) {
 
   fs::create_directories(c.out);
   const fs::path out(c.out);
-  write_file_atomic((out / "gray.png").string(), encode_png(gw, gh, 1, gray));
-  write_file_atomic((out / "depth.png").string(), encode_png(dw, dh + kBar, 3, depth_rgb.data()));
-  write_file_atomic((out / "boxes.png").string(), encode_png(gw, gh, 3, boxes_rgb.data()));
-  write_file_atomic((out / "boxes.json").string(), doc.dump(2) + "\n");
+  engine::write_file_atomic((out / "gray.png").string(), encode_png(gw, gh, 1, gray));
+  engine::write_file_atomic((out / "depth.png").string(), encode_png(dw, dh + kBar, 3, depth_rgb.data()));
+  engine::write_file_atomic((out / "boxes.png").string(), encode_png(gw, gh, 3, boxes_rgb.data()));
+  engine::write_file_atomic((out / "boxes.json").string(), doc.dump(2) + "\n");
   std::cout << "step " << d.step << " agent " << c.agent << ": " << count << " detections, "
             << truth.size() << " visible drones, isa=" << engine::render_isa(*m.render) << "\n";
 }

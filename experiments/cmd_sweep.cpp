@@ -11,6 +11,7 @@
 #include <regex>
 #include <sstream>
 
+#include "engine/atomic_file.hpp"
 #include "experiments/collect.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/runner.hpp"
@@ -71,7 +72,7 @@ void write_slurm(const SweepCommand& c, const Sweep& s, int selected) {
   if (!c.cells.empty()) o.command.insert(o.command.end(), {"--cells", c.cells});
   fs::create_directories(o.log_dir);
   const std::string path = o.log_dir + "/sweep.sbatch";
-  write_file_atomic(path, slurm_script(o));
+  engine::write_file_atomic(path, slurm_script(o));
   fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   std::cout << "wrote " << path << " (" << o.tasks << " array tasks for " << selected << " cells)\n"
             << "submit:  sbatch " << path << "\n"
@@ -143,7 +144,7 @@ void run_sweep(const SweepCommand& c) {
       ++ran;
     } catch (const std::exception& e) {
       // One broken cell (say, missing student weights) must not stop the rest of the sweep.
-      write_file_atomic((dir / "error.txt").string(), std::string(e.what()) + "\n");
+      engine::write_file_atomic((dir / "error.txt").string(), std::string(e.what()) + "\n");
       std::fprintf(stderr, "%s %s: FAILED: %s\n", head, cell.name.c_str(), e.what());
       failed.push_back(cell.name);
     }

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "engine/digest.hpp"
 
@@ -157,7 +158,7 @@ void write_cell_json(const std::string& dir, const std::string& sweep_file, int 
   json k = json::array();
   for (const auto& [key, value] : keys) k.push_back({key, value});
   const json j = {{"sweep", sweep_file}, {"index", index}, {"name", name}, {"keys", k}};
-  write_file_atomic((fs::path(dir) / "cell.json").string(), j.dump(2) + "\n");
+  engine::write_file_atomic((fs::path(dir) / "cell.json").string(), j.dump(2) + "\n");
 }
 
 }  // namespace swarmsim::experiments

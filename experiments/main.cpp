@@ -1,14 +1,19 @@
 // swarmsim: the command line (ARCHITECTURE.md, Command line). Bad input exits with code 2.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
 #include <CLI/CLI.hpp>
 
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "experiments/commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace swarmsim;
+  // Past a file-size limit (ulimit -f) a write then fails with EFBIG and says so, instead of
+  // the process dying of SIGXFSZ with a core dump.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"swarmsim: deterministic multi-drone swarm simulation and imitation learning"};
   app.require_subcommand(1);
   experiments::add_run_commands(app);
@@ -26,6 +31,9 @@ int main(int argc, char** argv) {
   } catch (const engine::ConfigError& e) {
     std::fprintf(stderr, "swarmsim: error: %s\n", e.what());
     return 2;
+  } catch (const engine::WriteError& e) {
+    std::fprintf(stderr, "swarmsim: error: %s\n", e.what());
+    return 1;
   } catch (const experiments::CommandFailed& e) {
     std::fprintf(stderr, "swarmsim: %s\n", e.what());
     return e.code;

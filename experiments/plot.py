@@ -21,6 +21,7 @@ config.yaml: <key>_study.png, and prints the same means as a markdown table.
 """
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -34,6 +35,17 @@ import yaml  # noqa: E402
 
 METRICS = [("d_min_obs", "d_min_obs (m)"), ("d_min_uav", "d_min_uav (m)"), ("d_g", "d_g (m)"),
            ("phi_order", "phi_order"), ("speed", "V (m/s)"), ("success", "success rate")]
+
+
+def save_png(fig, out):
+    """Writes the figure as swarmsim writes every file: to out.tmp, then renamed over out."""
+    out = Path(out)
+    tmp = out.with_name(out.name + ".tmp")
+    fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+    with open(tmp, "rb") as f:
+        os.fsync(f.fileno())
+    os.replace(tmp, out)
 
 
 def run_folders(root):
@@ -83,8 +95,7 @@ def plot_trajectories(config, traj, title, out):
     ax.set_title(f"{title}: top view")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save_png(fig, out)
 
 
 def tick_distances(traj):
@@ -150,8 +161,7 @@ def plot_tails(folders, out):
         ax.legend(fontsize=8)
     fig.suptitle("Lower tails of the distance distributions (every agent-step of every episode)")
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save_png(fig, out)
 
 
 def plot_distances(traj, title, out):
@@ -165,8 +175,7 @@ def plot_distances(traj, title, out):
     ax.legend()
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save_png(fig, out)
 
 
 def plot_obstacles_speed(traj, title, out):
@@ -191,8 +200,7 @@ def plot_obstacles_speed(traj, title, out):
     bottom.legend()
     bottom.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save_png(fig, out)
 
 
 def plot_table(csv, out):
@@ -215,8 +223,7 @@ def plot_table(csv, out):
     axes[0].legend(fontsize=8)
     fig.suptitle("Table 1: mean ± std over episodes")
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save_png(fig, out)
 
 
 def config_value(config, key):
@@ -281,8 +288,7 @@ def plot_against(roots, key, out):
     next(ax for ax in axes if ax.lines).legend(fontsize=7)  # the first panel may be empty (no obstacles)
     fig.suptitle(f"Table 1 metrics against {key}: mean ± std over episodes")
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save_png(fig, out)
 
 
 def main():

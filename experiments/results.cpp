@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "engine/obstacles.hpp"
 
@@ -125,15 +126,19 @@ void append_trajectory(std::string& csv, const engine::Model& m, const engine::D
   }
 }
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw engine::ConfigError(path + ": cannot write file");
-    out << content;
-    if (!out.flush()) throw engine::ConfigError(path + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+void begin_result_folder(const std::string& out, const std::string& config_yaml) {
+  namespace fs = std::filesystem;
+  fs::create_directories(out);
+  fs::remove(fs::path(out) / "metrics.json");
+  fs::remove(fs::path(out) / "digest.txt");
+  engine::write_file_atomic((fs::path(out) / "config.yaml").string(), config_yaml);
+}
+
+void finish_result_folder(const std::string& out, const std::vector<EpisodeResult>& episodes,
+                          const std::string& digest) {
+  namespace fs = std::filesystem;
+  engine::write_file_atomic((fs::path(out) / "digest.txt").string(), digest + "\n");
+  engine::write_file_atomic((fs::path(out) / "metrics.json").string(), metrics_json(episodes).dump(2) + "\n");
 }
 
 }  // namespace swarmsim::experiments

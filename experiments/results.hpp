@@ -1,5 +1,5 @@
 // Result files: metrics.json (ARCHITECTURE.md, Metrics), per-episode trajectories, Table 1 rows.
-// Files are written to a temporary name and renamed, so a crash never leaves half a file.
+// They are written through engine::write_file_atomic, so a crash never leaves half a file.
 #pragma once
 
 #include <string>
@@ -32,6 +32,11 @@ std::string table_row(const std::string& scene, const std::string& method,
 void append_trajectory(std::string& csv, const engine::Model& m, const engine::Data& d);
 std::string trajectory_header();
 
-void write_file_atomic(const std::string& path, const std::string& content);
+// Starts a result folder: removes an earlier run's metrics.json and digest.txt (the files that
+// mark a folder finished), then writes config.yaml, so a run killed later is never read as done.
+void begin_result_folder(const std::string& out, const std::string& config_yaml);
+// Finishes it: digest.txt, then metrics.json, the marker `sweep` and `collect` go by.
+void finish_result_folder(const std::string& out, const std::vector<EpisodeResult>& episodes,
+                          const std::string& digest);
 
 }  // namespace swarmsim::experiments

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "engine/atomic_file.hpp"
 #include "engine/render.hpp"
 #include "engine/rollout.hpp"
 #include "experiments/policy_factory.hpp"
@@ -76,17 +77,15 @@ std::vector<EpisodeResult> run_into(const Experiment& e, const std::string& out,
                                     const std::string& label) {
   namespace fs = std::filesystem;
   auto policy = make_policy(e, e.policy);
-  fs::create_directories(out);
-  write_file_atomic((fs::path(out) / "config.yaml").string(), resolved_yaml(e));
+  begin_result_folder(out, resolved_yaml(e));
   RunOptions opt;
   opt.trajectories = trajectories;
   opt.label = label;
   const RunOutput r = run_episodes(e, *policy, opt);
   for (std::size_t k = 0; k < r.trajectories.size(); ++k)
-    write_file_atomic((fs::path(out) / ("traj_" + std::to_string(r.episodes[k].seed) + ".csv")).string(),
-                      r.trajectories[k]);
-  write_file_atomic((fs::path(out) / "metrics.json").string(), metrics_json(r.episodes).dump(2) + "\n");
-  write_file_atomic((fs::path(out) / "digest.txt").string(), r.digest + "\n");
+    engine::write_file_atomic((fs::path(out) / ("traj_" + std::to_string(r.episodes[k].seed) + ".csv")).string(),
+                              r.trajectories[k]);
+  finish_result_folder(out, r.episodes, r.digest);
   return r.episodes;
 }
 

@@ -29,8 +29,8 @@ struct RunOutput {
 engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool gray_read, bool force_render = false);
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt);
 
-// Runs with the experiment's policy and writes config.yaml, trajectories, metrics.json and
-// digest.txt (last) into `out`; the policy is built before anything is written.
+// Runs with the experiment's policy and writes config.yaml, trajectories, digest.txt and
+// metrics.json (last) into `out`; the policy is built before anything is written.
 std::vector<EpisodeResult> run_into(const Experiment& e, const std::string& out, bool trajectories,
                                     const std::string& label);
 

@@ -8,6 +8,7 @@
 
 #include <xxhash.h>
 
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "policies/nn/network.hpp"
 
@@ -160,14 +161,7 @@ void save_weights(const std::string& path, const Weights& w) {
   put_floats(out, w.params.data(), w.params.size());
   put(out, std::uint64_t(XXH3_64bits(out.data(), out.size())));
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(out.data(), std::streamsize(out.size()));
-    if (!f) throw engine::ConfigError(path + ": cannot write student weight file");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw engine::ConfigError(path + ": cannot move the student weight file into place");
+  engine::write_file_atomic(path, out);
 }
 
 Weights load_weights(const std::string& path, const StudentConfig* expect) {

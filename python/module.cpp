@@ -4,8 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <filesystem>
-
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "engine/digest.hpp"
 #include "engine/reward.hpp"
@@ -82,14 +81,11 @@ py::dict metrics_dict(const std::vector<experiments::EpisodeResult>& episodes) {
 py::dict write_results(experiments::Experiment e, const std::string& label,
                        std::vector<experiments::EpisodeResult> episodes, const std::string& out) {
   e.policy = label;
-  namespace fs = std::filesystem;
   std::sort(episodes.begin(), episodes.end(), [](const auto& a, const auto& b) { return a.seed < b.seed; });
   std::vector<std::string> digests;
   for (const auto& r : episodes) digests.push_back(r.digest);
-  fs::create_directories(out);
-  experiments::write_file_atomic((fs::path(out) / "config.yaml").string(), experiments::resolved_yaml(e));
-  experiments::write_file_atomic((fs::path(out) / "metrics.json").string(), experiments::metrics_json(episodes).dump(2) + "\n");
-  experiments::write_file_atomic((fs::path(out) / "digest.txt").string(), engine::combine_digests(digests) + "\n");
+  experiments::begin_result_folder(out, experiments::resolved_yaml(e));
+  experiments::finish_result_folder(out, episodes, engine::combine_digests(digests));
   return metrics_dict(episodes);
 }
 
@@ -105,6 +101,8 @@ PYBIND11_MODULE(_core, m) {
       if (p) std::rethrow_exception(p);
     } catch (const engine::ConfigError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const engine::WriteError& e) {
+      PyErr_SetString(PyExc_OSError, e.what());
     }
   });
 
