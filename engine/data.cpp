@@ -27,6 +27,7 @@ Data::Data(const Model& m, const Observed* into) : n(m.n_agents) {
   pos.resize(un), vel.resize(un), acc.resize(un), att.resize(un), rate.resize(un);
   thrust.resize(un), heading.resize(un), waypoint.resize(un), crashed.resize(un);
   action.resize(un), cmd.resize(un);
+  fault.resize(un);
   integrators.reserve(un);
   for (int i = 0; i < n; ++i) integrators.emplace_back(m.cfg.quad);
   nb_offset.assign(un + 1, 0);
@@ -81,6 +82,7 @@ void reset(const Model& m, Data& d, std::uint64_t seed) {
     d.heading[i] = yaw;
     d.waypoint[i] = 0;
     d.crashed[i] = 0;
+    d.fault[i].clear();
     d.action[i] = d.cmd[i] = Vec3::Zero();
   }
 }

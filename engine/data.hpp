@@ -83,6 +83,9 @@ struct Data {
   std::vector<int> waypoint;   // (n) index of the current migration point; == count when done
   std::vector<std::uint8_t> crashed;  // (n) 1 once the agent hit something
   std::vector<QuadrotorIntegrator> integrators;  // (n) CVODE workspace per agent, no state
+  // (n) why agent i's state can no longer be trusted ("" while it can): set by advance_agent
+  // inside the parallel loop (which must not throw), raised as a NumericFault after it.
+  std::vector<std::string> fault;
 
   // The action gap between observe() and advance().
   std::vector<Vec3> action;    // (n) m/s, desired velocity written by the policy

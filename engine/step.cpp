@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <numeric>
 
 #include "engine/detector.hpp"
@@ -13,6 +15,26 @@
 namespace swarmsim::engine {
 
 namespace {
+
+std::string text(const Vec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%g, %g, %g)", v.x(), v.y(), v.z());
+  return buf;
+}
+
+// Beyond any flight: the integrator has left the physics (v_max is at most 100 m/s).
+constexpr double kDivergedSpeed = 1e3;      // m/s
+constexpr double kDivergedDistance = 1e7;   // m from the origin
+
+// "" for a state that can still be flown, else what is wrong with it.
+std::string diverged(const QuadState& s) {
+  const bool finite = s.p.allFinite() && s.v.allFinite() && s.q.coeffs().allFinite() && s.w.allFinite() &&
+                      std::isfinite(s.thrust);
+  if (!finite) return "not a number, p " + text(s.p) + ", v " + text(s.v);
+  if (s.v.norm() > kDivergedSpeed || s.p.norm() > kDivergedDistance)
+    return "p " + text(s.p) + ", v " + text(s.v);
+  return "";
+}
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -107,17 +129,38 @@ void advance_agent(const Model& m, Data& d, int i) {
     d.vel[i] = d.acc[i] = Vec3::Zero();
     return;
   }
+  // A broken agent stays where it is; raise_faults stops the run after this parallel loop.
+  const auto broken = [&](std::string why) {
+    d.fault[i] = std::move(why);
+    std::fill(trace, trace + steps, d.pos[i]);
+  };
+  if (!d.action[i].allFinite()) return broken("the policy commanded a non-finite velocity " + text(d.action[i]));
   d.cmd[i] = limit_command(m.cfg.limits, d.action[i], d.vel[i], m.cfg.sim.dt_control);
   d.heading[i] = line_of_sight(m, d, i);
   QuadState s{d.pos[i], d.vel[i], d.att[i], d.rate[i], d.thrust[i]};
   QuadInput u;
-  for (int k = 0; k < steps; ++k) {
-    u = inner_control(m.cfg.quad, s, d.cmd[i], d.heading[i]);
-    d.integrators[i].advance(s, u, m.dt_inner);
-    trace[k] = s.p;
+  try {
+    for (int k = 0; k < steps; ++k) {
+      u = inner_control(m.cfg.quad, s, d.cmd[i], d.heading[i]);
+      d.integrators[i].advance(s, u, m.dt_inner);
+      trace[k] = s.p;
+    }
+  } catch (const std::exception& e) {
+    return broken(std::string("the integrator failed: ") + e.what());
   }
+  if (const std::string why = diverged(s); !why.empty()) return broken("the state diverged: " + why);
   d.pos[i] = s.p, d.vel[i] = s.v, d.att[i] = s.q, d.rate[i] = s.w, d.thrust[i] = s.thrust;
   d.acc[i] = quad_rates(m.cfg.quad, s, u).dv;
+}
+
+void raise_faults(const Data& d) {
+  for (int i = 0; i < d.n; ++i)
+    if (!d.fault[i].empty()) {
+      char where[96];
+      std::snprintf(where, sizeof where, "episode seed %llu, agent %d, tick %d (t = %.1f s): ",
+                    static_cast<unsigned long long>(d.seed), i, d.step, d.t);
+      throw NumericFault(where + d.fault[i]);
+    }
 }
 
 void end_advance(const Model& m, Data& d) {
@@ -147,6 +190,7 @@ void observe(const Model& m, Data& d) {
 
 void advance(const Model& m, Data& d) {
   for (int i = 0; i < d.n; ++i) advance_agent(m, d, i);
+  raise_faults(d);
   end_advance(m, d);
 }
 

@@ -7,16 +7,26 @@
 // halves book each of their stages on it (engine/timers.hpp).
 #pragma once
 
+#include <stdexcept>
+
 #include "engine/data.hpp"
 #include "engine/model.hpp"
 #include "engine/timers.hpp"
 
 namespace swarmsim::engine {
 
+// A policy command or a drone state that is not a number (NaN, infinite, diverged) or an
+// integrator failure; the message names the episode (seed), the agent and the tick.
+struct NumericFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 void begin_observe(const Model& m, Data& d, ItemClock* clock = nullptr);  // episode: N_i(t), metrics, drones
 void observe_agent(const Model& m, Data& d, int i, ItemClock* clock = nullptr);  // IMU, frames, detections
 void advance_agent(const Model& m, Data& d, int i);      // limits, heading, 100 Hz loop + CVODE
 void end_advance(const Model& m, Data& d);               // contacts, waypoints, metrics, digest
+// Throws NumericFault for the first agent advance_agent found broken (none: returns).
+void raise_faults(const Data& d);
 
 void observe(const Model& m, Data& d);
 void advance(const Model& m, Data& d);

@@ -7,6 +7,7 @@
 
 #include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
+#include "engine/step.hpp"
 #include "experiments/commands.hpp"
 
 int main(int argc, char** argv) {
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "swarmsim: error: %s\n", e.what());
     return 2;
   } catch (const engine::WriteError& e) {
+    std::fprintf(stderr, "swarmsim: error: %s\n", e.what());
+    return 1;
+  } catch (const engine::NumericFault& e) {
     std::fprintf(stderr, "swarmsim: error: %s\n", e.what());
     return 1;
   } catch (const experiments::CommandFailed& e) {

@@ -9,6 +9,7 @@
 #include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "engine/obstacles.hpp"
+#include "engine/step.hpp"
 
 namespace swarmsim::experiments {
 
@@ -27,6 +28,10 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
   int successes = 0;
   for (const auto& e : episodes) {
     const auto& m = e.metrics;
+    // JSON has no NaN (nlohmann writes null): a non-finite metric is a bug to report, not a value.
+    for (const double v : {m.d_min_obs.value_or(0.0), m.d_min_uav, m.d_g, m.phi_order, m.speed, m.sim_time_s})
+      if (!std::isfinite(v))
+        throw engine::NumericFault("episode seed " + std::to_string(e.seed) + ": a metric is not finite");
     list.push_back({{"seed", e.seed},
                     {"d_min_obs", m.d_min_obs ? json(*m.d_min_obs) : json(nullptr)},
                     {"d_min_uav", m.d_min_uav},

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "engine/perception.hpp"
 #include "engine/rollout.hpp"
@@ -172,6 +174,56 @@ TEST(Step, FlyingIntoATreeOrTheGroundCrashes) {
   EXPECT_LT(d.pos[0].y(), 4.0 - 1.0 - 0.25 + 0.05);
   EXPECT_EQ(d.crashed[1], 1);
   EXPECT_LT(d.pos[1].z(), 0.3);
+}
+
+// Issue 30: whatever breaks the numbers stops the run naming the episode, the agent and the
+// tick, in the parallel tick as in the single-episode advance; nothing flies on as NaN.
+std::string fault_of(const Model& m, Batch& eps, const ActFn& act) {
+  try {
+    rollout(m, eps, act);
+  } catch (const NumericFault& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(NumericFaults, ANonFiniteCommandNamesEpisodeAgentAndTick) {
+  omp_set_num_threads(2);
+  const Model m = compile(quiet(), open_field(4), false);
+  for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
+    Batch eps(m, 7, 2);
+    const std::string what = fault_of(m, eps, [&](std::span<Data* const> live) {
+      go_to_goal(m, 2.0)(live);
+      for (Data* d : live)
+        if (d->seed == 8 && d->step == 12) d->action[2].y() = bad;
+    });
+    EXPECT_NE(what.find("episode seed 8, agent 2, tick 12"), std::string::npos) << what;
+    EXPECT_NE(what.find("non-finite velocity"), std::string::npos) << what;
+  }
+}
+
+TEST(NumericFaults, AnIntegratorFailureOrADivergedStateIsAFault) {
+  const Model m = compile(quiet(), open_field(3), false);
+  Data d = make_data(m, 5);
+  observe(m, d);
+  d.action.assign(3, Vec3(1, 0, 0));
+  d.rate[1] = Vec3(1e300, 0, 0);  // no step size CVODE can take
+  try {
+    advance(m, d);
+    ADD_FAILURE() << "no fault";
+  } catch (const NumericFault& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("episode seed 5, agent 1, tick 0"), std::string::npos) << what;
+    EXPECT_TRUE(what.find("integrator failed") != std::string::npos || what.find("diverged") != std::string::npos)
+        << what;
+  }
+  Data far = make_data(m, 5);
+  observe(m, far);
+  far.action.assign(3, Vec3(1, 0, 0));
+  far.pos[2] = Vec3(2e7, 0, 3);  // finite, but beyond any flight
+  EXPECT_THROW(advance(m, far), NumericFault);
+  EXPECT_NE(far.fault[2].find("diverged"), std::string::npos) << far.fault[2];
+  EXPECT_TRUE(far.fault[0].empty() && far.fault[1].empty());
 }
 
 TEST(Perception, FovNeighbourSetFollowsEquationOne) {
