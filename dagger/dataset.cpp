@@ -4,6 +4,8 @@
 #include <xxhash.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <tuple>
@@ -51,7 +53,9 @@ struct Io {
   std::string file;
   bool writing = false;  // a failed write is a WriteError (full disk), a failed read bad input
   [[noreturn]] void fail(const std::string& what) const {
-    if (writing) throw engine::WriteError(file + ": " + what);
+    // HDF5 leaves the failed write's errno (EFBIG, ENOSPC) in place: it is the clearest reason.
+    if (writing)
+      throw engine::WriteError(file + ": " + what + (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
     throw ConfigError(file + ": " + what);
   }
   hid_t check(hid_t id, const std::string& what) const {
@@ -212,7 +216,8 @@ void write_iteration(const std::string& dir, const IterationData& data) {
   const std::string final_path = iteration_file(dir, data.iteration);
   const std::string tmp = engine::temporary_path(final_path);
   fs::create_directories(fs::path(final_path).parent_path());
-  const Io io{tmp, /*writing=*/true};
+  const Io io{final_path, /*writing=*/true};
+  errno = 0;
   try {
     Handle file(io.check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "cannot create"),
                 H5Fclose);
@@ -252,7 +257,7 @@ void write_iteration(const std::string& dir, const IterationData& data) {
       write_attr<std::uint64_t>(io, root.get(), "checksum", checksum(data.demos));
       write_string_attr(io, root.get(), "config", data.config);
     }
-    io.ok(file.close(), "cannot finish the file (disk full or file-size limit?)");
+    io.ok(file.close(), "cannot finish the file");
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);  // never leave a partial dataset behind, even under the temporary name
