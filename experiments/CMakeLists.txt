@@ -3,6 +3,7 @@ add_library(swarmsim_cli
   runner.cpp
   policy_factory.cpp
   results.cpp
+  resources.cpp
   cmd_run.cpp
   cmd_render.cpp
   png.cpp

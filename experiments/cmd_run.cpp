@@ -7,6 +7,7 @@
 
 #include "experiments/commands.hpp"
 #include "experiments/policy_factory.hpp"
+#include "experiments/resources.hpp"
 #include "experiments/results.hpp"
 #include "experiments/runner.hpp"
 
@@ -22,6 +23,7 @@ void add_experiment_options(CLI::App* cmd, ExperimentOptions& o, bool with_polic
   if (with_policy)
     cmd->add_option("--policy", o.policy, "goal | flocking | expert | student:WEIGHTS");
   cmd->add_option("--threads", o.threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--yes", o.yes, "start even when the time estimate exceeds a week");
 }
 
 Experiment load(const ExperimentOptions& o) {
@@ -30,7 +32,9 @@ Experiment load(const ExperimentOptions& o) {
   if (o.episodes) overrides.push_back("episodes=" + std::to_string(*o.episodes));
   if (o.policy) overrides.push_back("policy=" + *o.policy);
   if (o.threads > 0) omp_set_num_threads(o.threads);
-  return load_experiment(o.file, overrides);
+  Experiment e = load_experiment(o.file, overrides);
+  check_resources(estimate_run(e), o.yes);
+  return e;
 }
 
 namespace {

@@ -14,6 +14,7 @@
 #include "engine/atomic_file.hpp"
 #include "experiments/collect.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/resources.hpp"
 #include "experiments/runner.hpp"
 #include "experiments/shard.hpp"
 #include "experiments/slurm.hpp"
@@ -33,6 +34,7 @@ struct SweepCommand {
   std::string cells;                   // --cells REGEX on cell names
   int threads = 0;                     // --threads
   bool dry_run = false;                // --dry-run
+  bool yes = false;                    // --yes
   bool slurm = false;                  // --slurm
   int slurm_tasks = 0;                 // --slurm-tasks, 0 = one per cell (at most 1000)
   std::string slurm_time;              // --slurm-time
@@ -93,7 +95,12 @@ void run_sweep(const SweepCommand& c) {
   if (cells.empty()) throw engine::ConfigError(c.file + ": no cell matches --cells '" + c.cells + "'");
   // Every cell is checked before anything runs, so a typo fails all shards at once.
   std::vector<Experiment> experiments;
-  for (const auto* cell : cells) experiments.push_back(load_cell(s, *cell));
+  RunEstimate cost;
+  for (const auto* cell : cells) {
+    experiments.push_back(load_cell(s, *cell));
+    cost += estimate_run(experiments.back());
+  }
+  if (!c.dry_run) check_resources(cost, c.yes);
   if (c.slurm) return write_slurm(c, s, static_cast<int>(cells.size()));
 
   const MpiSession mpi;
@@ -172,6 +179,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--cells", c->cells, "only cells whose name matches this regular expression");
   cmd->add_option("--threads", c->threads, "OpenMP threads per cell (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--dry-run", c->dry_run, "list the cells and their state, run nothing");
+  cmd->add_flag("--yes", c->yes, "start even when the time estimate of the cells exceeds a week");
   cmd->add_flag("--slurm", c->slurm, "write DIR/sweep.sbatch (a Slurm array over the cells) and exit");
   cmd->add_option("--slurm-tasks", c->slurm_tasks, "array size (default: one task per cell, at most 1000)")
       ->check(CLI::PositiveNumber);

@@ -10,6 +10,7 @@
 
 #include "dagger/training_loop.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/resources.hpp"
 #include "experiments/runner.hpp"
 
 namespace swarmsim::experiments {
@@ -27,6 +28,7 @@ struct TrainCommand {
   std::string refit;                     // --refit: an earlier run whose datasets to train on
   std::string init;                      // --init: weights the refit starts from (else fresh)
   int threads = 0;
+  bool yes = false;                      // --yes
 };
 
 // "trained E epochs on S samples, loss L (val V, best epoch B) T s"
@@ -68,6 +70,7 @@ void run_train(const TrainCommand& c) {
   dc.set.insert(dc.set.end(), c.overrides.begin(), c.overrides.end());
   if (c.threads > 0) omp_set_num_threads(c.threads);
   const Experiment e = load_experiment(exp_file.string(), dc.set);
+  if (c.refit.empty()) check_resources(estimate_train(e, dc), c.yes);
   const engine::Model m = compile_model(e, /*policy_reads_frames=*/true, /*gray_read=*/false);
 
   dagger::TrainSetup setup;
@@ -123,6 +126,7 @@ void add_train_command(CLI::App& app) {
                   "no collection: train a student (fresh, or from --init) on the datasets of the earlier run in this folder");
   cmd->add_option("--init", c->init, "with --refit: fine-tune these student weights instead of starting fresh");
   cmd->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--yes", c->yes, "start even when the time estimate exceeds a week");
   cmd->callback([c] { run_train(*c); });
 }
 

@@ -20,10 +20,11 @@ struct ExperimentOptions {
   std::optional<int> episodes;          // --episodes
   std::optional<std::string> policy;    // --policy
   int threads = 0;                      // --threads, 0 = OpenMP default
+  bool yes = false;                     // --yes: start even when the estimate says it runs for weeks
 };
 void add_experiment_options(CLI::App* cmd, ExperimentOptions& o, bool with_policy = true);
-// Loads the file with every override applied (command-line flags win over --set) and sets
-// the OpenMP thread count.
+// Loads the file with every override applied (command-line flags win over --set), sets the
+// OpenMP thread count and checks the run's memory and time estimate (experiments/resources.hpp).
 Experiment load(const ExperimentOptions& o);
 
 void add_run_commands(CLI::App& app);     // run, eval, digest

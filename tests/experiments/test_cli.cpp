@@ -123,6 +123,44 @@ TEST(Cli, StudentOnOtherCamerasExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// Issue 30: valid but absurd requests are refused before anything runs or is written.
+TEST(Cli, AbsurdMemoryIsRefusedWithTheEstimateAndTheMachinesMemory) {
+  const auto out = temp_dir("absurd_memory");
+  const auto r = swarmsim("eval " + kSrc + "/experiments/street.yaml --set sensors.gray.width=8192 "
+                          "--set sensors.gray.height=8192 --set parallel_episodes=4096 --episodes 4096 --out " +
+                          (out / "run").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("this needs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("GiB of memory"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the machine has"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "run"));
+}
+
+TEST(Cli, YearsOfSimulationNeedYes) {
+  const auto out = temp_dir("absurd_time");
+  const std::string years = "run " + kSrc + "/experiments/forest.yaml --set sim.t_max=100000 --episodes 100000 ";
+  auto r = swarmsim(years + "--out " + (out / "run").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("days"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--yes"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "run"));
+  // A sweep adds its cells up: 60 cells of a 1-day run each.
+  std::ofstream(out / "sweep.yaml") << "base: " << kSrc << "/experiments/forest.yaml\n"
+                                    << "set: {sim.t_max: 100000, episodes: 2000}\ngrid: {seed: range(0, 60)}\n";
+  r = swarmsim("sweep " + (out / "sweep.yaml").string() + " --out " + (out / "sweep").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--yes"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "sweep"));
+  // DAgger: thousands of expert-labelled episodes.
+  std::ofstream(out / "dagger.yaml") << "experiment: " << kSrc << "/experiments/forest.yaml\n"
+                                     << "set: [sim.t_max=100000]\niterations: 999\nepisodes: 999\n";
+  r = swarmsim("train " + (out / "dagger.yaml").string() + " --out " + (out / "train").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(r.output.find("--yes") != std::string::npos || r.output.find("the machine has") != std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out / "train"));
+}
+
 TEST(Experiment, OverridesApplyInOrderAndFlagsWin) {
   const auto e = load_experiment(kSrc + "/experiments/forest.yaml",
                                  {"limits.v_max=4", "limits.v_max=5", "seed=3", "flocking.k_rep=1.25"});
