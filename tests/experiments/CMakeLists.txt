@@ -20,5 +20,16 @@ if(Python3_EXECUTABLE)
            ${SWARMSIM_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/plot_py ${Python3_EXECUTABLE})
   set_tests_properties(plot_py PROPERTIES TIMEOUT 300)
 endif()
+# Crash safety (issue 30): SIGKILL at 20 random points into eval, sweep, train and collect, reruns
+# with equal digests, and a full disk (ulimit -f); kill_test.py --kills 200 is the longer campaign.
+if(Python3_EXECUTABLE)
+  add_test(NAME kill_test COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.py
+           $<TARGET_FILE:swarmsim> ${SWARMSIM_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/kill_test)
+  set_tests_properties(kill_test PROPERTIES TIMEOUT 900)
+  if(SWARMSIM_SANITIZE)
+    # `sweep` starts Open MPI, whose unloaded plugins' allocations LeakSanitizer reports (see mpi_sweep).
+    set_tests_properties(kill_test PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+endif()
 # Pinned episode digests (issue 23): a change of behaviour fails here, not in a commit message.
 swarmsim_test(test_golden_digests SOURCES test_golden_digests.cpp LIBS swarmsim_throughput swarmsim_dagger)
