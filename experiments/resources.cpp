@@ -98,8 +98,7 @@ void check_resources(const RunEstimate& need, bool confirmed) {
   const double have = machine_memory();
   if (need.bytes > have)
     throw engine::ConfigError("this needs " + gib(need.bytes) + " of memory (" + need.bytes_what +
-                              "); the machine has " + gib(have) +
-                              ": lower parallel_episodes, the camera sizes or the episode count");
+                              "); the machine has " + gib(have));
   if (need.seconds > kWeek && !confirmed) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.0f days", need.seconds / 86400.0);

@@ -138,7 +138,7 @@ TEST(Cli, AbsurdMemoryIsRefusedWithTheEstimateAndTheMachinesMemory) {
 
 TEST(Cli, YearsOfSimulationNeedYes) {
   const auto out = temp_dir("absurd_time");
-  const std::string years = "run " + kSrc + "/experiments/forest.yaml --set sim.t_max=100000 --episodes 100000 ";
+  const std::string years = "run " + kSrc + "/experiments/forest.yaml --set trajectories=false --set sim.t_max=100000 --episodes 100000 ";
   auto r = swarmsim(years + "--out " + (out / "run").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("days"), std::string::npos) << r.output;
@@ -146,7 +146,7 @@ TEST(Cli, YearsOfSimulationNeedYes) {
   EXPECT_FALSE(fs::exists(out / "run"));
   // A sweep adds its cells up: 60 cells of a 1-day run each.
   std::ofstream(out / "sweep.yaml") << "base: " << kSrc << "/experiments/forest.yaml\n"
-                                    << "set: {sim.t_max: 100000, episodes: 2000}\ngrid: {seed: range(0, 60)}\n";
+                                    << "set: {sim.t_max: 100000, episodes: 2000, trajectories: false}\ngrid: {seed: 'range(0,60)'}\n";
   r = swarmsim("sweep " + (out / "sweep.yaml").string() + " --out " + (out / "sweep").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--yes"), std::string::npos) << r.output;
