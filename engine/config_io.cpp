@@ -17,7 +17,11 @@ std::string where(const std::string& file, const YAML::Node& node) {
 }  // namespace
 
 YamlReader::YamlReader(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
+  // A document of one value or a list: operator[] on it would throw yaml-cpp's BadSubscript.
+  if (path_.empty() && node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
+    throw ConfigError(where(file_, node_) + ": expected a mapping of keys at the top level");
+}
 
 void YamlReader::fail(const YAML::Node& node, const std::string& path,
                       const std::string& what) const {
@@ -109,6 +113,7 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     throw ConfigError("--set " + key + ": cannot parse value: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError("--set " + key + ": the document is not a mapping of keys");
   // Walk with fresh node handles: yaml-cpp's operator= on a handle would rebind, not assign.
   std::vector<std::string> parts;
   std::stringstream ss(key);

@@ -28,8 +28,12 @@ CollectedCell read_cell(const fs::path& dir) {
   const fs::path config = dir / "config.yaml";
   if (!fs::exists(config)) throw ConfigError(c.dir + ": metrics.json without config.yaml");
   const YAML::Node cfg = engine::load_yaml_file(config.string());
-  c.scene = cfg["scene"] && cfg["scene"]["name"] ? cfg["scene"]["name"].as<std::string>() : "?";
-  c.policy = cfg["policy"] ? cfg["policy"].as<std::string>() : "?";
+  try {
+    c.scene = cfg["scene"] && cfg["scene"]["name"] ? cfg["scene"]["name"].as<std::string>() : "?";
+    c.policy = cfg["policy"] ? cfg["policy"].as<std::string>() : "?";
+  } catch (const YAML::Exception& e) {  // a list, or a mapping where a name belongs
+    throw ConfigError(config.string() + ": not a resolved experiment: " + e.what());
+  }
   const fs::path cell = dir / "cell.json";
   if (fs::exists(cell)) {
     std::ifstream in(cell);
@@ -66,7 +70,8 @@ std::string number(double v) {
 std::vector<CollectedCell> collect_cells(const std::vector<std::string>& dirs) {
   std::vector<CollectedCell> out;
   for (const auto& d : dirs) {
-    if (!fs::is_directory(d)) throw ConfigError("collect: '" + d + "' is not a folder");
+    std::error_code ec;
+    if (!fs::is_directory(d, ec)) throw ConfigError("collect: '" + d + "' is not a folder");
     std::vector<fs::path> found;
     if (fs::exists(fs::path(d) / "metrics.json")) found.push_back(d);
     for (const auto& entry : fs::recursive_directory_iterator(d))

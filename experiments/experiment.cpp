@@ -22,7 +22,8 @@ Experiment load_experiment(const std::string& file, const std::vector<std::strin
   if (scene_node.IsScalar()) {
     fs::path path = scene_node.Scalar();
     if (path.is_relative()) path = fs::path(file).parent_path() / path;
-    if (!fs::exists(path))
+    std::error_code ec;  // a name the OS refuses (too long) does not exist either
+    if (!fs::exists(path, ec))
       throw ConfigError(file + ":" + std::to_string(scene_node.Mark().line + 1) +
                         ": key 'scene': file '" + path.string() + "' does not exist");
     scene = scenes::load_scene(path.string());

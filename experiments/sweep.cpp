@@ -37,7 +37,8 @@ std::string flow_yaml(const YAML::Node& n) {
 std::string base_file(const std::string& file, const YAML::Node& n, const std::string& key, const fs::path& dir) {
   if (!n.IsScalar()) throw ConfigError(where(file, n, key) + ": expected an experiment file name");
   const std::string path = (dir / n.Scalar()).lexically_normal().string();
-  if (!fs::exists(path)) throw ConfigError(where(file, n, key) + ": file '" + path + "' does not exist");
+  std::error_code ec;  // a name the OS refuses (too long) does not exist either
+  if (!fs::exists(path, ec)) throw ConfigError(where(file, n, key) + ": file '" + path + "' does not exist");
   return path;
 }
 

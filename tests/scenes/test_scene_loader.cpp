@@ -53,6 +53,13 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
+// Found by tests/fuzz/fuzz_scene (corpus/scene/document_is_a_scalar): yaml-cpp's BadSubscript escaped.
+TEST(SceneLoader, ADocumentThatIsNotAMappingIsAConfigError) {
+  for (const char* text : {"just a line of text", "- [0, 0, 1]\n- [1, 0, 1]\n", "42"})
+    EXPECT_NE(error_of(text).find("bad.yaml:1: expected a mapping of keys at the top level"), std::string::npos)
+        << text << ": " << error_of(text);
+}
+
 TEST(SceneLoader, BadScenesAreRejectedWithFileAndKey) {
   const std::string ok = "starts: [[0, 0, 1]]\nwaypoints: [[0, 5, 1]]\n";
   EXPECT_EQ(error_of(ok), "");
