@@ -38,13 +38,6 @@ fs::path weights_file(const std::string& out, int round) {
   return fs::path(out) / "checkpoints" / ("round_" + std::to_string(round) + ".weights");
 }
 
-struct Checkpoint {
-  int rounds_done = 0;       // rounds 0 .. rounds_done - 1 are complete
-  int weights_round = 0;     // the round whose training made `weights` (0: none yet)
-  std::string weights;       // latest weights file ("" before the first training round)
-  std::string digest;        // its weights_digest
-};
-
 void write_checkpoint(const std::string& out, const Checkpoint& c) {
   YAML::Emitter e;
   e << YAML::BeginMap << YAML::Key << "rounds_done" << YAML::Value << c.rounds_done
@@ -124,15 +117,14 @@ std::string weights_digest(const policies::Weights& w) {
   return d.hex();
 }
 
-policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool resume,
-                               const ProgressFn& progress) {
+RunState open_run(const TrainSetup& s, const std::string& out, bool resume) {
   const DaggerConfig& dc = s.dagger;
-  const int rounds = dc.iterations + 2;
   const fs::path dir(out);
   const fs::path ckpt_file = dir / "checkpoint.yaml";
   fs::create_directories(dir / "checkpoints");
 
-  Checkpoint ckpt;
+  RunState state;
+  Checkpoint& ckpt = state.ckpt;
   if (fs::exists(ckpt_file)) {
     if (!resume)
       throw ConfigError(out + ": already holds a training run (checkpoint.yaml); pass --resume or use another --out");
@@ -149,20 +141,30 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
     write_atomic(dir / "dagger.yaml", s.dagger_yaml);
   }
 
-  // State after the completed rounds: the aggregate D and the latest weights.
-  std::vector<policies::Sequence> aggregate;
-  std::optional<policies::Weights> weights;
-  long long samples = 0;
-  const TakeoverWeighting takeovers = takeover_weighting(s);
   if (ckpt.rounds_done > 0) {
-    aggregate = load_sequences(out, std::min(ckpt.rounds_done - 1, dc.iterations), takeovers);
-    for (const auto& q : aggregate) samples += q.ticks;
+    state.aggregate = load_sequences(out, std::min(ckpt.rounds_done - 1, dc.iterations), takeover_weighting(s));
+    for (const auto& q : state.aggregate) state.samples += q.ticks;
   }
   if (!ckpt.weights.empty()) {
-    weights = policies::load_weights((dir / ckpt.weights).string());
-    if (weights_digest(*weights) != ckpt.digest)
+    state.weights = policies::load_weights((dir / ckpt.weights).string());
+    if (weights_digest(*state.weights) != ckpt.digest)
       throw ConfigError((dir / ckpt.weights).string() + ": digest differs from checkpoint.yaml");
   }
+  return state;
+}
+
+policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool resume,
+                               const ProgressFn& progress) {
+  const DaggerConfig& dc = s.dagger;
+  const int rounds = dc.iterations + 2;
+  const fs::path dir(out);
+  // State after the completed rounds: the aggregate D and the latest weights.
+  RunState state = open_run(s, out, resume);
+  Checkpoint& ckpt = state.ckpt;
+  std::vector<policies::Sequence>& aggregate = state.aggregate;
+  std::optional<policies::Weights>& weights = state.weights;
+  long long& samples = state.samples;
+  const TakeoverWeighting takeovers = takeover_weighting(s);
 
   std::optional<expert::ExpertPolicy> expert;
   const std::string config_text = "# experiment\n" + s.experiment_yaml + "---\n# dagger\n" + s.dagger_yaml;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "dagger/recorder.hpp"
@@ -46,6 +47,25 @@ struct RoundReport {
   double train_s = 0, collect_s = 0, io_s = 0;  // wall time of the round's parts
 };
 using ProgressFn = std::function<void(const RoundReport&)>;
+
+// DIR/checkpoint.yaml.
+struct Checkpoint {
+  int rounds_done = 0;       // rounds 0 .. rounds_done - 1 are complete
+  int weights_round = 0;     // the round whose training made `weights` (0: none yet)
+  std::string weights;       // latest weights file ("" before the first training round)
+  std::string digest;        // its weights_digest
+};
+
+// A run in `out` after its completed rounds: the checkpoint, the aggregate D of its datasets and
+// the latest weights, each checked against the others and against this setup. A fresh folder
+// gets config.yaml and dagger.yaml; one holding a run needs `resume`. train_dagger starts here.
+struct RunState {
+  Checkpoint ckpt;
+  std::vector<policies::Sequence> aggregate;
+  std::optional<policies::Weights> weights;
+  long long samples = 0;  // agent-steps in `aggregate`
+};
+RunState open_run(const TrainSetup& setup, const std::string& out, bool resume);
 
 // Runs the rounds into `out` (or continues them with `resume`); returns the final weights.
 // Throws engine::ConfigError when `out` already holds a run and resume is false, when a resumed

@@ -13,6 +13,7 @@ packages=(
   slurm-wlm munge
   python3 python3-numpy python3-yaml python3-torch python3-matplotlib python3-pandas python3-h5py
   pybind11-dev python3-dev python3-pytest
+  clang libclang-rt-dev libomp-dev
 )
 
 sudo_cmd=()
