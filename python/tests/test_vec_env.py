@@ -164,3 +164,14 @@ def test_bad_input_raises_value_error_with_the_cli_message(tmp_path):
         env.step(np.zeros((2, 4, 3)))
     with pytest.raises(ValueError, match="reads frames"):
         env.act(swarmsim.policy("student:" + os.path.join(SRC, "policies/models/street.weights"), exp))
+
+
+def test_a_nan_action_raises_naming_the_episode_agent_and_tick():
+    exp = swarmsim.Experiment(STREET, overrides={"sim.t_max": 3})
+    env = swarmsim.VecEnv(exp, num_envs=2, seed=5, observations=["state"])
+    env.reset()
+    actions = np.zeros((2, env.num_agents, 3))
+    env.step(actions)
+    actions[1, 3, 0] = np.nan
+    with pytest.raises(RuntimeError, match=r"episode seed 6, agent 3, tick 1 .*non-finite velocity"):
+        env.step(actions)
