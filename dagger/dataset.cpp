@@ -219,7 +219,11 @@ void write_iteration(const std::string& dir, const IterationData& data) {
   const Io io{final_path, /*writing=*/true};
   errno = 0;
   try {
-    Handle file(io.check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "cannot create"),
+    // The 1.8 file format checksums the superblock and every object header, so a reader's HDF5
+    // refuses a corrupted file's metadata instead of trusting it (h5py reads it the same).
+    Handle fapl(io.check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"), H5Pclose);
+    io.ok(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "H5Pset_libver_bounds");
+    Handle file(io.check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "cannot create"),
                 H5Fclose);
     {
       Handle root(

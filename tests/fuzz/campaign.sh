@@ -8,6 +8,8 @@ build=$1 seconds=${2:-600} work=${3:-/tmp/fuzz}
 shift $(($# < 3 ? $# : 3))
 here=$(cd "$(dirname "$0")" && pwd)
 targets=${*:-$(sed -n 's/^set(SWARMSIM_FUZZ_TARGETS \(.*\))/\1/p' "$here/targets.cmake")}
+# A failed huge malloc returns null as in production (libhdf5 tries one on a corrupt length field).
+export ASAN_OPTIONS="allocator_may_return_null=1${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
 export LSAN_OPTIONS="suppressions=$here/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 export OMP_WAIT_POLICY=passive OMP_NUM_THREADS=1
 total=0
