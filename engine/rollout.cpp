@@ -70,7 +70,11 @@ void end_tick(const Model& m, Batch& batch, TickTimer* timer) {
   region(timer, l.wide, static_cast<int>(pairs.size()), l.pair_threads, [&](int k, ItemClock* c) {
     timed(c, kDynamics, [&] { advance_agent(m, *live[pairs[k].first], pairs[k].second); });
   });
-  for (const Data* d : live) raise_faults(*d);
+  const auto raise = [&] {
+    for (const Data* d : live) raise_faults(*d);
+  };
+  if (timer) timer->serial(kBookkeeping, true, raise);
+  else raise();
   region(timer, l.wide, static_cast<int>(live.size()), l.ep_threads,
          [&](int e, ItemClock* c) { timed(c, kBookkeeping, [&] { end_advance(m, *live[e]); }); });
 }
