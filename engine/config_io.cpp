@@ -31,7 +31,9 @@ void YamlReader::fail(const YAML::Node& node, const std::string& path,
 void YamlReader::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& item : node_) {
-    const auto key = item.first.as<std::string>();
+    if (!item.first.IsScalar())
+      throw ConfigError(where(file_, item.first) + ": a key must be a name, not a list or mapping");
+    const auto key = item.first.Scalar();
     if (std::find(seen_.begin(), seen_.end(), key) == seen_.end()) {
       std::string known;
       for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;

@@ -34,6 +34,13 @@ std::string flow_yaml(const YAML::Node& n) {
   return e.c_str();
 }
 
+// A mapping key as written; yaml-cpp would throw its own BadConversion for a list or mapping key.
+std::string key_of(const std::string& file, const YAML::Node& k) {
+  if (!k.IsScalar())
+    throw ConfigError(file + ":" + std::to_string(k.Mark().line + 1) + ": a key must be a name, not a list or mapping");
+  return k.Scalar();
+}
+
 std::string base_file(const std::string& file, const YAML::Node& n, const std::string& key, const fs::path& dir) {
   if (!n.IsScalar()) throw ConfigError(where(file, n, key) + ": expected an experiment file name");
   const std::string path = (dir / n.Scalar()).lexically_normal().string();
@@ -111,14 +118,16 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
   if (!root.IsMap()) throw ConfigError(file + ": expected a mapping with base, set, grid, zip");
   static const std::set<std::string> known{"base", "name", "set", "grid", "zip"};
   for (const auto& kv : root) {
-    const auto key = kv.first.as<std::string>();
+    const auto key = key_of(file, kv.first);
     if (!known.count(key))
       throw ConfigError(where(file, kv.first, key) + ": unknown key (expected base, name, set, grid, zip)");
   }
   const fs::path dir = fs::path(file).parent_path();
   Sweep s;
   s.file = file;
-  s.name = root["name"] ? root["name"].as<std::string>() : fs::path(file).stem().string();
+  if (root["name"] && !root["name"].IsScalar())
+    throw ConfigError(where(file, root["name"], "name") + ": expected a name");
+  s.name = root["name"] ? root["name"].Scalar() : fs::path(file).stem().string();
 
   if (const YAML::Node base = root["base"]) s.base = base_file(file, base, "base", dir);
 
@@ -134,7 +143,7 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
   if (const YAML::Node grid = root["grid"]) {
     if (!grid.IsMap()) throw ConfigError(where(file, grid, "grid") + ": expected a mapping of key: [values]");
     for (const auto& kv : grid) {
-      const auto key = kv.first.as<std::string>();
+      const auto key = key_of(file, kv.first);
       claim(key, kv.first);
       Axis axis;
       for (const auto& v : axis_values(file, "grid." + key, kv.second)) axis.push_back({axis_value(file, key, v, dir)});
@@ -155,7 +164,7 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
       Axis axis;
       std::string first_key;
       for (const auto& kv : groups[g]) {
-        const auto key = kv.first.as<std::string>();
+        const auto key = key_of(file, kv.first);
         claim(key, kv.first);
         const auto values = axis_values(file, label + "." + key, kv.second);
         if (axis.empty()) axis.resize(values.size()), first_key = key;
@@ -174,7 +183,7 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
   if (const YAML::Node set = root["set"]) {
     if (!set.IsMap()) throw ConfigError(where(file, set, "set") + ": expected a mapping of key: value");
     for (const auto& kv : set) {
-      const auto key = kv.first.as<std::string>();
+      const auto key = key_of(file, kv.first);
       if (axis_nodes.count(key))
         throw ConfigError(where(file, kv.first, "set." + key) + ": also varies in the grid or zip");
       if (key == "base") throw ConfigError(where(file, kv.first, "set.base") + ": base is a top-level key");
