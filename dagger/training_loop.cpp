@@ -135,6 +135,12 @@ RunState open_run(const TrainSetup& s, const std::string& out, bool resume) {
     const int started_with = started_iterations(dir / "dagger.yaml", s);
     if (ckpt.rounds_done < 0 || ckpt.rounds_done > started_with + 2 || ckpt.weights_round > ckpt.rounds_done)
       throw ConfigError(ckpt_file.string() + ": rounds_done out of range");
+    // The weights are the file its round wrote, never a path the checkpoint makes up.
+    const bool weights_of_round = ckpt.weights_round >= 1 &&
+                                  ckpt.weights == fs::relative(weights_file(out, ckpt.weights_round), dir).string();
+    if (ckpt.weights_round < 0 || (ckpt.weights_round == 0 ? !ckpt.weights.empty() : !weights_of_round))
+      throw ConfigError(ckpt_file.string() + ": weights '" + ckpt.weights + "' is not the file of weights_round " +
+                        std::to_string(ckpt.weights_round));
     if (started_with != dc.iterations) extend_run(out, started_with, s.dagger_yaml, ckpt);
   } else {
     write_atomic(dir / "config.yaml", s.experiment_yaml);
