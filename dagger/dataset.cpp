@@ -8,6 +8,7 @@
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <tuple>
 #include <utility>
 
@@ -274,6 +275,15 @@ IterationData read_iteration(const std::string& path) {
   silence_hdf5();
   const Io io{path};
   if (!fs::exists(path)) io.fail("dataset file does not exist");
+  // libhdf5 trusts the metadata of the older formats (superblock 0 and 1, no checksums) and
+  // overflows its buffers on a corrupt one (fuzz_dataset); only the checksummed format is opened.
+  unsigned char head[9] = {};
+  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(head), sizeof head);
+  if (std::memcmp(head, "\x89HDF\r\n\x1a\n", 8) != 0) io.fail("not an HDF5 file (truncated or corrupt)");
+  if (head[8] < 2)
+    io.fail("an HDF5 file of the format without checksums (superblock " + std::to_string(head[8]) +
+            "), as swarmsim wrote before issue 30; convert it once with "
+            "/usr/bin/python3 dagger/examples/upgrade_dataset.py " + path);
   Handle file(io.check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
                        "not a readable HDF5 file (truncated or corrupt)"),
               H5Fclose);
