@@ -11,7 +11,9 @@
 //       executed_expert        uint8   (T)        1 = the expert's action was flown
 //       attrs: num_samples, episode, agent, seed, success
 // Files are written under a temporary name and renamed when complete: a file is never
-// rewritten in place, and a present iter_<k>.h5 was complete when it was written.
+// rewritten in place, and a present iter_<k>.h5 was complete when it was written. They use the
+// HDF5 1.8 format (superblock 2), whose metadata is checksummed; older files are refused
+// (dagger/examples/upgrade_dataset.py converts them).
 #pragma once
 
 #include <cstdint>
