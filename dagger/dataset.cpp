@@ -148,31 +148,40 @@ T read_attr(const Io& io, hid_t loc, const std::string& where, const char* name)
 }
 
 // Variable-length UTF-8, which h5py returns as str.
-hid_t string_type() {
+// A fixed-length UTF-8 string of `size` bytes. Not variable-length: those live in the global
+// heap, which the 1.8 format does not checksum (libhdf5 overflowed on a corrupt one, fuzz_dataset),
+// while a fixed-length attribute sits in its checksummed object header.
+hid_t string_type(std::size_t size) {
   const hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_size(t, std::max<std::size_t>(size, 1));
+  H5Tset_strpad(t, H5T_STR_NULLPAD);
   H5Tset_cset(t, H5T_CSET_UTF8);
   return t;
 }
 
 void write_string_attr(const Io& io, hid_t loc, const char* name, const std::string& value) {
-  Handle type(io.check(string_type(), "H5Tcopy"), H5Tclose);
+  Handle type(io.check(string_type(value.size()), "H5Tcopy"), H5Tclose);
   Handle space(io.check(H5Screate(H5S_SCALAR), "H5Screate"), H5Sclose);
   Handle attr(io.check(H5Acreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
                        std::string("cannot create attribute ") + name),
               H5Aclose);
-  const char* text = value.c_str();
-  io.ok(H5Awrite(attr.get(), type.get(), &text), "H5Awrite");
+  const std::string padded = value.empty() ? std::string(1, '\0') : value;
+  io.ok(H5Awrite(attr.get(), type.get(), padded.data()), "H5Awrite");
 }
 
 std::string read_string_attr(const Io& io, hid_t loc, const char* name) {
-  Handle attr(io.check(H5Aopen(loc, name, H5P_DEFAULT), std::string("missing attribute data@") + name), H5Aclose);
-  Handle type(io.check(string_type(), "H5Tcopy"), H5Tclose);
-  char* text = nullptr;
-  if (H5Aread(attr.get(), type.get(), &text) < 0 || !text)
-    io.fail(std::string("cannot read attribute data@") + name);
-  std::string value(text);
-  H5free_memory(text);
+  const std::string what = std::string("attribute data@") + name;
+  Handle attr(io.check(H5Aopen(loc, name, H5P_DEFAULT), "missing " + what), H5Aclose);
+  Handle stored(io.check(H5Aget_type(attr.get()), "cannot read " + what), H5Tclose);
+  Handle space(io.check(H5Aget_space(attr.get()), "cannot read " + what), H5Sclose);
+  if (H5Tget_class(stored.get()) != H5T_STRING || H5Tis_variable_str(stored.get()) != 0 ||
+      H5Sget_simple_extent_npoints(space.get()) != 1)
+    io.fail(what + ": not a fixed-length string");
+  const std::size_t size = H5Tget_size(stored.get());
+  if (size == 0 || size > (std::size_t(1) << 26)) io.fail(what + ": implausible length");
+  std::string value(size, '\0');  // read as stored: UTF-8 from swarmsim, ASCII from h5py
+  io.ok(H5Aread(attr.get(), stored.get(), value.data()), "cannot read attribute");
+  value.resize(std::strlen(value.c_str()));  // NUL padding
   return value;
 }
 

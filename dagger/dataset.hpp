@@ -1,6 +1,7 @@
 // DAgger datasets on disk: one HDF5 file per iteration, DIR/data/iter_<k>.h5, in a
 // robomimic-style layout that h5py reads without custom code:
-//   /data                      attrs: iteration, seed, config (YAML text), total (agent-steps),
+//   /data                      attrs: iteration, seed, config (YAML text, a fixed-length UTF-8
+//                                     string), total (agent-steps),
 //                                     num_demos, checksum (XXH3-64 of every demo, see below)
 //   /data/demo_<episode>_<agent>/
 //       obs/detections         float32 (T, K, 4)  [x, y, size_x, size_y] in [0, 1]

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Rewrites DAgger datasets written before issue 30 (HDF5 superblock 0, no metadata checksums) in
-the checksummed HDF5 1.8 format swarmsim now writes and reads; the content is copied unchanged.
+"""Rewrites DAgger datasets written before issue 30 (HDF5 superblock 0, no metadata checksums, the
+config as a variable-length string in the unchecksummed global heap) in the format swarmsim now
+writes and reads: HDF5 1.8, the config a fixed-length string; the content is copied unchanged.
 
 usage: /usr/bin/python3 dagger/examples/upgrade_dataset.py RUN/data/iter_0.h5 [more files...]
 """
@@ -8,6 +9,7 @@ import os
 import sys
 
 import h5py
+import numpy as np
 
 
 def upgrade(path):
@@ -17,6 +19,10 @@ def upgrade(path):
             src.copy(name, dst)
         for key, value in src.attrs.items():
             dst.attrs[key] = value
+        config = dst["data"].attrs["config"]
+        if isinstance(config, str):
+            del dst["data"].attrs["config"]
+            dst["data"].attrs["config"] = np.bytes_(config.encode("utf-8"))
     with open(tmp, "rb") as f:
         os.fsync(f.fileno())
     os.replace(tmp, path)
