@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -93,10 +94,14 @@ void YamlReader::read_scalar(const YAML::Node& node, const std::string& path, st
 }
 
 YAML::Node load_yaml_file(const std::string& file) {
+  std::error_code ec;  // a folder opens as a stream on Linux, and reading it throws (fuzz_experiment)
+  if (std::filesystem::is_directory(file, ec)) throw ConfigError(file + ": is a folder, not a YAML file");
   std::ifstream in(file);
   if (!in) throw ConfigError(file + ": cannot open file");
   try {
     return YAML::Load(in);
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(file + ": cannot read file: " + e.what());
   } catch (const YAML::ParserException& e) {
     throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
                       e.msg);
