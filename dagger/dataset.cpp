@@ -1,15 +1,18 @@
 #include "dagger/dataset.hpp"
 
-#include <fcntl.h>
 #include <hdf5.h>
-#include <unistd.h>
 #include <xxhash.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <tuple>
+#include <utility>
 
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 
 namespace swarmsim::dagger {
@@ -36,6 +39,11 @@ class Handle {
   }
   hid_t get() const { return id_; }
   bool ok() const { return id_ >= 0; }
+  // Closes now; a file's close writes its last blocks, so its result matters.
+  herr_t close() {
+    const hid_t id = std::exchange(id_, hid_t(-1));
+    return id >= 0 ? close_(id) : 0;
+  }
 
  private:
   hid_t id_;
@@ -44,7 +52,11 @@ class Handle {
 
 struct Io {
   std::string file;
+  bool writing = false;  // a failed write is a WriteError (full disk), a failed read bad input
   [[noreturn]] void fail(const std::string& what) const {
+    // HDF5 leaves the failed write's errno (EFBIG, ENOSPC) in place: it is the clearest reason.
+    if (writing)
+      throw engine::WriteError(file + ": " + what + (errno != 0 ? std::string(": ") + std::strerror(errno) : ""));
     throw ConfigError(file + ": " + what);
   }
   hid_t check(hid_t id, const std::string& what) const {
@@ -136,31 +148,40 @@ T read_attr(const Io& io, hid_t loc, const std::string& where, const char* name)
 }
 
 // Variable-length UTF-8, which h5py returns as str.
-hid_t string_type() {
+// A fixed-length UTF-8 string of `size` bytes. Not variable-length: those live in the global
+// heap, which the 1.8 format does not checksum (libhdf5 overflowed on a corrupt one, fuzz_dataset),
+// while a fixed-length attribute sits in its checksummed object header.
+hid_t string_type(std::size_t size) {
   const hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_size(t, std::max<std::size_t>(size, 1));
+  H5Tset_strpad(t, H5T_STR_NULLPAD);
   H5Tset_cset(t, H5T_CSET_UTF8);
   return t;
 }
 
 void write_string_attr(const Io& io, hid_t loc, const char* name, const std::string& value) {
-  Handle type(io.check(string_type(), "H5Tcopy"), H5Tclose);
+  Handle type(io.check(string_type(value.size()), "H5Tcopy"), H5Tclose);
   Handle space(io.check(H5Screate(H5S_SCALAR), "H5Screate"), H5Sclose);
   Handle attr(io.check(H5Acreate2(loc, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT),
                        std::string("cannot create attribute ") + name),
               H5Aclose);
-  const char* text = value.c_str();
-  io.ok(H5Awrite(attr.get(), type.get(), &text), "H5Awrite");
+  const std::string padded = value.empty() ? std::string(1, '\0') : value;
+  io.ok(H5Awrite(attr.get(), type.get(), padded.data()), "H5Awrite");
 }
 
 std::string read_string_attr(const Io& io, hid_t loc, const char* name) {
-  Handle attr(io.check(H5Aopen(loc, name, H5P_DEFAULT), std::string("missing attribute data@") + name), H5Aclose);
-  Handle type(io.check(string_type(), "H5Tcopy"), H5Tclose);
-  char* text = nullptr;
-  if (H5Aread(attr.get(), type.get(), &text) < 0 || !text)
-    io.fail(std::string("cannot read attribute data@") + name);
-  std::string value(text);
-  H5free_memory(text);
+  const std::string what = std::string("attribute data@") + name;
+  Handle attr(io.check(H5Aopen(loc, name, H5P_DEFAULT), "missing " + what), H5Aclose);
+  Handle stored(io.check(H5Aget_type(attr.get()), "cannot read " + what), H5Tclose);
+  Handle space(io.check(H5Aget_space(attr.get()), "cannot read " + what), H5Sclose);
+  if (H5Tget_class(stored.get()) != H5T_STRING || H5Tis_variable_str(stored.get()) != 0 ||
+      H5Sget_simple_extent_npoints(space.get()) != 1)
+    io.fail(what + ": not a fixed-length string");
+  const std::size_t size = H5Tget_size(stored.get());
+  if (size == 0 || size > (std::size_t(1) << 26)) io.fail(what + ": implausible length");
+  std::string value(size, '\0');  // read as stored: UTF-8 from swarmsim, ASCII from h5py
+  io.ok(H5Aread(attr.get(), stored.get(), value.data()), "cannot read attribute");
+  value.resize(std::strlen(value.c_str()));  // NUL padding
   return value;
 }
 
@@ -194,13 +215,6 @@ std::string demo_name(const Demo& d) {
   return "demo_" + std::to_string(d.episode) + "_" + std::to_string(d.agent);
 }
 
-void fsync_file(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
-
 }  // namespace
 
 std::string iteration_file(const std::string& dir, int iteration) {
@@ -210,56 +224,75 @@ std::string iteration_file(const std::string& dir, int iteration) {
 void write_iteration(const std::string& dir, const IterationData& data) {
   silence_hdf5();
   const std::string final_path = iteration_file(dir, data.iteration);
-  const std::string tmp = final_path + ".tmp";
+  const std::string tmp = engine::temporary_path(final_path);
   fs::create_directories(fs::path(final_path).parent_path());
-  const Io io{tmp};
-  {
-    Handle file(io.check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "cannot create"),
+  const Io io{final_path, /*writing=*/true};
+  errno = 0;
+  try {
+    // The 1.8 file format checksums the superblock and every object header, so a reader's HDF5
+    // refuses a corrupted file's metadata instead of trusting it (h5py reads it the same).
+    Handle fapl(io.check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"), H5Pclose);
+    io.ok(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), "H5Pset_libver_bounds");
+    Handle file(io.check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "cannot create"),
                 H5Fclose);
-    Handle root(io.check(H5Gcreate2(file.get(), "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate data"),
-                H5Gclose);
-    long long total = 0;
-    for (const Demo& d : data.demos) {
-      const auto& s = d.seq;
-      const hsize_t T = hsize_t(s.ticks);
-      const hsize_t H = hsize_t(data.depth_height), W = hsize_t(data.depth_width);
-      if (s.depth.size() != T * H * W || s.actions.size() != T * 3 || d.executed_expert.size() != T)
-        io.fail("demo " + demo_name(d) + ": arrays do not match its " + std::to_string(T) + " ticks");
-      Handle g(io.check(H5Gcreate2(root.get(), demo_name(d).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                        "H5Gcreate " + demo_name(d)),
-               H5Gclose);
-      Handle obs(io.check(H5Gcreate2(g.get(), "obs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate obs"),
+    {
+      Handle root(
+          io.check(H5Gcreate2(file.get(), "data", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate data"),
+          H5Gclose);
+      long long total = 0;
+      for (const Demo& d : data.demos) {
+        const auto& s = d.seq;
+        const hsize_t T = hsize_t(s.ticks);
+        const hsize_t H = hsize_t(data.depth_height), W = hsize_t(data.depth_width);
+        if (s.depth.size() != T * H * W || s.actions.size() != T * 3 || d.executed_expert.size() != T)
+          io.fail("demo " + demo_name(d) + ": arrays do not match its " + std::to_string(T) + " ticks");
+        Handle g(io.check(H5Gcreate2(root.get(), demo_name(d).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                          "H5Gcreate " + demo_name(d)),
                  H5Gclose);
-      write_dataset(io, obs.get(), "detections", {T, hsize_t(s.max_boxes), 4}, s.detections, false);
-      write_dataset(io, obs.get(), "detection_count", {T}, s.detection_count, false);
-      write_dataset(io, obs.get(), "depth", {T, H, W}, s.depth, true);
-      write_dataset(io, obs.get(), "imu", {T, hsize_t(engine::kImuSize)}, s.imu, false);
-      write_dataset(io, g.get(), "actions", {T, 3}, s.actions, false);
-      write_dataset(io, g.get(), "executed_expert", {T}, d.executed_expert, false);
-      write_attr<int>(io, g.get(), "num_samples", s.ticks);
-      write_attr<int>(io, g.get(), "episode", d.episode);
-      write_attr<int>(io, g.get(), "agent", d.agent);
-      write_attr<std::uint64_t>(io, g.get(), "seed", d.seed);
-      write_attr<std::uint8_t>(io, g.get(), "success", d.success ? 1 : 0);
-      total += s.ticks;
+        Handle obs(io.check(H5Gcreate2(g.get(), "obs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate obs"),
+                   H5Gclose);
+        write_dataset(io, obs.get(), "detections", {T, hsize_t(s.max_boxes), 4}, s.detections, false);
+        write_dataset(io, obs.get(), "detection_count", {T}, s.detection_count, false);
+        write_dataset(io, obs.get(), "depth", {T, H, W}, s.depth, true);
+        write_dataset(io, obs.get(), "imu", {T, hsize_t(engine::kImuSize)}, s.imu, false);
+        write_dataset(io, g.get(), "actions", {T, 3}, s.actions, false);
+        write_dataset(io, g.get(), "executed_expert", {T}, d.executed_expert, false);
+        write_attr<int>(io, g.get(), "num_samples", s.ticks);
+        write_attr<int>(io, g.get(), "episode", d.episode);
+        write_attr<int>(io, g.get(), "agent", d.agent);
+        write_attr<std::uint64_t>(io, g.get(), "seed", d.seed);
+        write_attr<std::uint8_t>(io, g.get(), "success", d.success ? 1 : 0);
+        total += s.ticks;
+      }
+      write_attr<int>(io, root.get(), "iteration", data.iteration);
+      write_attr<std::uint64_t>(io, root.get(), "seed", data.seed);
+      write_attr<std::uint64_t>(io, root.get(), "total", std::uint64_t(total));
+      write_attr<int>(io, root.get(), "num_demos", int(data.demos.size()));
+      write_attr<std::uint64_t>(io, root.get(), "checksum", checksum(data.demos));
+      write_string_attr(io, root.get(), "config", data.config);
     }
-    write_attr<int>(io, root.get(), "iteration", data.iteration);
-    write_attr<std::uint64_t>(io, root.get(), "seed", data.seed);
-    write_attr<std::uint64_t>(io, root.get(), "total", std::uint64_t(total));
-    write_attr<int>(io, root.get(), "num_demos", int(data.demos.size()));
-    write_attr<std::uint64_t>(io, root.get(), "checksum", checksum(data.demos));
-    write_string_attr(io, root.get(), "config", data.config);
+    io.ok(file.close(), "cannot finish the file");
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);  // never leave a partial dataset behind, even under the temporary name
+    throw;
   }
-  fsync_file(tmp);
-  std::error_code ec;
-  fs::rename(tmp, final_path, ec);
-  if (ec) throw ConfigError(final_path + ": cannot rename the finished file: " + ec.message());
+  engine::commit_file(tmp, final_path);
 }
 
 IterationData read_iteration(const std::string& path) {
   silence_hdf5();
   const Io io{path};
   if (!fs::exists(path)) io.fail("dataset file does not exist");
+  // libhdf5 trusts the metadata of the older formats (superblock 0 and 1, no checksums) and
+  // overflows its buffers on a corrupt one (fuzz_dataset); only the checksummed format is opened.
+  unsigned char head[9] = {};
+  std::ifstream(path, std::ios::binary).read(reinterpret_cast<char*>(head), sizeof head);
+  if (std::memcmp(head, "\x89HDF\r\n\x1a\n", 8) != 0) io.fail("not an HDF5 file (truncated or corrupt)");
+  if (head[8] < 2)
+    io.fail("an HDF5 file of the format without checksums (superblock " + std::to_string(head[8]) +
+            "), as swarmsim wrote before issue 30; convert it once with "
+            "/usr/bin/python3 dagger/examples/upgrade_dataset.py " + path);
   Handle file(io.check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
                        "not a readable HDF5 file (truncated or corrupt)"),
               H5Fclose);

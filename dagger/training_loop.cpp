@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "dagger/dataset.hpp"
+#include "engine/atomic_file.hpp"
 #include "engine/digest.hpp"
 #include "expert/expert_policy.hpp"
 #include "policies/student.hpp"
@@ -31,29 +32,11 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-// Temporary file + rename: a reader sees the old file or the new one, never half of one.
-void write_atomic(const fs::path& p, const std::string& text) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw ConfigError(tmp.string() + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) throw ConfigError(p.string() + ": cannot rename into place: " + ec.message());
-}
+void write_atomic(const fs::path& p, const std::string& text) { engine::write_file_atomic(p.string(), text); }
 
 fs::path weights_file(const std::string& out, int round) {
   return fs::path(out) / "checkpoints" / ("round_" + std::to_string(round) + ".weights");
 }
-
-struct Checkpoint {
-  int rounds_done = 0;       // rounds 0 .. rounds_done - 1 are complete
-  int weights_round = 0;     // the round whose training made `weights` (0: none yet)
-  std::string weights;       // latest weights file ("" before the first training round)
-  std::string digest;        // its weights_digest
-};
 
 void write_checkpoint(const std::string& out, const Checkpoint& c) {
   YAML::Emitter e;
@@ -134,15 +117,14 @@ std::string weights_digest(const policies::Weights& w) {
   return d.hex();
 }
 
-policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool resume,
-                               const ProgressFn& progress) {
+RunState open_run(const TrainSetup& s, const std::string& out, bool resume) {
   const DaggerConfig& dc = s.dagger;
-  const int rounds = dc.iterations + 2;
   const fs::path dir(out);
   const fs::path ckpt_file = dir / "checkpoint.yaml";
   fs::create_directories(dir / "checkpoints");
 
-  Checkpoint ckpt;
+  RunState state;
+  Checkpoint& ckpt = state.ckpt;
   if (fs::exists(ckpt_file)) {
     if (!resume)
       throw ConfigError(out + ": already holds a training run (checkpoint.yaml); pass --resume or use another --out");
@@ -153,26 +135,42 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
     const int started_with = started_iterations(dir / "dagger.yaml", s);
     if (ckpt.rounds_done < 0 || ckpt.rounds_done > started_with + 2 || ckpt.weights_round > ckpt.rounds_done)
       throw ConfigError(ckpt_file.string() + ": rounds_done out of range");
+    // The weights are the file its round wrote, never a path the checkpoint makes up.
+    const bool weights_of_round = ckpt.weights_round >= 1 &&
+                                  ckpt.weights == fs::relative(weights_file(out, ckpt.weights_round), dir).string();
+    if (ckpt.weights_round < 0 || (ckpt.weights_round == 0 ? !ckpt.weights.empty() : !weights_of_round))
+      throw ConfigError(ckpt_file.string() + ": weights '" + ckpt.weights + "' is not the file of weights_round " +
+                        std::to_string(ckpt.weights_round));
     if (started_with != dc.iterations) extend_run(out, started_with, s.dagger_yaml, ckpt);
   } else {
     write_atomic(dir / "config.yaml", s.experiment_yaml);
     write_atomic(dir / "dagger.yaml", s.dagger_yaml);
   }
 
-  // State after the completed rounds: the aggregate D and the latest weights.
-  std::vector<policies::Sequence> aggregate;
-  std::optional<policies::Weights> weights;
-  long long samples = 0;
-  const TakeoverWeighting takeovers = takeover_weighting(s);
   if (ckpt.rounds_done > 0) {
-    aggregate = load_sequences(out, std::min(ckpt.rounds_done - 1, dc.iterations), takeovers);
-    for (const auto& q : aggregate) samples += q.ticks;
+    state.aggregate = load_sequences(out, std::min(ckpt.rounds_done - 1, dc.iterations), takeover_weighting(s));
+    for (const auto& q : state.aggregate) state.samples += q.ticks;
   }
   if (!ckpt.weights.empty()) {
-    weights = policies::load_weights((dir / ckpt.weights).string());
-    if (weights_digest(*weights) != ckpt.digest)
+    state.weights = policies::load_weights((dir / ckpt.weights).string());
+    if (weights_digest(*state.weights) != ckpt.digest)
       throw ConfigError((dir / ckpt.weights).string() + ": digest differs from checkpoint.yaml");
   }
+  return state;
+}
+
+policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool resume,
+                               const ProgressFn& progress) {
+  const DaggerConfig& dc = s.dagger;
+  const int rounds = dc.iterations + 2;
+  const fs::path dir(out);
+  // State after the completed rounds: the aggregate D and the latest weights.
+  RunState state = open_run(s, out, resume);
+  Checkpoint& ckpt = state.ckpt;
+  std::vector<policies::Sequence>& aggregate = state.aggregate;
+  std::optional<policies::Weights>& weights = state.weights;
+  long long& samples = state.samples;
+  const TakeoverWeighting takeovers = takeover_weighting(s);
 
   std::optional<expert::ExpertPolicy> expert;
   const std::string config_text = "# experiment\n" + s.experiment_yaml + "---\n# dagger\n" + s.dagger_yaml;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -17,7 +18,11 @@ std::string where(const std::string& file, const YAML::Node& node) {
 }  // namespace
 
 YamlReader::YamlReader(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
+  // A document of one value or a list: operator[] on it would throw yaml-cpp's BadSubscript.
+  if (path_.empty() && node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
+    throw ConfigError(where(file_, node_) + ": expected a mapping of keys at the top level");
+}
 
 void YamlReader::fail(const YAML::Node& node, const std::string& path,
                       const std::string& what) const {
@@ -27,7 +32,9 @@ void YamlReader::fail(const YAML::Node& node, const std::string& path,
 void YamlReader::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& item : node_) {
-    const auto key = item.first.as<std::string>();
+    if (!item.first.IsScalar())
+      throw ConfigError(where(file_, item.first) + ": a key must be a name, not a list or mapping");
+    const auto key = item.first.Scalar();
     if (std::find(seen_.begin(), seen_.end(), key) == seen_.end()) {
       std::string known;
       for (const auto& s : seen_) known += (known.empty() ? "" : ", ") + s;
@@ -87,10 +94,14 @@ void YamlReader::read_scalar(const YAML::Node& node, const std::string& path, st
 }
 
 YAML::Node load_yaml_file(const std::string& file) {
+  std::error_code ec;  // a folder opens as a stream on Linux, and reading it throws (fuzz_experiment)
+  if (std::filesystem::is_directory(file, ec)) throw ConfigError(file + ": is a folder, not a YAML file");
   std::ifstream in(file);
   if (!in) throw ConfigError(file + ": cannot open file");
   try {
     return YAML::Load(in);
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(file + ": cannot read file: " + e.what());
   } catch (const YAML::ParserException& e) {
     throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
                       e.msg);
@@ -109,6 +120,7 @@ void apply_override(YAML::Node& root, const std::string& assignment) {
     throw ConfigError("--set " + key + ": cannot parse value: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError("--set " + key + ": the document is not a mapping of keys");
   // Walk with fresh node handles: yaml-cpp's operator= on a handle would rebind, not assign.
   std::vector<std::string> parts;
   std::stringstream ss(key);

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "engine/digest.hpp"
 
@@ -27,8 +28,12 @@ CollectedCell read_cell(const fs::path& dir) {
   const fs::path config = dir / "config.yaml";
   if (!fs::exists(config)) throw ConfigError(c.dir + ": metrics.json without config.yaml");
   const YAML::Node cfg = engine::load_yaml_file(config.string());
-  c.scene = cfg["scene"] && cfg["scene"]["name"] ? cfg["scene"]["name"].as<std::string>() : "?";
-  c.policy = cfg["policy"] ? cfg["policy"].as<std::string>() : "?";
+  try {
+    c.scene = cfg["scene"] && cfg["scene"]["name"] ? cfg["scene"]["name"].as<std::string>() : "?";
+    c.policy = cfg["policy"] ? cfg["policy"].as<std::string>() : "?";
+  } catch (const YAML::Exception& e) {  // a list, or a mapping where a name belongs
+    throw ConfigError(config.string() + ": not a resolved experiment: " + e.what());
+  }
   const fs::path cell = dir / "cell.json";
   if (fs::exists(cell)) {
     std::ifstream in(cell);
@@ -65,7 +70,8 @@ std::string number(double v) {
 std::vector<CollectedCell> collect_cells(const std::vector<std::string>& dirs) {
   std::vector<CollectedCell> out;
   for (const auto& d : dirs) {
-    if (!fs::is_directory(d)) throw ConfigError("collect: '" + d + "' is not a folder");
+    std::error_code ec;
+    if (!fs::is_directory(d, ec)) throw ConfigError("collect: '" + d + "' is not a folder");
     std::vector<fs::path> found;
     if (fs::exists(fs::path(d) / "metrics.json")) found.push_back(d);
     for (const auto& entry : fs::recursive_directory_iterator(d))
@@ -157,7 +163,7 @@ void write_cell_json(const std::string& dir, const std::string& sweep_file, int 
   json k = json::array();
   for (const auto& [key, value] : keys) k.push_back({key, value});
   const json j = {{"sweep", sweep_file}, {"index", index}, {"name", name}, {"keys", k}};
-  write_file_atomic((fs::path(dir) / "cell.json").string(), j.dump(2) + "\n");
+  engine::write_file_atomic((fs::path(dir) / "cell.json").string(), j.dump(2) + "\n");
 }
 
 }  // namespace swarmsim::experiments

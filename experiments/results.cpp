@@ -6,8 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "engine/obstacles.hpp"
+#include "engine/step.hpp"
 
 namespace swarmsim::experiments {
 
@@ -26,6 +28,10 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
   int successes = 0;
   for (const auto& e : episodes) {
     const auto& m = e.metrics;
+    // JSON has no NaN (nlohmann writes null): a non-finite metric is a bug to report, not a value.
+    for (const double v : {m.d_min_obs.value_or(0.0), m.d_min_uav, m.d_g, m.phi_order, m.speed, m.sim_time_s})
+      if (!std::isfinite(v))
+        throw engine::NumericFault("episode seed " + std::to_string(e.seed) + ": a metric is not finite");
     list.push_back({{"seed", e.seed},
                     {"d_min_obs", m.d_min_obs ? json(*m.d_min_obs) : json(nullptr)},
                     {"d_min_uav", m.d_min_uav},
@@ -125,15 +131,19 @@ void append_trajectory(std::string& csv, const engine::Model& m, const engine::D
   }
 }
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw engine::ConfigError(path + ": cannot write file");
-    out << content;
-    if (!out.flush()) throw engine::ConfigError(path + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+void begin_result_folder(const std::string& out, const std::string& config_yaml) {
+  namespace fs = std::filesystem;
+  fs::create_directories(out);
+  fs::remove(fs::path(out) / "metrics.json");
+  fs::remove(fs::path(out) / "digest.txt");
+  engine::write_file_atomic((fs::path(out) / "config.yaml").string(), config_yaml);
+}
+
+void finish_result_folder(const std::string& out, const std::vector<EpisodeResult>& episodes,
+                          const std::string& digest) {
+  namespace fs = std::filesystem;
+  engine::write_file_atomic((fs::path(out) / "digest.txt").string(), digest + "\n");
+  engine::write_file_atomic((fs::path(out) / "metrics.json").string(), metrics_json(episodes).dump(2) + "\n");
 }
 
 }  // namespace swarmsim::experiments

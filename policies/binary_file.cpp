@@ -1,10 +1,11 @@
 #include "policies/binary_file.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 
 #include <xxhash.h>
+
+#include "engine/atomic_file.hpp"
 
 namespace swarmsim::policies::binary {
 
@@ -17,16 +18,9 @@ void put_block(std::string& out, const std::string& block) {
   out += block;
 }
 
-void write_checked(const std::string& path, std::string out, const std::string& what) {
+void write_checked(const std::string& path, std::string out) {
   put(out, std::uint64_t(XXH3_64bits(out.data(), out.size())));
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(out.data(), std::streamsize(out.size()));
-    if (!f) throw engine::ConfigError(path + ": cannot write " + what);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw engine::ConfigError(path + ": cannot move the " + what + " into place");
+  engine::write_file_atomic(path, out);
 }
 
 std::string read_magic(const std::string& path, const char (&magic)[8], const std::string& what) {

@@ -21,9 +21,9 @@ void put_floats(std::string& out, const float* v, std::size_t n);
 // A u64 length, then that many bytes.
 void put_block(std::string& out, const std::string& block);
 
-// Appends the XXH3-64 of `out` and writes it atomically (temporary file + rename); throws
-// engine::ConfigError naming `path` and `what` ("student weight file").
-void write_checked(const std::string& path, std::string out, const std::string& what);
+// Appends the XXH3-64 of `out` and writes it with engine::write_file_atomic (WriteError naming
+// `path` when it cannot).
+void write_checked(const std::string& path, std::string out);
 
 // The bytes of `path` after checking that they start with `magic` (8 bytes); throws
 // engine::ConfigError naming the file otherwise.

@@ -65,7 +65,7 @@ void save_actor(const std::string& path, const Actor& a) {
   binary::put_floats(out, a.std.data(), a.std.size());
   binary::put(out, std::uint64_t(a.params.size()));
   binary::put_floats(out, a.params.data(), a.params.size());
-  binary::write_checked(path, std::move(out), kWhat);
+  binary::write_checked(path, std::move(out));
 }
 
 Actor load_actor(const std::string& path) {

@@ -107,7 +107,7 @@ void save_weights(const std::string& path, const Weights& w) {
   put_floats(out, stats.data(), stats.size());
   put(out, std::uint64_t(w.params.size()));
   put_floats(out, w.params.data(), w.params.size());
-  binary::write_checked(path, std::move(out), kWhat);
+  binary::write_checked(path, std::move(out));
 }
 
 Weights load_weights(const std::string& path, const StudentConfig* expect) {
