@@ -49,6 +49,7 @@ std::string Reader::get_block() {
 }
 
 void Reader::get_floats(float* v, std::size_t n) {
+  if (n == 0) return;  // v may be an empty vector's null data(), which memcpy must not get
   if (n > (end - at) / sizeof(float)) need(n * sizeof(float));
   std::memcpy(v, bytes.data() + at, n * sizeof(float));
   at += n * sizeof(float);

@@ -18,6 +18,7 @@ file(REMOVE_RECURSE ${seeds})
 file(GLOB experiment_seeds ${SWARMSIM_ROOT}/experiments/street*.yaml ${SWARMSIM_ROOT}/experiments/forest*.yaml
      ${SWARMSIM_ROOT}/tests/experiments/tiny.yaml)
 file(GLOB scene_seeds ${SWARMSIM_ROOT}/scenes/*.yaml)
+file(GLOB rl_actor_seeds ${SWARMSIM_ROOT}/policies/models/rl_*.bin)
 set(sweep_seeds ${SWARMSIM_ROOT}/experiments/table1.yaml ${SWARMSIM_ROOT}/experiments/fov_study.yaml
     ${SWARMSIM_ROOT}/tests/experiments/tiny_sweep.yaml)
 foreach(t IN LISTS SWARMSIM_FUZZ_TARGETS)
