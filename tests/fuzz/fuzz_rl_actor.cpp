@@ -1,9 +1,6 @@
 // An RL actor file, as `--policy rl:FILE` reads it: the loader, then the network built from it
 // and one action (every shape the file claims must fit). The trailing checksum is recomputed
 // over the mutated bytes, so the fuzzer reaches the parser behind it.
-#include <xxhash.h>
-
-#include <cstring>
 #include <vector>
 
 #include "engine/config_io.hpp"
@@ -12,12 +9,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace swarmsim;
-  std::string bytes(reinterpret_cast<const char*>(data), size);
-  if (bytes.size() >= 8) {
-    const std::uint64_t sum = XXH3_64bits(bytes.data(), bytes.size() - 8);
-    std::memcpy(bytes.data() + bytes.size() - 8, &sum, 8);
-  }
-  const std::string file = fuzz::sandbox().write("fuzz.actor", bytes);
+  const std::string file = fuzz::sandbox().write("fuzz.actor", fuzz::with_checksum(data, size));
   try {
     const policies::ActorNetwork net(policies::load_actor(file));
     const std::vector<float> features(static_cast<std::size_t>(net.inputs()), 0.5f);

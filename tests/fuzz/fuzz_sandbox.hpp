@@ -8,11 +8,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <xxhash.h>
 
 namespace swarmsim::fuzz {
 
@@ -63,6 +66,17 @@ inline std::vector<std::string> split_nul(const std::uint8_t* data, std::size_t 
       parts.back() += char(data[i]);
   }
   return parts;
+}
+
+// The input with its last 8 bytes replaced by the XXH3-64 of the rest, as the binary files
+// (weights, RL actors) end: the fuzzer then reaches the parser behind the checksum.
+inline std::string with_checksum(const std::uint8_t* data, std::size_t size) {
+  std::string bytes(reinterpret_cast<const char*>(data), size);
+  if (bytes.size() >= 8) {
+    const std::uint64_t sum = XXH3_64bits(bytes.data(), bytes.size() - 8);
+    std::memcpy(bytes.data() + bytes.size() - 8, &sum, 8);
+  }
+  return bytes;
 }
 
 }  // namespace swarmsim::fuzz

@@ -1,9 +1,6 @@
 // A student weight file, as `--policy student:FILE` reads it: the loader, then the student built
 // from it (the network must accept every parameter the file carries). The trailing checksum is
 // recomputed over the mutated bytes, so the fuzzer reaches the parser behind it.
-#include <xxhash.h>
-
-#include <cstring>
 
 #include "engine/config_io.hpp"
 #include "policies/student.hpp"
@@ -12,12 +9,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace swarmsim;
-  std::string bytes(reinterpret_cast<const char*>(data), size);
-  if (bytes.size() >= 8) {
-    const std::uint64_t sum = XXH3_64bits(bytes.data(), bytes.size() - 8);
-    std::memcpy(bytes.data() + bytes.size() - 8, &sum, 8);
-  }
-  const std::string file = fuzz::sandbox().write("fuzz.weights", bytes);
+  const std::string file = fuzz::sandbox().write("fuzz.weights", fuzz::with_checksum(data, size));
   try {
     const policies::Weights w = policies::load_weights(file);
     policies::StudentPolicy student(w);
