@@ -339,6 +339,17 @@ class Clock:
         return True
 
 
+def add_off_policy_args(p) -> None:
+    """The replay and update settings SAC and DDPG share (off_policy_loop reads them)."""
+    p.add_argument("--buffer-size", type=int, default=200_000, help="transitions (agent-steps) kept")
+    p.add_argument("--batch-size", type=int, default=256)
+    p.add_argument("--learning-starts", type=int, default=10_000, help="agent-steps of uniform actions first")
+    p.add_argument("--updates-per-step", type=int, default=1,
+                   help="gradient steps per lockstep tick (E * N agent-steps; 256 samples per 40 new ones at E=8)")
+    p.add_argument("--gamma", type=float, default=0.99)
+    p.add_argument("--tau", type=float, default=0.005)
+
+
 def off_policy_loop(args, env: SwarmEnv, replay: Replay, obs_norm: FeatureNormalizer, progress: Progress,
                     counters: dict, rng: np.random.Generator, explore, update, checkpoint, status) -> None:
     """SAC's and DDPG's collection loop: uniform actions for the first args.learning_starts

@@ -30,13 +30,7 @@ LOG_STD_MIN, LOG_STD_MAX = -5.0, 2.0
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     common.add_common_args(p)
-    p.add_argument("--buffer-size", type=int, default=200_000, help="transitions (agent-steps) kept")
-    p.add_argument("--batch-size", type=int, default=256)
-    p.add_argument("--learning-starts", type=int, default=10_000, help="agent-steps of uniform actions first")
-    p.add_argument("--updates-per-step", type=int, default=1,
-                   help="gradient steps per lockstep tick (E * N agent-steps; 256 samples per 40 new ones at E=8)")
-    p.add_argument("--gamma", type=float, default=0.99)
-    p.add_argument("--tau", type=float, default=0.005)
+    common.add_off_policy_args(p)
     p.add_argument("--policy-lr", type=float, default=3e-4)
     p.add_argument("--q-lr", type=float, default=1e-3)
     p.add_argument("--policy-frequency", type=int, default=2)
