@@ -71,6 +71,14 @@ RunEstimate estimate_run(const Experiment& e) {
   return r;
 }
 
+RunEstimate estimate_envs(const Experiment& e, int envs) {
+  RunEstimate r;
+  r.bytes = envs * episode_bytes(e);
+  r.bytes_what = "frames and state of " + std::to_string(e.scene.starts.size()) + " drones x " + std::to_string(envs) +
+                 " environments";
+  return r;
+}
+
 RunEstimate estimate_train(const Experiment& e, const dagger::DaggerConfig& dc) {
   const double n = double(e.scene.starts.size()), ticks = ticks_of(e);
   const double episodes = dc.initial_episodes + double(dc.iterations) * dc.episodes;

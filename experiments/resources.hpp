@@ -21,6 +21,9 @@ struct RunEstimate {
 // Memory of the parallel episodes' frames and state plus the trajectories kept in memory, and the
 // wall time of the integrator alone (the cheapest stage) for every agent-step.
 RunEstimate estimate_run(const Experiment& e);
+// The frames and state of `envs` episodes stepped together (Python's VecEnv): memory only, since
+// a learner decides how long it steps them.
+RunEstimate estimate_envs(const Experiment& e, int envs);
 // A DAgger run: its collection episodes, and the aggregate dataset held for training.
 RunEstimate estimate_train(const Experiment& e, const dagger::DaggerConfig& dc);
 

@@ -10,6 +10,7 @@
 #include "engine/reward.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/policy_factory.hpp"
+#include "experiments/resources.hpp"
 #include "experiments/results.hpp"
 #include "experiments/runner.hpp"
 #include "policies/rl_actor.hpp"
@@ -250,9 +251,10 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "evaluate_native",
       [](experiments::Experiment e, policies::Policy& policy, const std::string& label, int episodes,
-         const std::string& out) {
+         const std::string& out, bool yes) {
         if (episodes < 1) throw engine::ConfigError("episodes: must be >= 1");
         e.episodes = episodes;
+        experiments::check_resources(experiments::estimate_run(e), yes);
         experiments::RunOptions opt;
         opt.progress = false;
         std::vector<experiments::EpisodeResult> results;
@@ -263,5 +265,5 @@ PYBIND11_MODULE(_core, m) {
         }
         return python::write_results(e, label, results, out);
       },
-      "experiment"_a, "policy"_a, "label"_a, "episodes"_a, "out"_a);
+      "experiment"_a, "policy"_a, "label"_a, "episodes"_a, "out"_a, "yes"_a = false);
 }

@@ -10,6 +10,7 @@
 #include "engine/rollout.hpp"
 #include "engine/step.hpp"
 #include "engine/timers.hpp"
+#include "experiments/resources.hpp"
 #include "experiments/runner.hpp"
 
 namespace swarmsim::python {
@@ -37,6 +38,7 @@ VecEnv::VecEnv(const experiments::Experiment& e, int num_envs, std::uint64_t see
     : e_(e), reads_(kObservations, false), seed_(seed) {
   if (num_envs < 1 || num_envs > 4096) throw engine::ConfigError("num_envs: must be in [1, 4096]");
   if (threads < 0) throw engine::ConfigError("threads: must be >= 0 (0: the OpenMP default)");
+  experiments::check_resources(experiments::estimate_envs(e, num_envs), true);
   if (threads > 0) omp_set_num_threads(threads);
   for (const auto& name : observations) reads_[static_cast<int>(observation_named(name))] = true;
   if (!features.empty()) {

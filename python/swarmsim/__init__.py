@@ -116,18 +116,20 @@ class VecEnv:
 
 
 def evaluate(experiment: Experiment, policy, episodes: int = 20, out: str | None = None, num_envs: int = 8,
-             observations=("detections", "depth", "imu", "direction")):
+             observations=("detections", "depth", "imu", "direction"), yes: bool = False):
     """Runs `episodes` episodes (seeds experiment.seed + k) and writes config.yaml, metrics.json
     and digest.txt into `out` as the CLI does. `policy` is a spec string, a Policy, or a Python
     callable obs -> actions (num_envs, agents, 3), recorded in config.yaml as "python:NAME" (such a
-    folder is for `swarmsim collect`; the CLI cannot rerun it). Returns the metrics.json content."""
+    folder is for `swarmsim collect`; the CLI cannot rerun it). Returns the metrics.json content.
+    Like the CLI, refuses a run whose memory exceeds the machine's, and one of more than a week
+    unless `yes`."""
     if out is None:
         raise ValueError("evaluate: out is required (the folder metrics.json goes to)")
     label = policy if isinstance(policy, str) else getattr(policy, "name", None)
     if isinstance(policy, str):
         policy = _core.policy(policy, experiment)
     if isinstance(policy, Policy):
-        return _core.evaluate_native(experiment, policy, label, int(episodes), str(out))
+        return _core.evaluate_native(experiment, policy, label, int(episodes), str(out), bool(yes))
     if not callable(policy):
         raise ValueError("evaluate: policy must be a spec string, a swarmsim.Policy or a callable obs -> actions")
     env = VecEnv(experiment, num_envs=min(num_envs, episodes), seed=experiment.seed, observations=observations)

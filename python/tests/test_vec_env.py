@@ -175,3 +175,13 @@ def test_a_nan_action_raises_naming_the_episode_agent_and_tick():
     actions[1, 3, 0] = np.nan
     with pytest.raises(RuntimeError, match=r"episode seed 6, agent 3, tick 1 .*non-finite velocity"):
         env.step(actions)
+
+
+def test_absurd_requests_are_refused_up_front_as_the_cli_refuses_them(tmp_path):
+    huge = swarmsim.Experiment(STREET, overrides={"sensors.gray.width": 4096, "sensors.gray.height": 4096})
+    with pytest.raises(ValueError, match=r"this needs \d+ GiB of memory .*4096 environments.*the machine has"):
+        swarmsim.VecEnv(huge, num_envs=4096, observations=["gray"])
+    with pytest.raises(ValueError, match=r"at least \d+ days.*yes"):
+        long = swarmsim.Experiment(STREET, overrides={"sim.t_max": 1e5, "trajectories": False})
+        swarmsim.evaluate(long, "goal", episodes=100000, out=str(tmp_path / "years"))
+    assert not (tmp_path / "years").exists()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The documented fuzz campaign (tests/fuzz/README.md): every target SECONDS of one core, one after
-# another, niced; the corpus grows in WORK/<target>/. A finding (crash-*, leak-*, timeout-*, oom-*
-# in WORK/<target>-findings/) ends a libFuzzer run, so the target is restarted until its time is used up.
+# another, niced (FUZZ_NICE, default 10; 0 where other runs would starve it); the corpus grows in
+# WORK/<target>/. A finding (crash-*, leak-*, timeout-*, oom-* in WORK/<target>-findings/) ends a
+# libFuzzer run, so the target is restarted until its time is used up.
 # Usage: campaign.sh FUZZ_BUILD [SECONDS] [WORK] [TARGET...]
 set -uo pipefail
 build=$1 seconds=${2:-600} work=${3:-/tmp/fuzz}
@@ -20,7 +21,7 @@ for t in $targets; do
   end=$((SECONDS + seconds)) execs=0 runs=0
   while [ $SECONDS -lt $end ]; do
     runs=$((runs + 1))
-    nice -n 10 "$build/tests/fuzz/fuzz_$t" -max_total_time=$((end - SECONDS)) -timeout=20 -rss_limit_mb=2048 \
+    nice -n "${FUZZ_NICE:-10}" "$build/tests/fuzz/fuzz_$t" -max_total_time=$((end - SECONDS)) -timeout=20 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$work/$t-findings/" "${dict[@]}" \
       "$work/$t" "$build/tests/fuzz/seeds/$t" "$here/corpus/$t" > "$work/$t.$runs.log" 2>&1
     # The final stats, or after a finding the last progress line "#N ...".
