@@ -34,7 +34,7 @@ class MpiSession {
   int size() const { return size_; }
   void barrier() const;  // waits for every rank (no-op for one process)
  private:
-  bool active_ = false;
+  [[maybe_unused]] bool active_ = false;  // this process called MPI_Init (read only with SWARMSIM_WITH_MPI)
   int rank_ = 0;
   int size_ = 1;
 };
