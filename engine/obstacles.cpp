@@ -72,6 +72,8 @@ ObstacleIndex::ObstacleIndex(const Scene& scene, double cell) : cell_(cell) {
     x0 = std::min(x0, ax), y0 = std::min(y0, ay), x1 = std::max(x1, bx), y1 = std::max(y1, by);
   }
   x0_ = x0, y0_ = y0;
+  // Coarser cells for a vast scene keep the grid's memory bounded; queries stay exact.
+  cell_ = std::max(cell_, std::max(x1 - x0, y1 - y0) / kMaxCellsPerAxis);
   nx_ = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell_)));
   cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
@@ -84,11 +86,12 @@ ObstacleIndex::ObstacleIndex(const Scene& scene, double cell) : cell_(cell) {
 
 template <class F>
 void ObstacleIndex::for_cells(double ax, double ay, double bx, double by, F&& f) const {
-  auto clampi = [](int v, int hi) { return std::clamp(v, 0, hi - 1); };
-  const int i0 = clampi(static_cast<int>(std::floor((ax - x0_) / cell_)), nx_);
-  const int i1 = clampi(static_cast<int>(std::floor((bx - x0_) / cell_)), nx_);
-  const int j0 = clampi(static_cast<int>(std::floor((ay - y0_) / cell_)), ny_);
-  const int j1 = clampi(static_cast<int>(std::floor((by - y0_) / cell_)), ny_);
+  // Clamped before the cast: a point far outside the grid must not overflow an int.
+  auto cell_of = [&](double v, double v0, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - v0) / cell_), 0.0, double(n - 1)));
+  };
+  const int i0 = cell_of(ax, x0_, nx_), i1 = cell_of(bx, x0_, nx_);
+  const int j0 = cell_of(ay, y0_, ny_), j1 = cell_of(by, y0_, ny_);
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
       f(static_cast<std::size_t>(j) * nx_ + i);

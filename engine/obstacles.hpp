@@ -35,7 +35,9 @@ class ObstacleIndex {
   template <class F>
   void for_cells(double x0, double y0, double x1, double y1, F&& f) const;
 
-  double cell_ = 4.0;
+  static constexpr double kMaxCellsPerAxis = 1024;
+
+  double cell_ = 4.0;  // m, grown for scenes wider than kMaxCellsPerAxis cells
   double x0_ = 0, y0_ = 0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> cells_;  // obstacle ids: cylinder i -> i, box j -> ncyl + j

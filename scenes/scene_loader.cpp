@@ -1,5 +1,7 @@
 #include "scenes/scene_loader.hpp"
 
+#include <cmath>
+
 #include "engine/config_io.hpp"
 #include "scenes/random_forest.hpp"
 
@@ -7,8 +9,26 @@ namespace swarmsim::scenes {
 
 using engine::ConfigError;
 
+namespace {
+// Farther out a coordinate is a typo, and the renderer's single-precision rays lose centimetres.
+constexpr double kWorldExtent = 1e5;  // m
+}  // namespace
+
 void validate_scene(const engine::Scene& s, const std::string& file) {
   auto fail = [&](const std::string& what) { throw ConfigError(file + ": " + what); };
+  auto coordinates = [&](const std::string& key, std::initializer_list<double> values) {
+    for (const double v : values)
+      if (!(std::abs(v) <= kWorldExtent)) fail("key '" + key + "': coordinates must be finite and within 100 km of the origin");
+  };
+  const auto at = [](const char* key, std::size_t i) { return std::string(key) + "[" + std::to_string(i) + "]"; };
+  for (std::size_t i = 0; i < s.cylinders.size(); ++i) coordinates(at("cylinders", i), {s.cylinders[i].x, s.cylinders[i].y});
+  for (std::size_t i = 0; i < s.boxes.size(); ++i) {
+    const auto& b = s.boxes[i];
+    coordinates(at("boxes", i), {b.min[0], b.min[1], b.min[2], b.max[0], b.max[1], b.max[2]});
+  }
+  for (std::size_t i = 0; i < s.starts.size(); ++i) coordinates(at("starts", i), {s.starts[i][0], s.starts[i][1], s.starts[i][2]});
+  for (std::size_t i = 0; i < s.waypoints.size(); ++i)
+    coordinates(at("waypoints", i), {s.waypoints[i][0], s.waypoints[i][1], s.waypoints[i][2]});
   if (s.starts.empty()) fail("key 'starts': at least one start position is needed");
   if (s.waypoints.empty()) fail("key 'waypoints': at least one migration point is needed");
   for (std::size_t i = 0; i < s.boxes.size(); ++i)
@@ -17,6 +37,8 @@ void validate_scene(const engine::Scene& s, const std::string& file) {
         fail("key 'boxes[" + std::to_string(i) + "]': min must be below max on every axis");
   const auto& f = s.random_forest;
   if (f.enabled) {
+    coordinates("random_forest.region_min", {f.region_min[0], f.region_min[1]});
+    coordinates("random_forest.region_max", {f.region_max[0], f.region_max[1]});
     if (f.radius_min > f.radius_max) fail("key 'random_forest.radius_min': exceeds radius_max");
     if (f.region_min[0] >= f.region_max[0] || f.region_min[1] >= f.region_max[1])
       fail("key 'random_forest.region_min': must be below region_max in x and y");

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "engine/obstacles.hpp"
 
@@ -41,6 +42,22 @@ TEST(Obstacles, IndexAgreesWithBruteForce) {
     ASSERT_EQ(static_cast<int>(near.size()), expected);
     for (std::size_t i = 1; i < near.size(); ++i) ASSERT_LE(near[i - 1].distance, near[i].distance);
   }
+}
+
+// A scene 200 km wide gets a coarser grid, not 2.5e9 cells, and far queries stay exact.
+TEST(Obstacles, AVastSceneKeepsExactDistancesOnABoundedGrid) {
+  Scene s;
+  s.cylinders.push_back({-1e5, 0.0, 1.0, 10.0, 1});
+  s.cylinders.push_back({1e5, 3.0, 1.0, 10.0, 1});
+  const ObstacleIndex index(s);
+  EXPECT_DOUBLE_EQ(index.distance(s, Vec3(-1e5 + 5, 0, 2)), 4.0);
+  EXPECT_DOUBLE_EQ(index.distance(s, Vec3(1e5, 3 + 2.5, 2)), 1.5);
+  EXPECT_DOUBLE_EQ(index.distance(s, Vec3(1e5 + 1000, 3, 2)), 999.0);
+  EXPECT_EQ(index.distance(s, Vec3(1e30, 3, 2)), std::numeric_limits<double>::infinity());  // past its reach
+  std::vector<ObstacleRef> near;
+  index.near(s, Vec3(1e5 + 1.5, 3, 2), 1.0, near);
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_EQ(near[0].index, 1);
 }
 
 TEST(Obstacles, SegmentsAreBlockedOnlyThroughObstacles) {

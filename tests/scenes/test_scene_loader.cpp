@@ -72,6 +72,23 @@ TEST(SceneLoader, BadScenesAreRejectedWithFileAndKey) {
   EXPECT_NE(error_of(ok + "acceptance_radius: wide\n").find("bad.yaml:3"), std::string::npos);
 }
 
+// Found by tests/fuzz/fuzz_scene (corpus/scene/cylinder_at_1e88_m): the obstacle grid's cell index
+// overflowed an int (UB), and a scene spanning kilometres would have allocated billions of cells.
+TEST(SceneLoader, CoordinatesBeyondAHundredKilometresAreRejected) {
+  const std::string ok = "starts: [[0, 0, 1]]\nwaypoints: [[0, 5, 1]]\n";
+  EXPECT_EQ(error_of(ok + "cylinders: [{x: 99999, y: -99999}]\n"), "");
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {ok + "cylinders: [{x: 3e88, y: 0}]\n", "cylinders[0]"},
+           {ok + "boxes: [{min: [0, 0, 0], max: [1, 1, 1e6]}]\n", "boxes[0]"},
+           {"starts: [[0, 0, 1], [2e5, 0, 1]]\nwaypoints: [[0, 5, 1]]\n", "starts[1]"},
+           {"starts: [[0, 0, 1]]\nwaypoints: [[0, -1e6, 1]]\n", "waypoints[0]"},
+           {ok + "random_forest: {enabled: true, region_max: [1e9, 10, 0]}\n", "random_forest.region_max"}})
+    EXPECT_NE(error_of(text).find("key '" + key + "': coordinates must be finite and within 100 km"), std::string::npos)
+        << text << ": " << error_of(text);
+  // Non-finite numbers never reach the check: the reader refuses them first, naming the key.
+  EXPECT_NE(error_of(ok + "cylinders: [{x: 0, y: .nan}]\n").find("key 'cylinders[0].y'"), std::string::npos);
+}
+
 TEST(RandomForest, IsDeterministicRespectsGapsAndClearings) {
   engine::RandomForest p;
   p.enabled = true;
