@@ -1,6 +1,7 @@
 #include "experiments/sweep.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <filesystem>
 #include <map>
 #include <regex>
@@ -84,13 +85,22 @@ std::vector<std::int64_t> parse_range(const std::string& text, const std::string
     throw ConfigError(where + ": '" + text + "' is not range(a,b) or range(a,b,step) with integers" +
                       (split ? " (inside {...} quote it: 'range(a,b)')" : ""));
   }
-  const std::int64_t a = std::stoll(m[1]), b = std::stoll(m[2]);
-  const std::int64_t step = m[3].matched ? std::stoll(m[3]) : 1;
+  const auto integer = [&](const std::string& digits) {
+    std::int64_t v = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (ec != std::errc() || end != digits.data() + digits.size())
+      throw ConfigError(where + ": '" + text + "': " + digits + " does not fit a 64-bit integer");
+    return v;
+  };
+  const std::int64_t a = integer(m[1]), b = integer(m[2]);
+  const std::int64_t step = m[3].matched ? integer(m[3]) : 1;
   if (step <= 0) throw ConfigError(where + ": '" + text + "': step must be positive");
   if (b <= a) throw ConfigError(where + ": '" + text + "' is empty (needs a < b)");
-  if ((b - a) / step > 1000000) throw ConfigError(where + ": '" + text + "' has over a million values");
+  // Unsigned: b - a can exceed the int64 range, never the uint64 one.
+  const std::uint64_t span = std::uint64_t(b) - std::uint64_t(a), count = (span - 1) / std::uint64_t(step) + 1;
+  if (count > 1000000) throw ConfigError(where + ": '" + text + "' has over a million values");
   std::vector<std::int64_t> out;
-  for (std::int64_t v = a; v < b; v += step) out.push_back(v);
+  for (std::uint64_t k = 0; k < count; ++k) out.push_back(std::int64_t(std::uint64_t(a) + k * std::uint64_t(step)));
   return out;
 }
 

@@ -52,6 +52,13 @@ TEST(Sweep, RangeIsHalfOpenWithOptionalStep) {
   EXPECT_EQ(parse_range("range(-2,0)", "k"), (std::vector<std::int64_t>{-2, -1}));
   for (const char* bad : {"range(5,2)", "range(3,3)", "range(a,b)", "range(0,3,0)", "range(0.5,3)", "range(0)"})
     EXPECT_THROW(parse_range(bad, "k"), ConfigError) << bad;
+  // Found by tests/fuzz/fuzz_sweep (corpus/sweep/range_past_int64): std::stoll's out_of_range escaped.
+  EXPECT_THROW(parse_range("range(2,88888888888888888888,2)", "k"), ConfigError);
+  EXPECT_EQ(parse_range("range(-9000000000000000000,9000000000000000000,9000000000000000000)", "k"),
+            (std::vector<std::int64_t>{-9000000000000000000, 0}))
+      << "b - a overflows int64";
+  EXPECT_EQ(parse_range("range(9223372036854775805,9223372036854775807,3)", "k"),
+            (std::vector<std::int64_t>{9223372036854775805}));
 
   const auto dir = test_dir();
   tiny_experiment(dir);
