@@ -28,6 +28,13 @@ struct Range {
   double hi = std::numeric_limits<double>::infinity();
 };
 
+// A number a scene distribution draws per episode: `0.5` (fixed) or `[0.4, 0.8]` (uniform
+// between), read and written in those two spellings; min above max is an error.
+struct Interval {
+  double lo = 0, hi = 0;
+  double at(double u) const { return lo + (hi - lo) * u; }  // u in [0, 1): lo exactly when fixed
+};
+
 // A choice field is an enum with its YAML spellings, in enumerator order, declared beside it as
 //   enum class Loss { kL1, kL2 };
 //   constexpr std::array<const char*, 2> enum_names(Loss) { return {"l1", "l2"}; }
@@ -107,6 +114,8 @@ class YamlReader {
         read_value(node[i], path + "[" + std::to_string(i) + "]", item, range);
         value.push_back(std::move(item));
       }
+    } else if constexpr (std::is_same_v<T, Interval>) {
+      read_interval(node, path, value, range);
     } else if constexpr (NamedEnum<T>) {
       std::string name;
       read_scalar(node, path, name, range);
@@ -131,6 +140,7 @@ class YamlReader {
   void read_scalar(const YAML::Node& node, const std::string& path, std::uint64_t& v, Range r);
   void read_scalar(const YAML::Node& node, const std::string& path, bool& v, Range r);
   void read_scalar(const YAML::Node& node, const std::string& path, std::string& v, Range r);
+  void read_interval(const YAML::Node& node, const std::string& path, Interval& v, Range r);
   template <NamedEnum E>
   void read_enum(const YAML::Node& node, const std::string& path, const std::string& name, E& value) {
     if (const auto e = enum_from_name<E>(name)) {
@@ -174,6 +184,9 @@ class YamlWriter {
       out_ << (scalar ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
       for (const auto& item : value) write_value(item);
       out_ << YAML::EndSeq;
+    } else if constexpr (std::is_same_v<T, Interval>) {
+      if (value.lo == value.hi) write_value(value.lo);
+      else out_ << YAML::Flow << YAML::BeginSeq << YAML::Precision(17) << value.lo << value.hi << YAML::EndSeq;
     } else if constexpr (NamedEnum<T>) {
       out_ << name_of(value);
     } else if constexpr (std::is_same_v<T, double>) {

@@ -17,6 +17,7 @@ enum class Stream : std::uint32_t {
   kDropout = 5,    // network dropout during training
   kShuffle = 6,    // minibatch order
   kScene = 7,      // random forest generator
+  kSceneDraw = 20,  // seeds of the scene generators drawn per episode (Scene::per_episode)
   kMirror = 8,     // which training chunks are mirrored (student.train.mirror)
   kGlance = 9,     // phase of each agent's yaw glances (los.glance_deg)
   kUser = 100,     // first stream free for later stages

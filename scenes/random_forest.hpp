@@ -8,6 +8,8 @@
 
 namespace swarmsim::scenes {
 
+// The trees of the forest `params` describes: its density and gap drawn from their intervals,
+// then trunks thrown until the density is met (or 50 throws a tree have failed).
 std::vector<engine::Cylinder> generate_forest(const engine::RandomForest& params);
 
 }  // namespace swarmsim::scenes

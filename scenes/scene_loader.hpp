@@ -9,7 +9,8 @@
 
 namespace swarmsim::scenes {
 
-// Loads, validates and expands (random forest) a scene file; ConfigError on bad input.
+// Loads, validates and expands (random forest, random street) a scene file; a per_episode scene
+// stays a distribution for scenes::draw_scene. ConfigError on bad input.
 engine::Scene load_scene(const std::string& file);
 // The same for a scene given inline (`file` only names it in messages).
 engine::Scene read_scene(const YAML::Node& node, const std::string& file);

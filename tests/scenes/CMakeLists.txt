@@ -1,1 +1,1 @@
-swarmsim_test(test_scenes SOURCES test_scene_loader.cpp LIBS swarmsim_scenes)
+swarmsim_test(test_scenes SOURCES test_scene_loader.cpp test_scene_draw.cpp test_random_street.cpp LIBS swarmsim_scenes)

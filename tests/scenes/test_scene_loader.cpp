@@ -86,7 +86,7 @@ TEST(RandomForest, IsDeterministicRespectsGapsAndClearings) {
     EXPECT_LE(a[i].radius, p.radius_max);
     EXPECT_GE(std::hypot(a[i].x - 20.0, a[i].y), 6.0 + a[i].radius);
     for (std::size_t j = i + 1; j < a.size(); ++j)
-      EXPECT_GE(std::hypot(a[i].x - a[j].x, a[i].y - a[j].y), a[i].radius + a[j].radius + p.min_gap);
+      EXPECT_GE(std::hypot(a[i].x - a[j].x, a[i].y - a[j].y), a[i].radius + a[j].radius + p.min_gap.lo);
   }
   p.seed = 10;
   EXPECT_NE(generate_forest(p).front().x, a.front().x);
