@@ -74,5 +74,36 @@ TEST(ConfigIo, MissingFileAndSyntaxErrorsAreConfigErrors) {
   EXPECT_THROW(load_yaml_file("/nonexistent/file.yaml"), ConfigError);
 }
 
+// A field a scene distribution draws from: one number or [min, max], written back the same way.
+struct Drawn {
+  Interval gap{3, 3};
+  template <class V>
+  void visit(V& v) { v("gap", gap, Range{0, 10}); }
+};
+
+TEST(ConfigIo, IntervalsReadAsANumberOrARangeAndRoundTrip) {
+  auto read = [](const std::string& text) { return read_config<Drawn>(YAML::Load(text), "drawn.yaml"); };
+  EXPECT_EQ(read("gap: 2.5\n").gap.lo, 2.5);
+  EXPECT_EQ(read("gap: 2.5\n").gap.hi, 2.5);
+  const Drawn r = read("gap: [1.5, 4]\n");
+  EXPECT_EQ(r.gap.lo, 1.5);
+  EXPECT_EQ(r.gap.hi, 4.0);
+  EXPECT_EQ(r.gap.at(0.5), 2.75);
+  EXPECT_EQ(write_config(r), "gap: [1.5, 4]\n");
+  EXPECT_EQ(write_config(read("gap: 2.5\n")), "gap: 2.5\n");
+  EXPECT_EQ(read(write_config(r)).gap.hi, 4.0);
+  auto error = [&](const std::string& text) {
+    try {
+      read(text);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("gap: [4, 1.5]\n"), "drawn.yaml:1: key 'gap': min 4 exceeds max 1.5");
+  EXPECT_NE(error("gap: [1, 11]\n").find("key 'gap[1]': value 11 is out of range [0, 10]"), std::string::npos);
+  EXPECT_NE(error("gap: {lo: 1}\n").find("expected a number or a range [min, max]"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace swarmsim::engine
