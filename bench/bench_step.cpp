@@ -74,7 +74,7 @@ void idle_estimate(benchmark::State& state, double agent_steps, double sim_s, do
 }
 
 void set_label(benchmark::State& state, const StepBench& b) {
-  state.SetLabel(engine::render_isa(*b.model().render));
+  state.SetLabel(engine::render_isa(*b.model().world->render));
 }
 
 // Full step through StepBench's timed tick: agent-steps/s, real-time factor, stage shares

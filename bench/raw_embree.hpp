@@ -34,8 +34,8 @@ struct RawScene {
   // curves: trunks as native round linear curves instead of the engine's triangles.
   RawScene(const engine::Model& m, const engine::Data& d, RawDrones mode = RawDrones::kFlat,
            bool curves = false) {
-    const std::string isa = engine::render_isa(*m.render);
-    packet = engine::render_packet_width(*m.render);
+    const std::string isa = engine::render_isa(*m.world->render);
+    packet = engine::render_packet_width(*m.world->render);
     const std::string cfg = "isa=" + isa + ",frequency_level=" +
                             (isa == "avx512" ? "simd512" : isa == "avx2" ? "simd256" : "simd128") +
                             ",threads=1";

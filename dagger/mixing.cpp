@@ -17,12 +17,13 @@ bool predicts_collision(const MixConfig& mix, const engine::Model& m, const engi
   const double dt = m.cfg.sim.dt_control;
   const double r = m.cfg.quad.r_body;
   const int steps = static_cast<int>(std::ceil(mix.horizon / dt - 1e-9));
+  const engine::World& w = *d.world;
   engine::Vec3 p = d.pos[i], v = d.vel[i];
   for (int k = 1; k <= steps; ++k) {
     v = engine::limit_command(m.cfg.limits, command, v, dt);
     p += v * dt;
-    if (m.scene.ground && p.z() < r + mix.margin) return true;
-    if (m.obstacles.distance(m.scene, p, r + mix.margin) < r + mix.margin) return true;
+    if (w.scene.ground && p.z() < r + mix.margin) return true;
+    if (w.obstacles.distance(w.scene, p, r + mix.margin) < r + mix.margin) return true;
     const double t = k * dt;
     for (int j = 0; j < d.n; ++j) {
       if (j == i || d.crashed[j]) continue;

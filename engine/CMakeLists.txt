@@ -15,6 +15,7 @@ add_library(swarmsim_engine
   rollout.cpp
   step.cpp
   timers.cpp
+  world.cpp
 )
 target_include_directories(swarmsim_engine PUBLIC ${SWARMSIM_ROOT})
 target_link_libraries(swarmsim_engine

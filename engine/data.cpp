@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
@@ -22,7 +24,7 @@ ObservedSizes observed_sizes(const Model& m) {
   return z;
 }
 
-Data::Data(const Model& m, const Observed* into) : n(m.n_agents) {
+Data::Data(const Model& m, const Observed* into) : n(m.n_agents), world(m.world) {
   const auto un = static_cast<std::size_t>(n);
   pos.resize(un), vel.resize(un), acc.resize(un), att.resize(un), rate.resize(un);
   thrust.resize(un), heading.resize(un), waypoint.resize(un), crashed.resize(un);
@@ -65,16 +67,28 @@ void reset(const Model& m, Data& d, std::uint64_t seed) {
   d.metrics = MetricSums{};
   d.policy_failures = 0;
   d.digest.reset();
+  if (m.draw) {
+    Scene drawn = m.draw(seed);
+    if (static_cast<int>(drawn.starts.size()) != d.n)
+      throw ConfigError("scene '" + m.scene.name + "': the scene drawn for seed " + std::to_string(seed) + " has " +
+                        std::to_string(drawn.starts.size()) + " drones, the model " + std::to_string(d.n));
+    const std::string text = write_config(drawn);  // the digest covers the whole drawn scene
+    d.digest.update(text.data(), text.size());
+    d.world = build_world(m.cfg, std::move(drawn), m.render_frames);
+  } else {
+    d.world = m.world;
+  }
+  const Scene& scene = d.world->scene;
   std::fill(d.seen_step.begin(), d.seen_step.end(), kNeverSeen);
   const double jitter = m.cfg.sim.start_jitter;
   for (int i = 0; i < d.n; ++i) {
     const RngKey key{seed, static_cast<std::uint64_t>(i), 0, Stream::kStart};
     QuadState s;
-    s.p = to_vec(m.scene.starts[i]);
+    s.p = to_vec(scene.starts[i]);
     s.p.x() += jitter * (2 * uniform(key, 0) - 1);
     s.p.y() += jitter * (2 * uniform(key, 1) - 1);
     s.thrust = m.cfg.quad.mass * kGravity;
-    const Vec3 to_goal = to_vec(m.scene.waypoints.front()) - s.p;
+    const Vec3 to_goal = to_vec(scene.waypoints.front()) - s.p;
     const double yaw = std::atan2(to_goal.y(), to_goal.x());
     s.q = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())).normalized();
     d.pos[i] = s.p, d.vel[i] = s.v, d.att[i] = s.q, d.rate[i] = s.w, d.thrust[i] = s.thrust;

@@ -69,6 +69,7 @@ struct Data {
   double t = 0;                // s, simulated time
   bool done = false;           // finished, crashed (with stop_on_crash) or timed out
   bool success = false;        // every agent passed every waypoint, nobody crashed, in time
+  std::shared_ptr<const World> world;  // what this episode flies through: m.world, or its own draw
 
   // Agent state, one entry per agent (world frame unless noted). These arrays are the state:
   // advance() integrates them in place (the integrators below keep nothing between ticks).
@@ -152,8 +153,9 @@ inline std::span<float> imu_of(Data& d, int i) {
   return {d.imu.data() + std::size_t(i) * kImuSize, std::size_t(kImuSize)};
 }
 
-// Allocates and resets an episode: start positions (+ jitter keyed by seed), hover thrust,
-// heading towards the first migration point.
+// Allocates and resets an episode: its world (m.world, or with m.draw the scene drawn for seed,
+// folded into the digest), start positions (+ jitter keyed by seed), hover thrust, heading
+// towards the first migration point.
 Data make_data(const Model& m, std::uint64_t seed);
 void reset(const Model& m, Data& d, std::uint64_t seed);
 

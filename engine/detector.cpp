@@ -177,7 +177,7 @@ void detect_agent(const Model& m, Data& d, int i) {
   const auto& s = m.cfg.sensors;
   const int width = s.gray.width, height = s.gray.height, k_max = s.max_detections;
   const std::vector<PixelBox> comps = find_components(gray_of(m, std::as_const(d), i).data(), width, height,
-                                                      render_drone_gray(*m.render), s.min_box_pixels,
+                                                      render_drone_gray(*d.world->render), s.min_box_pixels,
                                                       s.gray.wraps());
   const std::span<float> out = detection_slots(m, d, i);
   std::fill(out.begin(), out.end(), 0.0f);

@@ -10,14 +10,15 @@ namespace swarmsim::engine {
 
 void accumulate_metrics(const Model& m, Data& d) {
   auto& s = d.metrics;
+  const World& w = *d.world;
   double group = 0, order = 0, speed = 0;
   int with_neighbours = 0, flying = 0;
   for (int i = 0; i < d.n; ++i) {
     if (d.crashed[i]) continue;
     ++flying;
     speed += d.vel[i].norm();
-    if (m.scene.obstacle_metric && !m.obstacles.empty())
-      s.d_min_obs = std::min(s.d_min_obs, m.obstacles.distance(m.scene, d.pos[i], s.d_min_obs));
+    if (w.scene.obstacle_metric && !w.obstacles.empty())
+      s.d_min_obs = std::min(s.d_min_obs, w.obstacles.distance(w.scene, d.pos[i], s.d_min_obs));
     for (int j = i + 1; j < d.n; ++j)
       if (!d.crashed[j]) s.d_min_uav = std::min(s.d_min_uav, (d.pos[j] - d.pos[i]).norm());
     const std::span<const int> nb = fov_neighbours(d, i);
@@ -44,7 +45,7 @@ void accumulate_metrics(const Model& m, Data& d) {
 EpisodeMetrics episode_metrics(const Model& m, const Data& d) {
   const auto& s = d.metrics;
   EpisodeMetrics e;
-  if (m.scene.obstacle_metric && !m.obstacles.empty()) e.d_min_obs = s.d_min_obs;
+  if (d.world->scene.obstacle_metric && !d.world->obstacles.empty()) e.d_min_obs = s.d_min_obs;
   e.d_min_uav = d.n > 1 ? s.d_min_uav : 0.0;
   e.d_g = s.group_ticks ? s.group_sum / s.group_ticks : 0.0;
   e.phi_order = s.group_ticks ? s.order_sum / s.group_ticks : 0.0;

@@ -4,13 +4,12 @@
 #include <string>
 #include <utility>
 
-#include "engine/render.hpp"
-
 namespace swarmsim::engine {
 
-Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_frames, bool gray_read) {
+Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_frames, bool gray_read,
+              SceneDraw draw) {
   if (scene.starts.empty()) throw ConfigError("scene '" + scene.name + "': no start positions");
-  if (scene.waypoints.empty()) throw ConfigError("scene '" + scene.name + "': no waypoints");
+  if (scene.waypoints.empty() && !draw) throw ConfigError("scene '" + scene.name + "': no waypoints");
   if (cfg.quad.thrust_max <= cfg.quad.mass * kGravity)
     throw ConfigError("quad.thrust_max must exceed mass * g (the drone could not hover)");
   for (const auto& [name, cam] : {std::pair{"gray", &cfg.sensors.gray}, std::pair{"depth", &cfg.sensors.depth}})
@@ -23,7 +22,7 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
   Model m;
   m.cfg = cfg;
   m.scene = scene;
-  m.obstacles = ObstacleIndex(m.scene);
+  m.draw = std::move(draw);
   m.n_agents = static_cast<int>(scene.starts.size());
   m.dt_inner = cfg.sim.dt_control / cfg.sim.inner_steps;
   m.cos_half_fov = std::cos(0.5 * cfg.fov.omega_deg * M_PI / 180.0);
@@ -31,7 +30,7 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
   const auto& mode = cfg.sensors.render;
   m.render_frames = mode == RenderMode::kAlways || (mode == RenderMode::kAuto && policy_reads_frames);
   m.gray_drones_only = m.render_frames && !gray_read && cfg.sensors.gray_frame == GrayFrame::kAuto;
-  if (m.render_frames) m.render = build_render_world(cfg, m.scene);
+  m.world = build_world(cfg, m.scene, m.render_frames);
   return m;
 }
 

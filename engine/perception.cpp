@@ -6,8 +6,8 @@
 namespace swarmsim::engine {
 
 const Triple& current_waypoint(const Model& m, const Data& d, int i) {
-  const int last = static_cast<int>(m.scene.waypoints.size()) - 1;
-  return m.scene.waypoints[std::min(d.waypoint[i], last)];
+  const auto& points = d.world->scene.waypoints;
+  return points[std::min(d.waypoint[i], static_cast<int>(points.size()) - 1)];
 }
 
 bool in_fov(const Model& m, const Data& d, int i, int j) {
@@ -17,7 +17,7 @@ bool in_fov(const Model& m, const Data& d, int i, int j) {
   if (dist > m.cfg.fov.range || dist <= 0) return false;
   const Vec3 los(std::cos(d.heading[i]), std::sin(d.heading[i]), 0.0);
   if (pij.dot(los) < m.cos_half_fov * dist) return false;
-  return !m.obstacles.blocked(m.scene, d.pos[i], d.pos[j]);
+  return !d.world->obstacles.blocked(d.world->scene, d.pos[i], d.pos[j]);
 }
 
 namespace {

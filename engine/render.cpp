@@ -427,9 +427,9 @@ CameraRays make_camera(const Model& m, const Data& d, int i, const CameraConfig&
   return cam;
 }
 
-const RenderWorld& world(const Model& m) {
-  if (!m.render) throw std::logic_error("render: the model was compiled without frames");
-  return *m.render;
+const RenderWorld& world(const World& w) {
+  if (!w.render) throw std::logic_error("render: the model was compiled without frames");
+  return *w.render;
 }
 
 }  // namespace
@@ -513,7 +513,7 @@ std::uint8_t render_drone_gray(const RenderWorld& world) { return world.drone_gr
 int render_packet_width(const RenderWorld& world) { return world.packet; }
 
 std::unique_ptr<RenderState, RenderStateDeleter> make_render_state(const Model& m, int n_agents) {
-  world(m);
+  world(*m.world);
   std::unique_ptr<RenderState, RenderStateDeleter> r(new RenderState);
   r->centres.assign(3 * static_cast<std::size_t>(n_agents), 0.0f);
   r->rays.assign(static_cast<std::size_t>(n_agents), 0);
@@ -555,7 +555,7 @@ void render_agent(const Model& m, Data& d, int i) {
 }
 
 void render_gray(const Model& m, Data& d, int i) {
-  const RenderWorld& w = world(m);
+  const RenderWorld& w = world(*d.world);
   const CameraRays gc = gray_camera(m, d, i);
   std::uint8_t* gray = gray_of(m, d, i).data();
   const std::uint8_t* tri_gray = w.tri_gray.data();
@@ -577,7 +577,7 @@ void render_gray(const Model& m, Data& d, int i) {
 }
 
 void render_depth(const Model& m, Data& d, int i) {
-  const RenderWorld& w = world(m);
+  const RenderWorld& w = world(*d.world);
   const auto& s = m.cfg.sensors;
   const CameraRays dc = depth_camera(m, d, i);
   const std::span<float> frame = depth_of(m, d, i);
@@ -603,7 +603,7 @@ void render_depth(const Model& m, Data& d, int i) {
 }
 
 void render_drone_ids(const Model& m, const Data& d, int i, std::vector<int>& ids) {
-  const RenderWorld& w = world(m);
+  const RenderWorld& w = world(*d.world);
   const CameraRays gc = gray_camera(m, d, i);
   ids.assign(static_cast<std::size_t>(gc.width) * gc.height, -1);
   with_packet(w, [&]<int N>() {

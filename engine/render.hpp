@@ -12,7 +12,7 @@
 
 namespace swarmsim::engine {
 
-// Device (pinned ISA) and the static obstacles; shared by all episodes of a model.
+// Device (pinned ISA) and the static obstacles of one World (every episode's of a fixed scene).
 std::shared_ptr<const RenderWorld> build_render_world(const EngineConfig& cfg, const Scene& scene);
 // The ISA the device was pinned to ("avx2", ...); part of every digest report.
 std::string render_isa(const RenderWorld& world);

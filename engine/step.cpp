@@ -68,12 +68,13 @@ void mark_crash(Data& d, int i) {
 void contacts(const Model& m, Data& d) {
   const double r = m.cfg.quad.r_body;
   const int steps = m.cfg.sim.inner_steps;
+  const World& w = *d.world;
   thread_local std::vector<int> order;
   for (int k = 0; k < steps; ++k) {
     auto p = [&](int i) -> const Vec3& { return d.inner_pos[static_cast<std::size_t>(i) * steps + k]; };
     for (int i = 0; i < d.n; ++i) {
       if (d.crashed[i]) continue;
-      if ((m.scene.ground && p(i).z() < r) || m.obstacles.distance(m.scene, p(i), r) < r)
+      if ((w.scene.ground && p(i).z() < r) || w.obstacles.distance(w.scene, p(i), r) < r)
         mark_crash(d, i);
     }
     // Sweep along x: only pairs closer than 2r in x can touch.
@@ -165,12 +166,13 @@ void raise_faults(const Data& d) {
 
 void end_advance(const Model& m, Data& d) {
   contacts(m, d);
-  const int points = static_cast<int>(m.scene.waypoints.size());
-  const double r_acc = m.scene.acceptance_radius;
+  const Scene& scene = d.world->scene;
+  const int points = static_cast<int>(scene.waypoints.size());
+  const double r_acc = scene.acceptance_radius;
   bool all_arrived = true;
   for (int i = 0; i < d.n; ++i) {
     if (!d.crashed[i] && d.waypoint[i] < points &&
-        (to_vec(m.scene.waypoints[d.waypoint[i]]) - d.pos[i]).norm() < r_acc)
+        (to_vec(scene.waypoints[d.waypoint[i]]) - d.pos[i]).norm() < r_acc)
       ++d.waypoint[i];
     all_arrived = all_arrived && !d.crashed[i] && d.waypoint[i] == points;
   }

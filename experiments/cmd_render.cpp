@@ -130,7 +130,7 @@ void render_command(const RenderCommand& c) {
       {"step", d.step},
       {"agent", c.agent},
       {"seed", d.seed},
-      {"isa", engine::render_isa(*m.render)},
+      {"isa", engine::render_isa(*m.world->render)},
       {"gray_size", {gw, gh}},
       {"depth_png", "turbo colour map: red = near, dark blue = max_range m; bar below: 0 m (left) to max_range (right)"},
       {"max_range", s.max_range},
@@ -147,8 +147,9 @@ void render_command(const RenderCommand& c) {
   engine::write_file_atomic((out / "depth.png").string(), encode_png(dw, dh + kBar, 3, depth_rgb.data()));
   engine::write_file_atomic((out / "boxes.png").string(), encode_png(gw, gh, 3, boxes_rgb.data()));
   engine::write_file_atomic((out / "boxes.json").string(), doc.dump(2) + "\n");
+  engine::write_file_atomic((out / "scene.yaml").string(), engine::write_config(d.world->scene));  // the episode's own
   std::cout << "step " << d.step << " agent " << c.agent << ": " << count << " detections, "
-            << truth.size() << " visible drones, isa=" << engine::render_isa(*m.render) << "\n";
+            << truth.size() << " visible drones, isa=" << engine::render_isa(*m.world->render) << "\n";
 }
 
 }  // namespace

@@ -44,7 +44,8 @@ struct Experiment {
   }
 };
 
-// Reads FILE, applies `--set key=value` overrides (dotted keys, later ones win), validates.
+// Reads FILE, applies `--set key=value` overrides (dotted keys, later ones win; `scene=FILE`
+// before the others, and `scene.KEY=V` reaches into a scene file too), validates.
 Experiment load_experiment(const std::string& file, const std::vector<std::string>& overrides = {});
 // The resolved config, scene inline, loadable again with load_experiment.
 std::string resolved_yaml(const Experiment& e);

@@ -5,7 +5,8 @@ usage: /usr/bin/python3 experiments/plot.py DIR... [--out FIGDIR] [--all] [--see
 
 DIR is a `swarmsim run/eval --out` folder or a `swarmsim sweep --out` folder. For every run folder
 with trajectories (one per scene and policy unless --all) it writes
-  <name>_trajectories.png     top view with obstacles and migration points (Figures 7 and 10)
+  <name>_trajectories.png     top view with obstacles and migration points (Figures 7 and 10); a
+                              scene drawn per episode is the episode's own (scene_<seed>.yaml)
   <name>_distances.png        inter-agent distance, mean and range over time (Figures 8 and 11)
   <name>_obstacles_speed.png  distance to the nearest obstacle and speed over time (Figure 11)
 and, where `swarmsim collect` wrote results.csv, table1.png: Table 1 as bars (Figure 12).
@@ -66,6 +67,10 @@ def load_run(folder, seed):
     path = folder / f"traj_{chosen}.csv"
     if not path.exists():
         sys.exit(f"plot.py: {folder} has no trajectory for seed {chosen} (has {seeds})")
+    # A scene drawn per episode: the episode's own forest or street, written beside its trajectory.
+    drawn = folder / f"scene_{chosen}.yaml"
+    if drawn.exists():
+        config = dict(config, scene=yaml.safe_load(drawn.read_text()))
     return config, chosen, pd.read_csv(path)
 
 

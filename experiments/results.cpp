@@ -122,7 +122,8 @@ std::string trajectory_header() {
 void append_trajectory(std::string& csv, const engine::Model& m, const engine::Data& d) {
   char buf[512];
   for (int i = 0; i < d.n; ++i) {
-    const double d_obs = m.obstacles.empty() ? NAN : m.obstacles.distance(m.scene, d.pos[i], 50.0);
+    const engine::World& w = *d.world;
+    const double d_obs = w.obstacles.empty() ? NAN : w.obstacles.distance(w.scene, d.pos[i], 50.0);
     std::snprintf(buf, sizeof buf, "%.2f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%.4f\n",
                   d.t, i, d.pos[i].x(), d.pos[i].y(), d.pos[i].z(), d.vel[i].x(), d.vel[i].y(),
                   d.vel[i].z(), d.cmd[i].x(), d.cmd[i].y(), d.cmd[i].z(), d.heading[i],

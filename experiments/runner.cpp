@@ -8,13 +8,16 @@
 #include "engine/render.hpp"
 #include "engine/rollout.hpp"
 #include "experiments/policy_factory.hpp"
+#include "scenes/scene_draw.hpp"
 
 namespace swarmsim::experiments {
 
 engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool gray_read, bool force_render) {
   engine::EngineConfig cfg = e.engine;
   if (force_render) cfg.sensors.render = engine::RenderMode::kAlways;
-  return engine::compile(cfg, e.scene, policy_reads_frames, gray_read || force_render);
+  engine::SceneDraw draw;
+  if (e.scene.per_episode) draw = [scene = e.scene](std::uint64_t seed) { return scenes::draw_scene(scene, seed); };
+  return engine::compile(cfg, e.scene, policy_reads_frames, gray_read || force_render, std::move(draw));
 }
 
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt) {
@@ -23,6 +26,7 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
   RunOutput out;
   out.episodes.resize(e.episodes);
   if (opt.trajectories) out.trajectories.assign(e.episodes, trajectory_header());
+  if (m.draw) out.scenes.resize(e.episodes);
   std::vector<std::string> digests(e.episodes);
   int finished = 0;
   for (int first = 0; first < e.episodes; first += e.parallel_episodes) {
@@ -54,6 +58,7 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
           if (!d.done) return;
           auto& r = out.episodes[k];
           r.seed = d.seed;
+          if (m.draw) out.scenes[k] = engine::write_config(d.world->scene);
           r.metrics = engine::episode_metrics(m, d);
           r.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
           r.digest = opt.frame_digest ? engine::combine_digests({d.digest.hex(), frames[slot].hex()})
@@ -69,7 +74,7 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
         });
   }
   out.digest = engine::combine_digests(digests);
-  if (m.render) out.isa = engine::render_isa(*m.render);
+  if (m.world->render) out.isa = engine::render_isa(*m.world->render);
   return out;
 }
 
@@ -85,6 +90,9 @@ std::vector<EpisodeResult> run_into(const Experiment& e, const std::string& out,
   for (std::size_t k = 0; k < r.trajectories.size(); ++k)
     engine::write_file_atomic((fs::path(out) / ("traj_" + std::to_string(r.episodes[k].seed) + ".csv")).string(),
                               r.trajectories[k]);
+  for (std::size_t k = 0; k < r.scenes.size(); ++k)
+    engine::write_file_atomic((fs::path(out) / ("scene_" + std::to_string(r.episodes[k].seed) + ".yaml")).string(),
+                              r.scenes[k]);
   finish_result_folder(out, r.episodes, r.digest);
   return r.episodes;
 }

@@ -22,6 +22,7 @@ struct RunOptions {
 struct RunOutput {
   std::vector<EpisodeResult> episodes;    // in seed order
   std::vector<std::string> trajectories;  // CSV text per episode (when asked for)
+  std::vector<std::string> scenes;        // YAML of each episode's scene when drawn per episode
   std::string digest;                     // all episodes' digests folded in order
   std::string isa;                        // Embree ISA when frames were rendered
 };
@@ -29,8 +30,9 @@ struct RunOutput {
 engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool gray_read, bool force_render = false);
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt);
 
-// Runs with the experiment's policy and writes config.yaml, trajectories, digest.txt and
-// metrics.json (last) into `out`; the policy is built before anything is written.
+// Runs with the experiment's policy and writes config.yaml, trajectories, scene_<seed>.yaml (a scene
+// drawn per episode), digest.txt and metrics.json (last) into `out`; the policy is built before
+// anything is written.
 std::vector<EpisodeResult> run_into(const Experiment& e, const std::string& out, bool trajectories,
                                     const std::string& label);
 

@@ -214,7 +214,7 @@ nlohmann::json StepBench::report(const Figures& f) const {
       {"episodes", w_.episodes},
       {"steps", w_.steps},
       {"threads", static_cast<int>(threads)},
-      {"isa", m_.render ? engine::render_isa(*m_.render) : "none"},
+      {"isa", m_.world->render ? engine::render_isa(*m_.world->render) : "none"},
       {"render", m_.render_frames},
       {"gray_frame", m_.gray_drones_only ? "drones" : "full"},
       {"gray", {s.gray.width, s.gray.height}},

@@ -92,11 +92,12 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
     return separate_all || std::binary_search(known.begin(), known.end(), j);
   };
   for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j)});
-  if (!m.obstacles.empty() && cfg.max_obstacles > 0) {
+  const engine::World& w = *d.world;
+  if (!w.obstacles.empty() && cfg.max_obstacles > 0) {
     std::vector<engine::ObstacleRef> refs;
-    m.obstacles.near(m.scene, pr.p0, cfg.obstacle_range, refs);
+    w.obstacles.near(w.scene, pr.p0, cfg.obstacle_range, refs);
     if (static_cast<int>(refs.size()) > cfg.max_obstacles) refs.resize(cfg.max_obstacles);
-    for (const engine::ObstacleRef& r : refs) pr.obstacles.push_back(shape_of(m.scene, r));
+    for (const engine::ObstacleRef& r : refs) pr.obstacles.push_back(shape_of(w.scene, r));
   }
   if (!warm.u.empty()) pr.warm_u = shifted(warm.u, 3, false);
   if (cfg.ipopt.warm_start_duals) pr.warm_duals = shifted(warm.duals);

@@ -37,10 +37,11 @@ Vec3 FlockingPolicy::command(const engine::Model& m, const engine::Data& d, int 
   if (count > 0) social += cfg_.k_align * (mean_v / count - d.vel[i]);
   thread_local std::vector<engine::ObstacleRef> near;
   const Vec3 ahead = p + cfg_.lookahead * d.vel[i];
-  m.obstacles.near(m.scene, ahead, cfg_.obs_range, near);
+  const engine::World& w = *d.world;
+  w.obstacles.near(w.scene, ahead, cfg_.obs_range, near);
   Vec3 push = Vec3::Zero();
   for (const auto& o : near) {
-    Vec3 n = engine::obstacle_normal(m.scene, o, ahead);
+    Vec3 n = engine::obstacle_normal(w.scene, o, ahead);
     n.z() = 0;
     if (n.norm() < 1e-9) continue;
     n.normalize();

@@ -133,9 +133,9 @@ void VecEnv::observe_into(Observations& o, const engine::Data& d, int e, bool fr
     if (!reads(Observation::kState)) continue;
     put3(o.position, at, d.pos[i]);
     put3(o.velocity, at, d.vel[i]);
-    m_.obstacles.near(m_.scene, d.pos[i], kObstacleRange, near);
+    d.world->obstacles.near(d.world->scene, d.pos[i], kObstacleRange, near);
     const engine::Vec3 to = near.empty() ? engine::Vec3::Zero()
-                                         : engine::Vec3(-near[0].distance * engine::obstacle_normal(m_.scene, near[0], d.pos[i]));
+                                         : engine::Vec3(-near[0].distance * engine::obstacle_normal(d.world->scene, near[0], d.pos[i]));
     put3(o.obstacle, at, to);
   }
 }

@@ -91,7 +91,7 @@ TEST_P(Footprint, DetectionsAreBitIdenticalToTheWholeFrame) {
   ASSERT_TRUE(drones.gray_drones_only);
   Data a = make_data(whole, 9), b = make_data(drones, 9);
   const int W = cfg.sensors.gray.width, H = cfg.sensors.gray.height;
-  const std::uint8_t drone = render_drone_gray(*whole.render);
+  const std::uint8_t drone = render_drone_gray(*whole.world->render);
   const bool wraps = cfg.sensors.gray.wraps();
   int frames_with_drones = 0, boxes = 0, seam_boxes = 0;
   std::uint64_t whole_rays = 0, drone_rays = 0;
@@ -157,7 +157,7 @@ TEST_P(FootprintBound, EveryPixelWhoseRayMeetsASphereShowsADrone) {
   const Model m = compile(cfg, scene, true, /*gray_read=*/false);
   ASSERT_TRUE(m.gray_drones_only);
   Data d = make_data(m, 1);
-  const std::uint8_t drone = render_drone_gray(*m.render);
+  const std::uint8_t drone = render_drone_gray(*m.world->render);
   const double r = 0.999 * cfg.quad.r_body;
   const int W = cfg.sensors.gray.width, H = cfg.sensors.gray.height;
   long checked = 0;

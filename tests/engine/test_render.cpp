@@ -374,13 +374,13 @@ TEST(Render, NoiseIsSeededAndDropoutRemovesBoxes) {
 
 TEST(Render, IsaIsPinnedAndNamed) {
   const Model m = compile(small_config(), row_scene(1), true);
-  const std::string isa = render_isa(*m.render);
+  const std::string isa = render_isa(*m.world->render);
   EXPECT_TRUE(isa == "avx512" || isa == "avx2" || isa == "sse4.2") << isa;
   EngineConfig cfg = small_config();
   cfg.sensors.isa = Isa::kSse42;
   const Model m4 = compile(cfg, row_scene(1), true);
-  EXPECT_EQ(render_isa(*m4.render), "sse4.2");
-  EXPECT_EQ(render_packet_width(*m4.render), 4);
+  EXPECT_EQ(render_isa(*m4.world->render), "sse4.2");
+  EXPECT_EQ(render_packet_width(*m4.world->render), 4);
 }
 
 // Frames of a few ticks of the forest, hashed; the swarm flies towards its first waypoint.

@@ -28,4 +28,21 @@ for f in $expected; do
   [ "$(head -c 8 "$png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "FAIL: $png is not a PNG"; exit 1; }
   [ "$(stat -c %s "$png")" -gt 10000 ] || { echo "FAIL: $png is suspiciously small"; exit 1; }
 done
+# A forest drawn per episode: the top view is the episode's own (scene_<seed>.yaml), not the
+# distribution config.yaml holds.
+"$swarmsim" run "$src/experiments/forest.yaml" --set scene=../scenes/forest_random.yaml --set sim.t_max=1 \
+  --policy goal --episodes 2 --seed 5 --out "$work/drawn" >"$work/drawn.log" 2>&1
+"$python" - "$src/experiments" "$work/drawn" <<'PY' || { echo "FAIL: plot.py does not draw the episode's own scene"; exit 1; }
+import sys
+from pathlib import Path
+import yaml
+sys.path.insert(0, sys.argv[1])
+import plot
+folder = Path(sys.argv[2])
+own = yaml.safe_load((folder / "scene_6.yaml").read_text())["cylinders"]
+assert own and plot.load_run(folder, 6)[0]["scene"]["cylinders"] == own
+assert plot.load_run(folder, 5)[0]["scene"]["cylinders"] != own
+PY
+"$python" "$src/experiments/plot.py" "$work/drawn" --out "$work/figures_drawn" >/dev/null
+[ -s "$work/figures_drawn/drawn_trajectories.png" ] || { echo "FAIL: no top view of the drawn forest"; exit 1; }
 echo "OK: $(echo $expected | wc -w) PNGs in $work/figures"

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -185,6 +186,82 @@ TEST(Experiment, InlineSceneAndMissingSceneFile) {
     FAIL() << "expected a ConfigError";
   } catch (const engine::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("b.yaml:2"), std::string::npos) << e.what();
+  }
+}
+
+// A forest drawn per episode (Scene::per_episode), three seconds of goal seeking.
+const std::string kDrawnForest =
+    "scene:\n"
+    "  name: drawn\n"
+    "  per_episode: true\n"
+    "  starts: [[20, -5, 3], [22, -5, 3]]\n"
+    "  waypoints: [[20, 70, 3]]\n"
+    "  random_forest: {enabled: true, density: [0.01, 0.02], seed: 2, keep_clear: [[21, -5, 4]]}\n"
+    "policy: goal\n"
+    "trajectories: true\n"
+    "sensors: {gray: {width: 64, height: 32}, depth: {width: 32, height: 32}}\n"
+    "sim: {t_max: 3}\n";
+
+TEST(Cli, DrawnScenesAreWrittenPerEpisodeAndReplayAlone) {
+  const auto dir = temp_dir("drawn");
+  std::ofstream(dir / "exp.yaml") << kDrawnForest;
+  const auto r = swarmsim("run " + (dir / "exp.yaml").string() + " --episodes 3 --seed 10 --out " + (dir / "all").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto metrics = nlohmann::json::parse(read(dir / "all" / "metrics.json"));
+  std::set<std::string> forests;
+  for (int seed : {10, 11, 12}) {
+    const auto scene = YAML::LoadFile((dir / "all" / ("scene_" + std::to_string(seed) + ".yaml")).string());
+    EXPECT_FALSE(scene["per_episode"].as<bool>());
+    EXPECT_GT(scene["cylinders"].size(), 20u);
+    forests.insert(read(dir / "all" / ("scene_" + std::to_string(seed) + ".yaml")));
+  }
+  EXPECT_EQ(forests.size(), 3u);  // every episode its own forest
+  // Episode 11 alone, and the run again from its resolved config.yaml, fly the same forest.
+  const auto one = swarmsim("run " + (dir / "exp.yaml").string() + " --episodes 1 --seed 11 --out " + (dir / "one").string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  EXPECT_EQ(nlohmann::json::parse(read(dir / "one" / "metrics.json"))["episodes"][0]["digest"], metrics["episodes"][1]["digest"]);
+  EXPECT_EQ(read(dir / "one" / "scene_11.yaml"), read(dir / "all" / "scene_11.yaml"));
+  const auto again = swarmsim("run " + (dir / "all" / "config.yaml").string() + " --out " + (dir / "again").string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  EXPECT_EQ(read(dir / "again" / "digest.txt"), read(dir / "all" / "digest.txt"));
+  // 1 thread, N threads and 2 shards agree; render shows the episode's own forest.
+  const auto verify = swarmsim("verify " + (dir / "exp.yaml").string() + " --set episodes=3 --set seed=10");
+  EXPECT_EQ(verify.code, 0) << verify.output;
+  const auto render = swarmsim("render " + (dir / "exp.yaml").string() + " --seed 11 --step 2 --agent 0 --out " + (dir / "render").string());
+  ASSERT_EQ(render.code, 0) << render.output;
+  EXPECT_EQ(read(dir / "render" / "scene.yaml"), read(dir / "all" / "scene_11.yaml"));
+}
+
+TEST(Cli, BadSceneRangeExitsTwoNamingFileAndKey) {
+  const auto dir = temp_dir("bad_range");
+  std::string text = kDrawnForest;
+  text.replace(text.find("[0.01, 0.02]"), 12, "[0.02, 0.01]");
+  std::ofstream(dir / "exp.yaml") << text;
+  const auto r = swarmsim("run " + (dir / "exp.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("exp.yaml (scene):6: key 'random_forest.density': min 0.02 exceeds max 0.01"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "config.yaml"));
+}
+
+// `--set scene.KEY=V` reaches into a scene given as a file; its messages name that file.
+TEST(Experiment, SceneKeysOverrideASceneFile) {
+  const std::string forest = kSrc + "/experiments/forest.yaml";
+  const auto e = load_experiment(forest, {"scene.acceptance_radius=2.5"});
+  EXPECT_EQ(e.scene.acceptance_radius, 2.5);
+  EXPECT_EQ(e.scene.cylinders.size(), 49u);
+  EXPECT_EQ(load_experiment(forest).scene.acceptance_radius, 3.0);
+  // A scene file given after edits of the scene is still the one edited.
+  const auto drawn = load_experiment(forest, {"scene.random_forest.density=0.005", "scene=../scenes/forest_random.yaml"});
+  EXPECT_TRUE(drawn.scene.per_episode);
+  EXPECT_EQ(drawn.scene.random_forest.density.hi, 0.005);
+  try {
+    load_experiment(forest, {"scene.random_forest.density=[0.02, 0.01]", "scene.random_forest.enabled=true"});
+    ADD_FAILURE() << "a range with min above max was accepted";
+  } catch (const engine::ConfigError& err) {
+    const std::string msg = err.what();
+    EXPECT_NE(msg.find("scenes/forest.yaml"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("key 'random_forest.density': min 0.02 exceeds max 0.01"), std::string::npos) << msg;
   }
 }
 

@@ -101,7 +101,7 @@ TEST(GoldenDigests, StepBench) {
   b.run();
   std::vector<std::string> digests;
   for (const auto& d : b.episodes()) digests.push_back(d.digest.hex());
-  expect_golden({engine::combine_digests(digests), engine::render_isa(*b.model().render)}, {{"avx512", "e60f50616fc739bf068363f5d9240b65"}});
+  expect_golden({engine::combine_digests(digests), engine::render_isa(*b.model().world->render)}, {{"avx512", "e60f50616fc739bf068363f5d9240b65"}});
 }
 
 // The DAgger recorder at iteration 1 (student and expert mixed): every recorded sample, the
@@ -131,7 +131,7 @@ TEST(GoldenDigests, DaggerCollector) {
     h.update(demo.executed_expert);
   }
   EXPECT_EQ(c.stats.agent_steps, 2 * 5 * 20);
-  expect_golden({h.hex(), engine::render_isa(*m.render)}, {{"avx512", "d4e078d72bc5e73ae3f736489ad56175"}});
+  expect_golden({h.hex(), engine::render_isa(*m.world->render)}, {{"avx512", "d4e078d72bc5e73ae3f736489ad56175"}});
 }
 
 // The students read the gray camera through the detector only, so they run on drone footprints;
