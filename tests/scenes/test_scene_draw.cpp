@@ -7,20 +7,10 @@
 #include "scenes/random_forest.hpp"
 #include "scenes/scene_draw.hpp"
 #include "scenes/scene_loader.hpp"
+#include "scene_text.hpp"
 
 namespace swarmsim::scenes {
 namespace {
-
-engine::Scene from_text(const std::string& text) { return read_scene(YAML::Load(text), "draw.yaml"); }
-
-std::string error_of(const std::string& text) {
-  try {
-    from_text(text);
-  } catch (const engine::ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 const std::string kStarts = "starts: [[20, -5, 3], [22, -5, 3]]\nwaypoints: [[20, 70, 3]]\n";
 const std::string kForest =
@@ -111,7 +101,7 @@ TEST(SceneDraw, DistributionRoundTrips) {
 
 TEST(SceneDraw, BadRangesNameFileAndKey) {
   const std::string e1 = error_of(kStarts + "random_forest: {enabled: true, density: [0.02, 0.01]}\n");
-  EXPECT_NE(e1.find("draw.yaml:3"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("bad.yaml:3"), std::string::npos) << e1;
   EXPECT_NE(e1.find("key 'random_forest.density': min 0.02 exceeds max 0.01"), std::string::npos) << e1;
   const std::string e2 = error_of(kStarts + "random_forest: {enabled: true, density: -0.1}\n");
   EXPECT_NE(e2.find("key 'random_forest.density': value -0.1 is out of range"), std::string::npos) << e2;
@@ -126,7 +116,7 @@ TEST(SceneDraw, BadRangesNameFileAndKey) {
   const std::string e7 = error_of(kStarts + "random_street: {enabled: true, cross_at: [60, 40]}\n");
   EXPECT_NE(e7.find("key 'random_street.cross_at': min 60 exceeds max 40"), std::string::npos) << e7;
   const std::string e8 = error_of("starts: [[-2.5, 0, 5], [2.5, 0, 5]]\nrandom_street: {enabled: true, width: [6, 20]}\n");
-  EXPECT_NE(e8.find("draw.yaml: key 'random_street.width': the narrowest street (6 m)"), std::string::npos) << e8;
+  EXPECT_NE(e8.find("bad.yaml: key 'random_street.width': the narrowest street (6 m)"), std::string::npos) << e8;
   const std::string e9 = error_of(kStarts + "per_episode: true\n");
   EXPECT_NE(e9.find("key 'per_episode': nothing to draw"), std::string::npos) << e9;
 }

@@ -6,6 +6,7 @@
 #include "engine/config_io.hpp"
 #include "scenes/random_forest.hpp"
 #include "scenes/scene_loader.hpp"
+#include "scene_text.hpp"
 
 namespace swarmsim::scenes {
 namespace {
@@ -40,17 +41,6 @@ TEST(SceneLoader, StreetStartsAbout2p5MetresApartAtFiveMetres) {
   for (std::size_t i = 0; i < s.starts.size(); ++i)
     for (std::size_t j = i + 1; j < s.starts.size(); ++j)
       EXPECT_GE(std::hypot(s.starts[i][0] - s.starts[j][0], s.starts[i][1] - s.starts[j][1]), 2.5 - 1e-9);
-}
-
-engine::Scene from_text(const std::string& text) { return read_scene(YAML::Load(text), "bad.yaml"); }
-
-std::string error_of(const std::string& text) {
-  try {
-    from_text(text);
-  } catch (const engine::ConfigError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // Found by tests/fuzz/fuzz_scene (corpus/scene/document_is_a_scalar): yaml-cpp's BadSubscript escaped.
