@@ -3,6 +3,7 @@
 // API and nothing around it. Ratio = engine rays/s over raw rays/s; Raw/*Static traces the
 // static triangles only (no drones): the ray ceiling. mean_depth shows both saw the same world.
 //   bench_render --benchmark_filter='Depth|Gray'
+// BM_DrawWorld: the per-episode cost of a scene drawn per episode (draw + obstacle grid + BVH).
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
@@ -14,6 +15,8 @@
 #include "engine/detector.hpp"
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
+#include "engine/world.hpp"
+#include "scenes/scene_draw.hpp"
 #include "scenes/scene_loader.hpp"
 
 namespace {
@@ -65,7 +68,7 @@ void report(benchmark::State& state, const Fixture& f, Kind kind, int packet, do
   state.counters["s/agent"] = benchmark::Counter(f.d.n, benchmark::Counter::kIsIterationInvariantRate |
                                                           benchmark::Counter::kInvert);
   if (kind == kDepth) state.counters["mean_depth"] = depth_sum / rays;
-  state.SetLabel(engine::render_isa(*f.m.render) + " x" + std::to_string(packet));
+  state.SetLabel(engine::render_isa(*f.m.world->render) + " x" + std::to_string(packet));
 }
 
 void BM_Engine(benchmark::State& state, Kind kind, std::string isa) {
@@ -80,7 +83,7 @@ void BM_Engine(benchmark::State& state, Kind kind, std::string isa) {
   }
   double depth_sum = 0;
   for (float z : f.d.depth) depth_sum += z;
-  report(state, f, kind, engine::render_packet_width(*f.m.render), depth_sum);
+  report(state, f, kind, engine::render_packet_width(*f.m.world->render), depth_sum);
 }
 
 // packet: 0 = the engine's width for the ISA, else force 16 / 8 / 4 lanes.
@@ -178,6 +181,23 @@ void BM_NeighbourEmbree(benchmark::State& state) {
   }
   state.counters["links"] = static_cast<double>(links);
 }
+
+// What a scene drawn per episode costs at reset (scenes/forest_random.yaml): the draw (Poisson
+// forest) and its World, the obstacle grid and (range 1) the Embree device and BVH.
+void BM_DrawWorld(benchmark::State& state) {
+  const bool render = state.range(0) != 0;
+  engine::EngineConfig cfg;
+  const engine::Scene dist = scenes::load_scene(std::string(SWARMSIM_SOURCE_DIR) + "/scenes/forest_random.yaml");
+  std::uint64_t seed = 0;
+  double trees = 0;
+  for (auto _ : state) {
+    const auto world = engine::build_world(cfg, scenes::draw_scene(dist, seed++), render);
+    trees += static_cast<double>(world->scene.cylinders.size());
+    benchmark::DoNotOptimize(world.get());
+  }
+  state.counters["trees"] = trees / static_cast<double>(seed);
+}
+BENCHMARK(BM_DrawWorld)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_NeighbourAnalytic)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_NeighbourEmbree)->Arg(5)->Arg(100)->Unit(benchmark::kMicrosecond);
