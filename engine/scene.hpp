@@ -105,8 +105,8 @@ struct RandomStreet {
 struct RandomStarts {
   bool enabled = false;
   int count = 5;                  // drones
-  Triple region_min{17, -5, 3};   // m, the box the starts are drawn in (equal z: one altitude)
-  Triple region_max{25, -1, 3};   // m
+  Triple region_min{-5, -5, 3};   // m, the box the starts are drawn in (equal z: one altitude)
+  Triple region_max{5, 5, 3};     // m
   double min_separation = 2.0;    // m, between any two starts
   std::uint64_t seed = 1;         // the formation; per episode, the family they are drawn from
   template <class V>

@@ -56,6 +56,8 @@ cylinders:
   - {x: 31.5, y: 67.5, radius: 1.0, height: 12.0}
   - {x: 38.5, y: 67.5, radius: 1.0, height: 12.0}
   - {x: 45.5, y: 67.5, radius: 1.0, height: 12.0}
+# Other swarm sizes (random_starts.enabled, count): drones drawn in the start area (the five starts' box widened by 2 m, 2 m apart as they are).
+random_starts: {enabled: false, count: 5, region_min: [15.0, -8.0, 3.0], region_max: [27.0, -1.0, 3.0], min_separation: 2.0}
 starts:
   - [17.0, -4.0, 3.0]
   - [19.0, -2.0, 3.0]

@@ -17,6 +17,8 @@ boxes:
   # north side of the cross street
   - {min: [8.0, 60.0, 0.0], max: [36.0, 110.0, 21.0], material: 2}
   - {min: [42.0, 60.0, 0.0], max: [80.0, 110.0, 16.0], material: 2}
+# Other swarm sizes (random_starts.enabled, count): drones drawn in the start area (x within 5.5 m of the axis, 2.5 m apart as the five are).
+random_starts: {enabled: false, count: 5, region_min: [-5.5, -10.0, 5.0], region_max: [5.5, 1.0, 5.0], min_separation: 2.5}
 starts:
   - [-2.5, 0.0, 5.0]
   - [0.0, 0.0, 5.0]
