@@ -137,6 +137,37 @@ TEST(Sweep, NoAxesIsOneCellNamedBase) {
   EXPECT_EQ(s.name, "s");
 }
 
+// The committed generalisation sweeps (issue 28) load, and keep the table's split: seeds 20-39
+// and scene family 2, where the DAgger files train on seeds 1000+ in family 1.
+TEST(Sweep, GeneralisationCellsAreDisjointFromTraining) {
+  const std::string src = SWARMSIM_SOURCE_DIR;
+  std::size_t cells = 0, drawn = 0;
+  for (const char* name : {"forest", "street", "swarm"}) {
+    const Sweep s = load_sweep(src + "/experiments/studies/generalisation_" + name + ".yaml");
+    for (const auto& c : s.cells) {
+      const Experiment e = load_cell(s, c);
+      ++cells;
+      EXPECT_EQ(e.seed, 20u) << c.name;
+      EXPECT_EQ(e.episodes, 20) << c.name;
+      EXPECT_LT(c.name.size(), 200u) << c.name;  // a folder name
+      if (e.scene.random_forest.enabled) EXPECT_EQ(e.scene.random_forest.seed, 2u) << c.name;
+      if (e.scene.random_street.enabled) EXPECT_EQ(e.scene.random_street.seed, 2u) << c.name;
+      drawn += e.scene.per_episode;
+    }
+  }
+  EXPECT_EQ(cells, 18u + 12u + 24u);
+  EXPECT_EQ(drawn, 18u + 12u + 18u);
+  for (const char* name : {"forest", "street"}) {
+    const std::string dagger = src + "/experiments/dagger_" + name + "_random.yaml";
+    const YAML::Node d = YAML::LoadFile(dagger);
+    const Experiment e = load_experiment(src + "/experiments/" + d["experiment"].as<std::string>(),
+                                         d["set"].as<std::vector<std::string>>());
+    EXPECT_GE(d["seed"].as<int>(), 1000) << dagger;
+    EXPECT_TRUE(e.scene.per_episode) << dagger;
+    EXPECT_EQ(e.scene.random_forest.enabled ? e.scene.random_forest.seed : e.scene.random_street.seed, 1u) << dagger;
+  }
+}
+
 TEST(Sweep, NamePiecesAreFilesystemSafe) {
   EXPECT_EQ(name_piece("../scenes/forest.yaml"), "forest");
   EXPECT_EQ(name_piece("student:policies/models/street.weights"), "student-street");
