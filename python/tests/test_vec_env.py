@@ -37,6 +37,19 @@ def test_flocking_digests_equal_the_cli(threads, num_envs):
     assert swarmsim.combine_digests([got[s] for s in range(5, 9)]) == want
 
 
+def test_scenes_drawn_per_episode_give_the_cli_digests():
+    # Autoreset draws each new episode's forest from its seed, as `swarmsim digest` does.
+    overrides = {"scene": "../scenes/forest_random.yaml", "sim.t_max": 2}
+    exp = swarmsim.Experiment(FOREST, overrides=overrides)
+    env = swarmsim.VecEnv(exp, num_envs=2, seed=7, observations=["state"])
+    got = fly(env, swarmsim.policy("goal", exp), 3)
+    want = cli("digest", FOREST, "--set", "scene=../scenes/forest_random.yaml", "--set", "sim.t_max=2", "--seed", "7",
+               "--episodes", "3", "--policy", "goal")
+    assert swarmsim.combine_digests([got[s] for s in range(7, 10)]) == want
+    fixed = cli("digest", FOREST, "--set", "sim.t_max=2", "--seed", "7", "--episodes", "3", "--policy", "goal")
+    assert want != fixed
+
+
 def test_observations_have_their_shapes_dtypes_and_content():
     exp = swarmsim.Experiment(FOREST)
     env = swarmsim.VecEnv(exp, num_envs=2, seed=0,
