@@ -6,6 +6,7 @@ add_library(swarmsim_engine
   detector.cpp
   digest.cpp
   dynamics.cpp
+  failure.cpp
   metrics.cpp
   model.cpp
   obstacles.cpp
@@ -13,8 +14,10 @@ add_library(swarmsim_engine
   render.cpp
   reward.cpp
   rollout.cpp
+  sensor_faults.cpp
   step.cpp
   timers.cpp
+  wind.cpp
 )
 target_include_directories(swarmsim_engine PUBLIC ${SWARMSIM_ROOT})
 target_link_libraries(swarmsim_engine

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/config_io.hpp"
+#include "engine/perturb_config.hpp"
 #include "engine/types.hpp"
 
 namespace swarmsim::engine {
@@ -223,6 +224,9 @@ struct EngineConfig {
   FovConfig fov;
   SensorConfig sensors;
   RewardConfig reward;
+  FailureConfig failure;  // drone failures (off)
+  FaultConfig faults;     // sensing faults and latencies (off)
+  WindConfig wind;        // mean wind and gusts (off)
   template <class V>
   void visit(V& v) {
     v("sim", sim);
@@ -232,6 +236,9 @@ struct EngineConfig {
     v("fov", fov);
     v("sensors", sensors);
     v("reward", reward);
+    v("failure", failure);
+    v("faults", faults);
+    v("wind", wind);
   }
 };
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/failure.hpp"
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
 #include "engine/rng.hpp"
+#include "engine/wind.hpp"
 
 namespace swarmsim::engine {
 
@@ -27,7 +29,9 @@ Data::Data(const Model& m, const Observed* into) : n(m.n_agents) {
   pos.resize(un), vel.resize(un), acc.resize(un), att.resize(un), rate.resize(un);
   thrust.resize(un), heading.resize(un), waypoint.resize(un), crashed.resize(un);
   action.resize(un), cmd.resize(un);
-  fault.resize(un);
+  fault.resize(un), failed.resize(un), fail_time.resize(un);
+  queued.resize(un * m.cfg.faults.command_latency);
+  if (m.cfg.wind.on()) wind.resize(m.cfg.sim.inner_steps);
   integrators.reserve(un);
   for (int i = 0; i < n; ++i) integrators.emplace_back(m.cfg.quad);
   nb_offset.assign(un + 1, 0);
@@ -51,6 +55,11 @@ Data::Data(const Model& m, const Observed* into) : n(m.n_agents) {
     detection_count = own_counts_;
   }
   if (m.render_frames) render = make_render_state(m, n);
+  if (const std::size_t slots = m.render_frames ? m.cfg.faults.frame_latency : 0) {
+    const ObservedSizes z = observed_sizes(m);
+    late.gray.resize(slots * z.gray), late.depth.resize(slots * z.depth);
+    late.boxes.resize(slots * z.detections), late.count.resize(slots * z.detection_count);
+  }
 }
 
 Data::Data(Data&&) noexcept = default;
@@ -85,6 +94,9 @@ void reset(const Model& m, Data& d, std::uint64_t seed) {
     d.fault[i].clear();
     d.action[i] = d.cmd[i] = Vec3::Zero();
   }
+  std::fill(d.queued.begin(), d.queued.end(), Vec3::Zero());
+  draw_failures(m, d);
+  reset_wind(m, d);
 }
 
 Data make_data(const Model& m, std::uint64_t seed) {

@@ -55,6 +55,15 @@ struct ObservedSizes {
 };
 ObservedSizes observed_sizes(const Model& m);
 
+// Frames captured but not yet seen (faults.frame_latency L): slot s = step % L holds every
+// agent's capture of L ticks ago, laid out like Data's own frame buffers.
+struct LateFrames {
+  std::vector<std::uint8_t> gray;  // (L * n * gray px)
+  std::vector<float> depth;        // (L * n * depth px) m
+  std::vector<float> boxes;        // (L * n * K * kBoxSize)
+  std::vector<int> count;          // (L * n)
+};
+
 struct Data {
   // With `into`, observations go to those slices (sized by observed_sizes); else to own storage.
   explicit Data(const Model& m, const Observed* into = nullptr);
@@ -86,10 +95,17 @@ struct Data {
   // (n) why agent i's state can no longer be trusted ("" while it can): set by advance_agent
   // inside the parallel loop (which must not throw), raised as a NumericFault after it.
   std::vector<std::string> fault;
+  std::vector<std::uint8_t> failed;  // (n) FailState (engine/failure.hpp), 0 while flying
+  std::vector<double> fail_time;     // (n) s, when the agent fails; infinity if it never does
 
   // The action gap between observe() and advance().
   std::vector<Vec3> action;    // (n) m/s, desired velocity written by the policy
   std::vector<Vec3> cmd;       // (n) m/s, action after the v_max / a_max limits
+  std::vector<Vec3> queued;    // (faults.command_latency * n) m/s, actions waiting, [(step % latency) * n + i]
+
+  // Wind (engine/wind.hpp), the same for every agent.
+  Vec3 gust = Vec3::Zero();    // m/s, gust at the end of the last tick
+  std::vector<Vec3> wind;      // (inner_steps) m/s, mean + gust at each inner tick of this tick; empty when off
 
   // Perception, refreshed by observe().
   std::vector<int> nb_offset;  // (n + 1) CSR offsets of N_i(t), eq. (1)
@@ -104,6 +120,7 @@ struct Data {
   std::span<float> detections;      // (n * K * kBoxSize) boxes, the first detection_count valid
   std::span<int> detection_count;   // (n) boxes found, <= K
   std::unique_ptr<RenderState, RenderStateDeleter> render;
+  LateFrames late;                  // empty without faults.frame_latency
 
   // Inner-tick positions of the last advance, for drone-drone contact at 100 Hz.
   std::vector<Vec3> inner_pos;  // (n * inner_steps) m

@@ -95,7 +95,7 @@ QuadRates quad_rates(const QuadConfig& cfg, const QuadState& s, const QuadInput&
   const double thrust_target = std::clamp(u.thrust_cmd, 0.0, cfg.thrust_max);
   QuadRates r;
   r.dp = s.v;
-  r.dv = (s.thrust / cfg.mass) * body_z - kGravity * Vec3::UnitZ() - (cfg.drag / cfg.mass) * s.v;
+  r.dv = (s.thrust / cfg.mass) * body_z - kGravity * Vec3::UnitZ() - (cfg.drag / cfg.mass) * (s.v - u.wind);
   // q' = 0.5 q (x) (0, w)
   const double qw = s.q.w(), qx = s.q.x(), qy = s.q.y(), qz = s.q.z();
   const double wx = s.w.x(), wy = s.w.y(), wz = s.w.z();

@@ -22,6 +22,7 @@ struct QuadState {
 struct QuadInput {
   double thrust_cmd = 0.0;            // N, collective
   Vec3 torque = Vec3::Zero();         // N m, body frame
+  Vec3 wind = Vec3::Zero();           // m/s, air velocity (world frame): drag acts on v - wind
 };
 
 // Time derivative of the state (the right-hand side CVODE integrates); acc is dv/dt.

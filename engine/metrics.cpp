@@ -4,6 +4,7 @@
 #include <cmath>
 #include <span>
 
+#include "engine/failure.hpp"
 #include "engine/perception.hpp"
 
 namespace swarmsim::engine {
@@ -13,23 +14,26 @@ void accumulate_metrics(const Model& m, Data& d) {
   double group = 0, order = 0, speed = 0;
   int with_neighbours = 0, flying = 0;
   for (int i = 0; i < d.n; ++i) {
-    if (d.crashed[i]) continue;
+    if (d.crashed[i] || failed(d, i)) continue;  // survivors only
     ++flying;
     speed += d.vel[i].norm();
     if (m.scene.obstacle_metric && !m.obstacles.empty())
       s.d_min_obs = std::min(s.d_min_obs, m.obstacles.distance(m.scene, d.pos[i], s.d_min_obs));
     for (int j = i + 1; j < d.n; ++j)
-      if (!d.crashed[j]) s.d_min_uav = std::min(s.d_min_uav, (d.pos[j] - d.pos[i]).norm());
+      if (!d.crashed[j] && !failed(d, j)) s.d_min_uav = std::min(s.d_min_uav, (d.pos[j] - d.pos[i]).norm());
     const std::span<const int> nb = fov_neighbours(d, i);
-    if (nb.empty()) continue;
     double dist = 0, align = 0;
+    std::size_t survivors = 0;
     for (int j : nb) {
+      if (failed(d, j)) continue;  // a hovering failed drone is seen but is not the group
+      ++survivors;
       dist += (d.pos[j] - d.pos[i]).norm();
       const double norms = d.vel[i].norm() * d.vel[j].norm();
       align += norms > 1e-9 ? d.vel[i].dot(d.vel[j]) / norms : 1.0;
     }
-    group += dist / static_cast<double>(nb.size());
-    order += align / static_cast<double>(nb.size());
+    if (survivors == 0) continue;
+    group += dist / static_cast<double>(survivors);
+    order += align / static_cast<double>(survivors);
     ++with_neighbours;
   }
   if (with_neighbours > 0) {
@@ -53,6 +57,11 @@ EpisodeMetrics episode_metrics(const Model& m, const Data& d) {
   e.crashes = s.crashes;
   e.policy_failures = d.policy_failures;
   e.sim_time_s = d.t;
+  if (m.cfg.failure.count > 0) {
+    e.failed_agents.emplace();
+    for (int i = 0; i < d.n; ++i)
+      if (failed(d, i)) e.failed_agents->push_back({i, d.fail_time[i], name_of(m.cfg.failure.mode)});
+  }
   return e;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "engine/data.hpp"
@@ -11,6 +12,13 @@ namespace swarmsim::engine {
 
 // Folds the current state (positions, velocities, N_i(t)) into d.metrics.
 void accumulate_metrics(const Model& m, Data& d);
+
+// A drone that failed (failure:), left out of every figure below.
+struct FailedAgent {
+  int agent = 0;
+  double t = 0;      // s, when it failed
+  std::string mode;  // failure.mode
+};
 
 struct EpisodeMetrics {
   std::optional<double> d_min_obs;  // m, null where the scene has no obstacle metric
@@ -22,6 +30,7 @@ struct EpisodeMetrics {
   int crashes = 0;
   int policy_failures = 0;          // expert fallbacks
   double sim_time_s = 0;
+  std::optional<std::vector<FailedAgent>> failed_agents;  // set when failure.count > 0
 };
 EpisodeMetrics episode_metrics(const Model& m, const Data& d);
 

@@ -20,6 +20,9 @@ Model compile(const EngineConfig& cfg, const Scene& scene, bool policy_reads_fra
     else if (cam->projection == Projection::kEquirectangular && cam->hfov_deg * cam->height > 180.0 * cam->width)
       throw ConfigError(std::string("sensors.") + name + ".hfov_deg * height / width: an " +
                         "equirectangular camera sees at most 180 deg vertically");
+  if (cfg.failure.count >= static_cast<int>(scene.starts.size()))
+    throw ConfigError("failure.count: " + std::to_string(cfg.failure.count) + " of " +
+                      std::to_string(scene.starts.size()) + " drones would leave no survivor");
   Model m;
   m.cfg = cfg;
   m.scene = scene;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/failure.hpp"
+
 namespace swarmsim::engine {
 
 const Triple& current_waypoint(const Model& m, const Data& d, int i) {
@@ -11,7 +13,7 @@ const Triple& current_waypoint(const Model& m, const Data& d, int i) {
 }
 
 bool in_fov(const Model& m, const Data& d, int i, int j) {
-  if (i == j || d.crashed[j]) return false;
+  if (i == j || d.crashed[j] || gone(d, j)) return false;
   const Vec3 pij = d.pos[j] - d.pos[i];
   const double dist = pij.norm();
   if (dist > m.cfg.fov.range || dist <= 0) return false;
@@ -25,7 +27,7 @@ namespace {
 // fov.memory: j left i's sector (or went behind an obstacle) at most memory ticks ago and is
 // still within R.
 bool remembered(const Model& m, const Data& d, int i, int j) {
-  if (i == j || d.crashed[j]) return false;
+  if (i == j || d.crashed[j] || gone(d, j)) return false;
   return d.step - d.seen_step[static_cast<std::size_t>(i) * d.n + j] <= m.fov_memory_ticks &&
          (d.pos[j] - d.pos[i]).norm() <= m.cfg.fov.range;
 }
@@ -55,7 +57,7 @@ void neighbour_set(const Model& m, Data& d) {
   for (int i = 0; i < d.n; ++i) {
     found.clear();
     known.clear();
-    if (!d.crashed[i]) {
+    if (!d.crashed[i] && !failed(d, i)) {
       const int cx = cell_of(d.pos[i].x()), cy = cell_of(d.pos[i].y());
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "engine/failure.hpp"
 #include "engine/rng.hpp"
 
 namespace swarmsim::engine {
@@ -529,6 +530,8 @@ void move_drones(const Model& m, Data& d) {
   std::vector<float>& c = d.render->centres;
   for (std::size_t j = 0; j < c.size() / 3; ++j)
     for (int k = 0; k < 3; ++k) c[3 * j + k] = static_cast<float>(d.pos[j][k]);
+  for (int j = 0; j < d.n; ++j)
+    if (gone(d, j)) c[3 * j + 2] = -1e6f;  // parked far below the ground like an unmoved drone
 }
 
 Vec3 image_direction(const CameraConfig& c, double x, double y) {

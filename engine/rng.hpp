@@ -19,6 +19,11 @@ enum class Stream : std::uint32_t {
   kScene = 7,      // random forest generator
   kMirror = 8,     // which training chunks are mirrored (student.train.mirror)
   kGlance = 9,     // phase of each agent's yaw glances (los.glance_deg)
+  kFailure = 10,   // which drones fail and when (failure)
+  kFalseBox = 11,  // spurious detections (faults.false_positives)
+  kDepthDropout = 12,
+  kFrameDrop = 13,
+  kWind = 14,      // Dryden gusts
   kUser = 100,     // first stream free for later stages
 };
 

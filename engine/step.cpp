@@ -7,10 +7,13 @@
 #include <numeric>
 
 #include "engine/detector.hpp"
+#include "engine/failure.hpp"
 #include "engine/metrics.hpp"
 #include "engine/perception.hpp"
 #include "engine/render.hpp"
 #include "engine/rng.hpp"
+#include "engine/sensor_faults.hpp"
+#include "engine/wind.hpp"
 
 namespace swarmsim::engine {
 
@@ -72,9 +75,11 @@ void contacts(const Model& m, Data& d) {
   for (int k = 0; k < steps; ++k) {
     auto p = [&](int i) -> const Vec3& { return d.inner_pos[static_cast<std::size_t>(i) * steps + k]; };
     for (int i = 0; i < d.n; ++i) {
-      if (d.crashed[i]) continue;
-      if ((m.scene.ground && p(i).z() < r) || m.obstacles.distance(m.scene, p(i), r) < r)
-        mark_crash(d, i);
+      if (d.crashed[i] || (failed(d, i) && d.failed[i] != kFalling)) continue;
+      if ((m.scene.ground && p(i).z() < r) || m.obstacles.distance(m.scene, p(i), r) < r) {
+        if (!failed(d, i)) mark_crash(d, i);
+        else d.failed[i] = kDown, d.pos[i] = p(i), d.vel[i] = d.acc[i] = Vec3::Zero();  // a failure is no crash
+      }
     }
     // Sweep along x: only pairs closer than 2r in x can touch.
     order.resize(d.n);
@@ -85,15 +90,17 @@ void contacts(const Model& m, Data& d) {
     for (int a = 0; a < d.n; ++a)
       for (int b = a + 1; b < d.n && p(order[b]).x() - p(order[a]).x() < 2 * r; ++b) {
         const int i = order[a], j = order[b];
+        // A survivor that hits a failed drone crashes; failed drones do not crash.
+        if (gone(d, i) || gone(d, j) || (failed(d, i) && failed(d, j))) continue;
         if ((p(i) - p(j)).squaredNorm() < 4 * r * r) {
-          mark_crash(d, i);
-          mark_crash(d, j);
+          if (!failed(d, i)) mark_crash(d, i);
+          if (!failed(d, j)) mark_crash(d, j);
         }
       }
   }
 }
 
-void fold_digest(Data& d) {
+void fold_digest(const Model& m, Data& d) {
   d.digest.update(&d.step, sizeof d.step);
   d.digest.update(d.pos);
   d.digest.update(d.vel);
@@ -103,11 +110,14 @@ void fold_digest(Data& d) {
   d.digest.update(d.heading);
   d.digest.update(d.waypoint);
   d.digest.update(d.crashed);
+  if (m.cfg.failure.count > 0) d.digest.update(d.failed);
 }
 
 }  // namespace
 
 void begin_observe(const Model& m, Data& d, ItemClock* clock) {
+  timed(clock, kBookkeeping, [&] { apply_failures(m, d); });
+  timed(clock, kDynamics, [&] { step_wind(m, d); });
   timed(clock, kPerception, [&] { neighbour_set(m, d); });
   timed(clock, kBookkeeping, [&] { accumulate_metrics(m, d); });
   if (m.render_frames) timed(clock, kRender, [&] { move_drones(m, d); });
@@ -116,15 +126,22 @@ void begin_observe(const Model& m, Data& d, ItemClock* clock) {
 void observe_agent(const Model& m, Data& d, int i, ItemClock* clock) {
   timed(clock, kPerception, [&] { imu_sample(m, d, i); });
   if (m.render_frames) {
-    timed(clock, kRender, [&] { render_agent(m, d, i); });
-    timed(clock, kPerception, [&] { detect_agent(m, d, i); });
+    const bool dropped = frame_dropped(m, d, i);
+    if (!dropped) {
+      timed(clock, kRender, [&] { render_agent(m, d, i); });
+      timed(clock, kPerception, [&] {
+        detect_agent(m, d, i);
+        corrupt_frame(m, d, i);
+      });
+    }
+    timed(clock, kPerception, [&] { delay_frames(m, d, i, dropped); });
   }
 }
 
 void advance_agent(const Model& m, Data& d, int i) {
   const int steps = m.cfg.sim.inner_steps;
   Vec3* trace = d.inner_pos.data() + static_cast<std::size_t>(i) * steps;
-  if (d.crashed[i]) {  // a crashed drone lies where it hit
+  if (d.crashed[i] || holds_still(d, i)) {  // a crashed drone lies where it hit, a failed one holds
     std::fill(trace, trace + steps, d.pos[i]);
     d.vel[i] = d.acc[i] = Vec3::Zero();
     return;
@@ -135,13 +152,17 @@ void advance_agent(const Model& m, Data& d, int i) {
     std::fill(trace, trace + steps, d.pos[i]);
   };
   if (!d.action[i].allFinite()) return broken("the policy commanded a non-finite velocity " + text(d.action[i]));
-  d.cmd[i] = limit_command(m.cfg.limits, d.action[i], d.vel[i], m.cfg.sim.dt_control);
-  d.heading[i] = line_of_sight(m, d, i);
+  const bool falling = d.failed[i] == kFalling;  // motors off: no command, no thrust, no torque
+  if (!falling) {
+    d.cmd[i] = limit_command(m.cfg.limits, delayed_action(m, d, i), d.vel[i], m.cfg.sim.dt_control);
+    d.heading[i] = line_of_sight(m, d, i);
+  }
   QuadState s{d.pos[i], d.vel[i], d.att[i], d.rate[i], d.thrust[i]};
   QuadInput u;
   try {
     for (int k = 0; k < steps; ++k) {
-      u = inner_control(m.cfg.quad, s, d.cmd[i], d.heading[i]);
+      if (!falling) u = inner_control(m.cfg.quad, s, d.cmd[i], d.heading[i]);
+      if (!d.wind.empty()) u.wind = d.wind[k];
       d.integrators[i].advance(s, u, m.dt_inner);
       trace[k] = s.p;
     }
@@ -169,6 +190,7 @@ void end_advance(const Model& m, Data& d) {
   const double r_acc = m.scene.acceptance_radius;
   bool all_arrived = true;
   for (int i = 0; i < d.n; ++i) {
+    if (failed(d, i)) continue;  // only the survivors have to arrive
     if (!d.crashed[i] && d.waypoint[i] < points &&
         (to_vec(m.scene.waypoints[d.waypoint[i]]) - d.pos[i]).norm() < r_acc)
       ++d.waypoint[i];
@@ -176,7 +198,7 @@ void end_advance(const Model& m, Data& d) {
   }
   ++d.step;
   d.t = d.step * m.cfg.sim.dt_control;
-  fold_digest(d);
+  fold_digest(m, d);
   const bool crashed = d.metrics.crashes > 0;
   d.success = all_arrived && !crashed;
   d.done = all_arrived || (crashed && m.cfg.sim.stop_on_crash) ||

@@ -41,6 +41,9 @@ Experiment load_experiment(const std::string& file, const std::vector<std::strin
   if (!known)
     throw ConfigError(file + ": key 'policy': '" + p +
                       "' is not one of goal, flocking, expert, student:WEIGHTS, rl:ACTOR");
+  if (e.engine.failure.t_max < e.engine.failure.t_min)
+    throw ConfigError(file + ": key 'failure.t_max': " + std::to_string(e.engine.failure.t_max) +
+                      " is below failure.t_min " + std::to_string(e.engine.failure.t_min));
   return e;
 }
 

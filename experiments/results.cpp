@@ -26,6 +26,7 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
   json list = json::array();
   std::vector<double> obs, uav, group, order, speed;
   int successes = 0;
+  bool has_failures = false;
   for (const auto& e : episodes) {
     const auto& m = e.metrics;
     // JSON has no NaN (nlohmann writes null): a non-finite metric is a bug to report, not a value.
@@ -44,6 +45,12 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
                     {"sim_time_s", m.sim_time_s},
                     {"wall_time_s", e.wall_time_s},
                     {"digest", e.digest}});
+    if (m.failed_agents) {
+      json failed = json::array();
+      for (const auto& f : *m.failed_agents) failed.push_back({{"agent", f.agent}, {"t", f.t}, {"mode", f.mode}});
+      list.back()["failed_agents"] = failed;
+      has_failures = true;
+    }
     if (m.d_min_obs) obs.push_back(*m.d_min_obs);
     uav.push_back(m.d_min_uav), group.push_back(m.d_g), order.push_back(m.phi_order);
     speed.push_back(m.speed);
@@ -56,6 +63,8 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
                   {"speed", summary_of(speed)},
                   {"success_rate", episodes.empty() ? 0.0 : double(successes) / episodes.size()},
                   {"episodes", episodes.size()}};
+  if (has_failures)
+    summary["failed_agents"] = "left out: success and every metric are over the drones that did not fail";
   return {{"episodes", list}, {"summary", summary}};
 }
 

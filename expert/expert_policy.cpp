@@ -4,6 +4,7 @@
 #include <numeric>
 #include <span>
 
+#include "engine/failure.hpp"
 #include "engine/perception.hpp"
 
 namespace swarmsim::expert {
@@ -78,7 +79,8 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   std::vector<int> nb;
   if (cfg.safety_neighbours == NeighbourSet::kRange) {
     for (int j = 0; j < d.n; ++j)
-      if (j != i && !d.crashed[j] && (d.pos[j] - pr.p0).norm() <= m.cfg.fov.range) nb.push_back(j);
+      if (j != i && !d.crashed[j] && !engine::gone(d, j) && (d.pos[j] - pr.p0).norm() <= m.cfg.fov.range)
+        nb.push_back(j);
   } else {
     nb.assign(known.begin(), known.end());
   }
@@ -88,6 +90,7 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   if (static_cast<int>(nb.size()) > cfg.max_neighbours) nb.resize(cfg.max_neighbours);
   const bool separate_all = cfg.separation_neighbours == NeighbourSet::kRange;
   auto separates = [&](int j) {
+    if (engine::failed(d, j)) return false;  // a failed drone is only avoided, never flocked with
     if (cfg.separation_same_way && d.vel[j].dot(pr.goal - pr.p0) <= 0) return false;
     return separate_all || std::binary_search(known.begin(), known.end(), j);
   };
@@ -148,7 +151,7 @@ std::vector<std::vector<Plan>> ExpertPolicy::plan(const engine::Model& m,
   problems_.clear();
   for (engine::Data* d : live)
     for (int i = 0; i < d->n; ++i)
-      if (!d->crashed[i]) problems_.push_back(make_problem(cfg_, m, *d, i, warm(*d, i)));
+      if (!d->crashed[i] && !engine::failed(*d, i)) problems_.push_back(make_problem(cfg_, m, *d, i, warm(*d, i)));
   solutions_.assign(problems_.size(), Solution{});
   pool_->solve(problems_, solutions_);
   std::vector<std::vector<Plan>> plans(live.size());
@@ -157,7 +160,7 @@ std::vector<std::vector<Plan>> ExpertPolicy::plan(const engine::Model& m,
     engine::Data& d = *live[e];
     plans[e].resize(d.n);
     for (int i = 0; i < d.n; ++i) {
-      if (d.crashed[i]) continue;
+      if (d.crashed[i] || engine::failed(d, i)) continue;
       plans[e][i] = make_plan(cfg_, problems_[k], solutions_[k], warm(d, i));
       if (!plans[e][i].solved) ++d.policy_failures;
       ++k;

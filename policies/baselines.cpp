@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "engine/failure.hpp"
 #include "engine/perception.hpp"
 
 namespace swarmsim::policies {
@@ -30,7 +31,7 @@ Vec3 FlockingPolicy::command(const engine::Model& m, const engine::Data& d, int 
   };
   if (cfg_.omnidirectional) {
     for (int j = 0; j < d.n; ++j)
-      if (j != i && !d.crashed[j] && (d.pos[j] - p).norm() <= m.cfg.fov.range) react(j);
+      if (j != i && !d.crashed[j] && !engine::gone(d, j) && (d.pos[j] - p).norm() <= m.cfg.fov.range) react(j);
   } else {
     for (int j : engine::fov_neighbours(d, i)) react(j);
   }

@@ -3,3 +3,4 @@ swarmsim_test(test_engine
   LIBS swarmsim_engine swarmsim_scenes)
 swarmsim_test(test_render SOURCES test_render.cpp test_footprint.cpp LIBS swarmsim_engine swarmsim_scenes)
 swarmsim_test(test_dynamics SOURCES test_dynamics.cpp LIBS swarmsim_engine)
+swarmsim_test(test_perturbations SOURCES test_perturbations.cpp LIBS swarmsim_engine)

@@ -111,6 +111,41 @@ TEST(Cli, BadInputExitsTwoWithFileAndKeyAndKeepsEarlierResults) {
   EXPECT_EQ(read(out / "metrics.json"), before);
 }
 
+// failure: metrics.json names the failed drones and says they are left out; bad keys exit 2.
+TEST(Cli, FailedDronesAreListedInMetricsAndBadFailureKeysExitTwo) {
+  const auto out = temp_dir("failure");
+  const std::string run = "run " + kSrc + "/experiments/forest.yaml --policy goal --out " + out.string() + kShort;
+  auto r = swarmsim(run + "--set failure.count=2 --set failure.t_min=1 --set failure.t_max=2 --set failure.mode=fall");
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto metrics = nlohmann::json::parse(read(out / "metrics.json"));
+  const auto& failed = metrics["episodes"][0]["failed_agents"];
+  ASSERT_EQ(failed.size(), 2u) << metrics.dump();
+  for (const auto& f : failed) {
+    EXPECT_GE(f["t"].get<double>(), 1.0);
+    EXPECT_LE(f["t"].get<double>(), 2.0);
+    EXPECT_EQ(f["mode"], "fall");
+  }
+  EXPECT_TRUE(metrics["summary"].contains("failed_agents"));
+  ASSERT_EQ(swarmsim(run).code, 0);  // off: the files are as before
+  metrics = nlohmann::json::parse(read(out / "metrics.json"));
+  EXPECT_FALSE(metrics["episodes"][0].contains("failed_agents"));
+  EXPECT_FALSE(metrics["summary"].contains("failed_agents"));
+
+  for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
+           {"failure.t_min=5 --set failure.t_max=4", "failure.t_max"},
+           {"failure.t_min=-1", "failure.t_min"},
+           {"faults.frame_drop=1.5", "faults.frame_drop"},
+           {"wind.gust_length=0", "wind.gust_length"}}) {
+    r = swarmsim(run + "--set " + set);
+    EXPECT_EQ(r.code, 2) << set;
+    EXPECT_NE(r.output.find("forest.yaml"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
+  }
+  r = swarmsim(run + "--set failure.count=5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("failure.count"), std::string::npos) << r.output;
+}
+
 // A student refuses cameras it was not trained on before anything is written.
 TEST(Cli, StudentOnOtherCamerasExitsTwoAndWritesNothing) {
   const fs::path out = temp_dir("cameras") / "eval";
