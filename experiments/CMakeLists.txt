@@ -6,7 +6,10 @@ add_library(swarmsim_cli
   resources.cpp
   cmd_run.cpp
   cmd_render.cpp
+  cmd_video.cpp
+  draw.cpp
   png.cpp
+  video.cpp
 )
 target_link_libraries(swarmsim_cli PUBLIC swarmsim_engine swarmsim_scenes swarmsim_policies
   swarmsim_expert swarmsim_student

@@ -14,6 +14,7 @@
 #include "engine/rollout.hpp"
 #include "engine/step.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/draw.hpp"
 #include "experiments/png.hpp"
 #include "experiments/policy_factory.hpp"
 #include "experiments/results.hpp"
@@ -32,31 +33,6 @@ struct RenderCommand {
   std::string isa;
   std::string out;
 };
-
-// Turbo colour map (Mikhailov 2019, polynomial fit), x in [0, 1].
-void turbo(double x, std::uint8_t rgb[3]) {
-  x = std::clamp(x, 0.0, 1.0);
-  const double r = 0.13572138 + x * (4.61539260 + x * (-42.66032258 + x * (132.13108234 + x * (-152.94239396 + x * 59.28637943))));
-  const double g = 0.09140261 + x * (2.19418839 + x * (4.84296658 + x * (-14.18503333 + x * (4.27729857 + x * 2.82956604))));
-  const double b = 0.10667330 + x * (12.64194608 + x * (-60.58204836 + x * (110.36276771 + x * (-89.90310912 + x * 27.34824973))));
-  for (int c = 0; c < 3; ++c)
-    rgb[c] = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(c == 0 ? r : c == 1 ? g : b, 0.0, 1.0)));
-}
-
-// Outline of a normalised box on an RGB image; columns wrap (boxes across a panorama's seam).
-void draw_box(std::vector<std::uint8_t>& rgb, int w, int h, const engine::NormBox& b,
-              const std::uint8_t colour[3]) {
-  const int x0 = static_cast<int>(std::floor((b[0] - b[2] / 2) * w));
-  const int x1 = std::max(x0, static_cast<int>(std::ceil((b[0] + b[2] / 2) * w)) - 1);
-  const int y0 = std::clamp(static_cast<int>(std::floor((b[1] - b[3] / 2) * h)), 0, h - 1);
-  const int y1 = std::clamp(static_cast<int>(std::ceil((b[1] + b[3] / 2) * h)) - 1, 0, h - 1);
-  auto put = [&](int x, int y) {
-    x = (x % w + w) % w;
-    std::copy(colour, colour + 3, rgb.begin() + 3 * (static_cast<std::size_t>(y) * w + x));
-  };
-  for (int x = x0; x <= x1; ++x) put(x, y0), put(x, y1);
-  for (int y = y0; y <= y1; ++y) put(x0, y), put(x1, y);
-}
 
 nlohmann::json box_json(const engine::NormBox& b) {
   return {{"x", b[0]}, {"y", b[1]}, {"size_x", b[2]}, {"size_y", b[3]}};

@@ -29,6 +29,7 @@ Experiment load(const ExperimentOptions& o);
 
 void add_run_commands(CLI::App& app);     // run, eval, digest
 void add_render_command(CLI::App& app);   // render
+void add_video_command(CLI::App& app);    // video (experiments/cmd_video.cpp)
 void add_train_command(CLI::App& app);    // train (experiments/cmd_train.cpp, DAgger)
 void add_bench_command(CLI::App& app);    // bench (experiments/cmd_bench.cpp)
 void add_sweep_command(CLI::App& app);    // sweep

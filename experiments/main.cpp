@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   experiments::add_run_commands(app);
   experiments::add_render_command(app);
+  experiments::add_video_command(app);
   experiments::add_train_command(app);
   experiments::add_bench_command(app);
   experiments::add_sweep_command(app);

@@ -10,6 +10,7 @@ packages=(
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   libxxhash-dev libhdf5-dev libcli11-dev nlohmann-json3-dev libpng-dev
   libopenmpi-dev openmpi-bin
+  ffmpeg
   slurm-wlm munge
   python3 python3-numpy python3-yaml python3-torch python3-matplotlib python3-pandas python3-h5py
   pybind11-dev python3-dev python3-pytest

@@ -33,3 +33,7 @@ if(Python3_EXECUTABLE)
 endif()
 # Pinned episode digests (issue 23): a change of behaviour fails here, not in a commit message.
 swarmsim_test(test_golden_digests SOURCES test_golden_digests.cpp LIBS swarmsim_throughput swarmsim_dagger)
+# `swarmsim video` (issue 29): a 2 s episode at 64 px, its frame count and duration checked with ffprobe.
+add_test(NAME video_mp4 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video_test.sh $<TARGET_FILE:swarmsim>
+         ${SWARMSIM_ROOT} ${CMAKE_CURRENT_BINARY_DIR}/video_mp4)
+set_tests_properties(video_mp4 PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
