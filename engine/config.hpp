@@ -171,6 +171,10 @@ struct SensorConfig {
   double depth_noise = 0.0;         // depth sigma per metre of range (sigma = depth_noise * d)
   double detection_dropout = 0.0;   // probability a detection is dropped
   double box_jitter = 0.0;          // sigma of box jitter, in normalised image units
+  // Motion blur of the gray camera (engine/render.cpp): rays cast at blur_samples instants over
+  // an exposure ending at the tick, drones moved back along their velocities (0 = no blur).
+  double exposure = 0.0;            // s
+  int blur_samples = 8;             // sub-frame instants when exposure > 0
   template <class V>
   void visit(V& v) {
     v("render", render);
@@ -189,6 +193,8 @@ struct SensorConfig {
     v("depth_noise", depth_noise, Range{0, 1});
     v("detection_dropout", detection_dropout, Range{0, 1});
     v("box_jitter", box_jitter, Range{0, 1});
+    v("exposure", exposure, Range{0, 1});
+    v("blur_samples", blur_samples, Range{1, 256});
   }
 };
 

@@ -557,18 +557,20 @@ void render_agent(const Model& m, Data& d, int i) {
   render_depth(m, d, i);
 }
 
-void render_gray(const Model& m, Data& d, int i) {
+namespace {
+
+// The gray frame of camera gc on the drones of r into `gray`; returns the rays cast.
+std::uint64_t trace_gray(const Model& m, const RenderState& r, const CameraRays& gc, int i, std::uint8_t* gray) {
   const RenderWorld& w = world(m);
-  const CameraRays gc = gray_camera(m, d, i);
-  std::uint8_t* gray = gray_of(m, d, i).data();
   const std::uint8_t* tri_gray = w.tri_gray.data();
   const std::uint8_t drone = w.drone_gray, ground = w.ground_gray, sky = w.sky_gray;
   // Pixels left untraced read as sky: not a drone, which is all the detector asks of them.
   if (m.gray_drones_only) std::fill_n(gray, static_cast<std::size_t>(gc.width) * gc.height, sky);
+  std::uint64_t rays = 0;
   with_packet(w, [&]<int N>() {
     using P = Packet<N>;
-    d.render->rays[i] += trace_tiles<N>(w, *d.render, gc, i, m.gray_drones_only,
-                                        [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
+    rays = trace_tiles<N>(w, r, gc, i, m.gray_drones_only,
+                          [&](const typename P::RayHit& rh, const int* hit, int px0, int py0) {
       alignas(64) std::uint8_t g[N];  // shaded first: byte stores into the frame alias everything
       for (int l = 0; l < N; ++l) {
         const std::uint8_t tri = tri_gray[rh.hit.primID[l]];
@@ -577,6 +579,42 @@ void render_gray(const Model& m, Data& d, int i) {
       for_pixels<N>(gc, px0, py0, [&](int l, int p) { gray[p] = g[l]; });
     });
   });
+  return rays;
+}
+
+// sensors.exposure: the mean of blur_samples frames at sub-frame instants spread over the
+// exposure, which ends at the tick; every drone (the camera's own too) is moved back along its
+// velocity to each instant, attitudes are held.
+void trace_blurred_gray(const Model& m, Data& d, int i, std::uint8_t* gray) {
+  const auto& s = m.cfg.sensors;
+  const CameraRays now = gray_camera(m, d, i);
+  const std::size_t px = static_cast<std::size_t>(now.width) * now.height;
+  thread_local std::vector<std::uint32_t> sum;
+  thread_local std::vector<std::uint8_t> sample;
+  sum.assign(px, 0);
+  sample.resize(px);
+  RenderState at{d.render->centres, {}};
+  for (int k = 0; k < s.blur_samples; ++k) {
+    const double before = s.exposure * (k + 0.5) / s.blur_samples;  // s before the tick
+    for (int j = 0; j < d.n; ++j)
+      for (int a = 0; a < 3; ++a)
+        if (d.render->centres[3 * j + 2] > -1e5f)  // parked drones stay parked
+          at.centres[3 * j + a] = static_cast<float>(d.pos[j][a] - before * d.vel[j][a]);
+    CameraRays cam = now;
+    for (int a = 0; a < 3; ++a) cam.org[a] = static_cast<float>(cam.org[a] - before * d.vel[i][a]);
+    d.render->rays[i] += trace_gray(m, at, cam, i, sample.data());
+    for (std::size_t p = 0; p < px; ++p) sum[p] += sample[p];
+  }
+  const std::uint32_t n = static_cast<std::uint32_t>(s.blur_samples);
+  for (std::size_t p = 0; p < px; ++p) gray[p] = static_cast<std::uint8_t>((2 * sum[p] + n) / (2 * n));  // rounded
+}
+
+}  // namespace
+
+void render_gray(const Model& m, Data& d, int i) {
+  std::uint8_t* gray = gray_of(m, d, i).data();
+  if (m.cfg.sensors.exposure > 0) return trace_blurred_gray(m, d, i, gray);
+  d.render->rays[i] += trace_gray(m, *d.render, gray_camera(m, d, i), i, gray);
 }
 
 void render_depth(const Model& m, Data& d, int i) {

@@ -1,5 +1,5 @@
 // Faults and perturbations (issue 29): drone failures, detector and frame faults, latencies,
-// wind. Each one checked against a closed form or a count with a binomial / Poisson bound.
+// wind (motion blur: tests/engine/test_render.cpp). Each one checked against a closed form or a count with a binomial / Poisson bound.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -408,6 +408,8 @@ TEST(Perturbations, DigestsDoNotDependOnThreadCount) {
   cfg.sensors.detection_dropout = 0.2;
   cfg.sensors.box_jitter = 0.01;
   cfg.sensors.depth_noise = 0.02;
+  cfg.sensors.exposure = 0.03;
+  cfg.sensors.blur_samples = 4;
   cfg.faults = {.false_positives = 0.5, .depth_dropout = 0.05, .frame_drop = 0.2, .frame_latency = 2,
                 .command_latency = 1};
   cfg.wind = {.mean = {2.0, 1.0, 0.0}, .gust_sigma = {1.0, 1.0, 0.3}, .gust_length = 10.0};

@@ -372,6 +372,40 @@ TEST(Render, NoiseIsSeededAndDropoutRemovesBoxes) {
   EXPECT_EQ(frame(compile(cfg, row_scene(2), true), 7).detection_count[0], 0);
 }
 
+// sensors.exposure: a drone D m ahead crossing the view at v m/s smears over v T f / D pixels
+// (f in px per unit of the tangent plane): the row through it is touched over diameter + smear
+// pixels and wholly drone-gray, what the detector boxes, over diameter - smear.
+TEST(Render, MotionBlurSmearsACrossingDroneOverTheDistanceItMovesDuringTheExposure) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.exposure = 0.05;
+  cfg.sensors.blur_samples = 64;
+  for (const double speed : {0.0, 5.0, 8.0}) {
+    const Model m = compile(cfg, row_scene(2), true);
+    Data d = make_data(m, 1);
+    d.pos[1] = {8.0, 0.0, 5.0};
+    d.vel[1] = {0.0, speed, 0.0};  // to the camera's left
+    place(m, d, 0, {0.0, 0.0, 5.0});
+    render_agent(m, d, 0);
+    detect_agent(m, d, 0);
+    const CameraRays c = gray_camera(m, d, 0);
+    const double depth = in_camera(c, d.pos[1]).z(), f = 1.0 / c.du;
+    const double diameter = 2 * m.cfg.quad.r_body * f / depth, smear = speed * cfg.sensors.exposure * f / depth;
+    const std::uint8_t sky = static_cast<std::uint8_t>(std::lround(cfg.sensors.sky * 255));
+    const std::uint8_t drone = static_cast<std::uint8_t>(std::lround(m.scene.albedo[kDroneMaterial] * 255));
+    const std::uint8_t* row = d.gray.data() + static_cast<std::size_t>(c.height / 2 - 1) * c.width;  // just above the centre
+    const auto touched = std::count_if(row, row + c.width, [&](std::uint8_t g) { return g != sky; });
+    const auto whole = std::count(row, row + c.width, drone);
+    EXPECT_NEAR(touched, diameter + smear, 1.5) << "speed " << speed;
+    EXPECT_NEAR(whole, diameter - smear, 1.5) << "speed " << speed;
+    ASSERT_EQ(d.detection_count[0], 1) << "speed " << speed;
+    EXPECT_NEAR(d.detections[2] * c.width, diameter - smear, 1.5) << "speed " << speed;
+    // The smear trails the drone: its earlier positions are to the right (-y).
+    const auto first = std::find_if(row, row + c.width, [&](std::uint8_t g) { return g != sky; }) - row;
+    const double centre_px = c.width / 2.0 - d.pos[1].y() * f / depth;
+    EXPECT_NEAR(first, centre_px - diameter / 2, 1.5) << "speed " << speed;
+  }
+}
+
 TEST(Render, IsaIsPinnedAndNamed) {
   const Model m = compile(small_config(), row_scene(1), true);
   const std::string isa = render_isa(*m.render);
