@@ -1,0 +1,24 @@
+# Scale study (issue 29): 5, 10, 20, 50 and 100 drones in a forest and a street widened for the
+# formation (experiments/studies/make_scale.py writes scale/*.yaml and says how). Students trained
+# on five. Besides success and the Table 1 metrics, collect reports crashes; wall time per
+# agent-step is `swarmsim bench` (below), collisions per drone-minute = crashes / (N * sim_time_s / 60).
+#   /usr/bin/python3 experiments/studies/make_scale.py
+#   swarmsim sweep experiments/studies/scale.yaml --out runs/scale
+#   swarmsim collect runs/scale
+#   for n in 5 10 20 50 100; do swarmsim bench experiments/studies/scale/forest_$n.yaml --episodes 2 --steps 50 \
+#     --policy student:policies/models/forest.weights; done
+name: scale
+set:
+  seed: 0
+  episodes: 20
+zip:
+  base: [scale/forest_5.yaml, scale/forest_5.yaml, scale/forest_10.yaml, scale/forest_10.yaml,
+         scale/forest_20.yaml, scale/forest_20.yaml, scale/forest_50.yaml, scale/forest_50.yaml,
+         scale/forest_100.yaml, scale/forest_100.yaml, scale/street_5.yaml, scale/street_5.yaml,
+         scale/street_10.yaml, scale/street_10.yaml, scale/street_20.yaml, scale/street_20.yaml,
+         scale/street_50.yaml, scale/street_50.yaml, scale/street_100.yaml, scale/street_100.yaml]
+  policy: [expert, "student:policies/models/forest.weights", expert, "student:policies/models/forest.weights",
+           expert, "student:policies/models/forest.weights", expert, "student:policies/models/forest.weights",
+           expert, "student:policies/models/forest.weights", expert, "student:policies/models/street.weights",
+           expert, "student:policies/models/street.weights", expert, "student:policies/models/street.weights",
+           expert, "student:policies/models/street.weights", expert, "student:policies/models/street.weights"]

@@ -1,0 +1,75 @@
+# Scale study, 5 drones (forest): written by experiments/studies/make_scale.py from experiments/forest.yaml and scenes/forest.yaml; do not edit by hand.
+scene:
+  name: forest_5
+  ground: true
+  obstacle_metric: true
+  acceptance_radius: 5.0
+  cylinders:
+  - {x: 3.5, y: 7.5, radius: 1.0, height: 12.0}
+  - {x: 10.5, y: 7.5, radius: 1.0, height: 12.0}
+  - {x: 17.5, y: 7.5, radius: 1.0, height: 12.0}
+  - {x: 24.5, y: 7.5, radius: 1.0, height: 12.0}
+  - {x: 31.5, y: 7.5, radius: 1.0, height: 12.0}
+  - {x: 38.5, y: 7.5, radius: 1.0, height: 12.0}
+  - {x: 45.5, y: 7.5, radius: 1.0, height: 12.0}
+  - {x: 3.5, y: 17.5, radius: 1.0, height: 12.0}
+  - {x: 10.5, y: 17.5, radius: 1.0, height: 12.0}
+  - {x: 17.5, y: 17.5, radius: 1.0, height: 12.0}
+  - {x: 24.5, y: 17.5, radius: 1.0, height: 12.0}
+  - {x: 31.5, y: 17.5, radius: 1.0, height: 12.0}
+  - {x: 38.5, y: 17.5, radius: 1.0, height: 12.0}
+  - {x: 45.5, y: 17.5, radius: 1.0, height: 12.0}
+  - {x: 3.5, y: 27.5, radius: 1.0, height: 12.0}
+  - {x: 10.5, y: 27.5, radius: 1.0, height: 12.0}
+  - {x: 17.5, y: 27.5, radius: 1.0, height: 12.0}
+  - {x: 24.5, y: 27.5, radius: 1.0, height: 12.0}
+  - {x: 31.5, y: 27.5, radius: 1.0, height: 12.0}
+  - {x: 38.5, y: 27.5, radius: 1.0, height: 12.0}
+  - {x: 45.5, y: 27.5, radius: 1.0, height: 12.0}
+  - {x: 3.5, y: 37.5, radius: 1.0, height: 12.0}
+  - {x: 10.5, y: 37.5, radius: 1.0, height: 12.0}
+  - {x: 17.5, y: 37.5, radius: 1.0, height: 12.0}
+  - {x: 24.5, y: 37.5, radius: 1.0, height: 12.0}
+  - {x: 31.5, y: 37.5, radius: 1.0, height: 12.0}
+  - {x: 38.5, y: 37.5, radius: 1.0, height: 12.0}
+  - {x: 45.5, y: 37.5, radius: 1.0, height: 12.0}
+  - {x: 3.5, y: 47.5, radius: 1.0, height: 12.0}
+  - {x: 10.5, y: 47.5, radius: 1.0, height: 12.0}
+  - {x: 17.5, y: 47.5, radius: 1.0, height: 12.0}
+  - {x: 24.5, y: 47.5, radius: 1.0, height: 12.0}
+  - {x: 31.5, y: 47.5, radius: 1.0, height: 12.0}
+  - {x: 38.5, y: 47.5, radius: 1.0, height: 12.0}
+  - {x: 45.5, y: 47.5, radius: 1.0, height: 12.0}
+  - {x: 3.5, y: 57.5, radius: 1.0, height: 12.0}
+  - {x: 10.5, y: 57.5, radius: 1.0, height: 12.0}
+  - {x: 17.5, y: 57.5, radius: 1.0, height: 12.0}
+  - {x: 24.5, y: 57.5, radius: 1.0, height: 12.0}
+  - {x: 31.5, y: 57.5, radius: 1.0, height: 12.0}
+  - {x: 38.5, y: 57.5, radius: 1.0, height: 12.0}
+  - {x: 45.5, y: 57.5, radius: 1.0, height: 12.0}
+  - {x: 3.5, y: 67.5, radius: 1.0, height: 12.0}
+  - {x: 10.5, y: 67.5, radius: 1.0, height: 12.0}
+  - {x: 17.5, y: 67.5, radius: 1.0, height: 12.0}
+  - {x: 24.5, y: 67.5, radius: 1.0, height: 12.0}
+  - {x: 31.5, y: 67.5, radius: 1.0, height: 12.0}
+  - {x: 38.5, y: 67.5, radius: 1.0, height: 12.0}
+  - {x: 45.5, y: 67.5, radius: 1.0, height: 12.0}
+  starts:
+  - [17.0, -4.0, 3.0]
+  - [19.0, -2.0, 3.0]
+  - [21.0, -4.0, 3.0]
+  - [23.0, -2.0, 3.0]
+  - [25.0, -4.0, 3.0]
+  waypoints:
+  - [21.0, 30.0, 3.0]
+  - [35.0, 52.0, 3.0]
+  - [21.0, 72.0, 3.0]
+  - [21.0, -3.0, 3.0]
+seed: 0
+episodes: 1
+policy: flocking
+sim: {t_max: 150.0}
+sensors:
+  gray: {projection: equirectangular, hfov_deg: 360, width: 720, height: 360}
+reward: {w_sep: 0.005, w_u: 0.01, crash_penalty: 500, waypoint_bonus: 10}
+parallel_episodes: 8
