@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "engine/dynamics.hpp"
+#include "engine/failure.hpp"
 #include "engine/rng.hpp"
 
 namespace swarmsim::dagger {
@@ -25,7 +26,7 @@ bool predicts_collision(const MixConfig& mix, const engine::Model& m, const engi
     if (m.obstacles.distance(m.scene, p, r + mix.margin) < r + mix.margin) return true;
     const double t = k * dt;
     for (int j = 0; j < d.n; ++j) {
-      if (j == i || d.crashed[j]) continue;
+      if (j == i || d.crashed[j] || engine::gone(d, j)) continue;
       if ((d.pos[j] + d.vel[j] * t - p).norm() < 2 * r + mix.margin) return true;
     }
   }

@@ -3,6 +3,7 @@
 #include "dagger/mixing.hpp"
 #include "engine/batch.hpp"
 #include "engine/config_io.hpp"
+#include "engine/failure.hpp"
 #include "engine/metrics.hpp"
 #include "engine/rollout.hpp"
 #include "policies/encoder.hpp"
@@ -65,7 +66,7 @@ Recorded record_demonstrations(const engine::Model& m, const policies::StudentCo
         engine::Data& d = *live[e];
         for (int i = 0; i < d.n; ++i) {
           const expert::Plan& plan = plans[e][i];
-          if (d.crashed[i]) {
+          if (d.crashed[i] || engine::failed(d, i)) {  // no demonstration from a drone that cannot act
             d.action[i] = plan.command;
             continue;
           }
