@@ -50,9 +50,10 @@ struct FaultConfig {
 };
 
 // Wind acting through the linear drag: the drag force is -quad.drag (v - wind). Gusts follow the
-// Dryden longitudinal spectrum on each axis (a first-order Gauss-Markov process, correlation
-// time gust_length / max(|mean|, 1 m/s)), one gust field for the whole swarm (drones a few
-// metres apart are far closer than gust_length), stepped at the inner rate.
+// Dryden longitudinal spectrum on each world axis (a first-order Gauss-Markov process with
+// correlation time gust_length / max(|mean|, 1 m/s); Dryden's second-order lateral and vertical
+// forms are not modelled), one gust field for the whole swarm (drones a few metres apart are far
+// closer than gust_length), stepped at the inner rate.
 struct WindConfig {
   Triple mean{0.0, 0.0, 0.0};        // m/s, world frame
   Triple gust_sigma{0.0, 0.0, 0.0};  // m/s, standard deviation of the gusts per axis
