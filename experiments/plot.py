@@ -98,9 +98,15 @@ def plot_trajectories(config, traj, title, out):
     save_png(fig, out)
 
 
+def flying(traj):
+    """The rows of drones neither crashed nor failed (older files have no `failed` column)."""
+    alive = traj["crashed"] == 0
+    return traj[alive & (traj["failed"] == 0)] if "failed" in traj else traj[alive]
+
+
 def tick_distances(traj):
     """(t, matrix of distances between the drones still flying) for every tick with two or more."""
-    for t, tick in traj[traj["crashed"] == 0].groupby("t"):
+    for t, tick in flying(traj).groupby("t"):
         p = tick[["x", "y", "z"]].to_numpy()
         if len(p) >= 2:
             yield t, np.linalg.norm(p[:, None, :] - p[None, :, :], axis=-1)
@@ -124,7 +130,7 @@ def nearest_distances(folder):
         nearest = [np.where(np.eye(len(d), dtype=bool), np.inf, d).min(axis=1) for _, d in tick_distances(traj)]
         if nearest:
             drones.append(np.concatenate(nearest))
-        d_obs = traj[traj["crashed"] == 0]["d_obs"].dropna()
+        d_obs = flying(traj)["d_obs"].dropna()
         if len(d_obs):
             obstacles.append(d_obs.to_numpy())
     return drones, obstacles

@@ -125,17 +125,17 @@ std::string table_row(const std::string& scene, const std::string& method,
 }
 
 std::string trajectory_header() {
-  return "t,agent,x,y,z,vx,vy,vz,cmd_x,cmd_y,cmd_z,heading,waypoint,crashed,neighbours,d_obs\n";
+  return "t,agent,x,y,z,vx,vy,vz,cmd_x,cmd_y,cmd_z,heading,waypoint,crashed,neighbours,d_obs,failed\n";
 }
 
 void append_trajectory(std::string& csv, const engine::Model& m, const engine::Data& d) {
   char buf[512];
   for (int i = 0; i < d.n; ++i) {
     const double d_obs = m.obstacles.empty() ? NAN : m.obstacles.distance(m.scene, d.pos[i], 50.0);
-    std::snprintf(buf, sizeof buf, "%.2f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%.4f\n",
+    std::snprintf(buf, sizeof buf, "%.2f,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%.4f,%d\n",
                   d.t, i, d.pos[i].x(), d.pos[i].y(), d.pos[i].z(), d.vel[i].x(), d.vel[i].y(),
                   d.vel[i].z(), d.cmd[i].x(), d.cmd[i].y(), d.cmd[i].z(), d.heading[i],
-                  d.waypoint[i], int(d.crashed[i]), d.nb_offset[i + 1] - d.nb_offset[i], d_obs);
+                  d.waypoint[i], int(d.crashed[i]), d.nb_offset[i + 1] - d.nb_offset[i], d_obs, int(d.failed[i]));
     csv += buf;
   }
 }

@@ -126,6 +126,14 @@ TEST(Cli, FailedDronesAreListedInMetricsAndBadFailureKeysExitTwo) {
     EXPECT_EQ(f["mode"], "fall");
   }
   EXPECT_TRUE(metrics["summary"].contains("failed_agents"));
+  // The trajectory's last column is the FailState: 1 falling, 2 down (engine/failure.hpp).
+  std::istringstream traj(read(out / "traj_0.csv"));
+  std::string line;
+  std::getline(traj, line);
+  EXPECT_EQ(line.substr(line.rfind(',') + 1), "failed");
+  int failed_rows = 0;
+  while (std::getline(traj, line)) failed_rows += line.back() == '1' || line.back() == '2';
+  EXPECT_GT(failed_rows, 0);
   ASSERT_EQ(swarmsim(run).code, 0);  // off: the files are as before
   metrics = nlohmann::json::parse(read(out / "metrics.json"));
   EXPECT_FALSE(metrics["episodes"][0].contains("failed_agents"));
