@@ -27,7 +27,7 @@ int poisson(const RngKey& k, double mean) {
   return n;
 }
 
-// Agent i's slice of `frame` (agents laid out end to end) in slot `slot` of a queue of them.
+// Agent i's part of slot `slot` of `all`: slots of n agents' buffers of per_agent elements each.
 template <class T>
 std::span<T> slice(std::vector<T>& all, std::size_t per_agent, int n, int slot, int i) {
   return {all.data() + (std::size_t(slot) * n + i) * per_agent, per_agent};
