@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/config_io.hpp"
+#include "engine/perturb_config.hpp"
 #include "engine/types.hpp"
 
 namespace swarmsim::engine {
@@ -170,6 +171,10 @@ struct SensorConfig {
   double depth_noise = 0.0;         // depth sigma per metre of range (sigma = depth_noise * d)
   double detection_dropout = 0.0;   // probability a detection is dropped
   double box_jitter = 0.0;          // sigma of box jitter, in normalised image units
+  // Motion blur of the gray camera (engine/render.cpp): rays cast at blur_samples instants over
+  // an exposure ending at the tick, drones moved back along their velocities (0 = no blur).
+  double exposure = 0.0;            // s
+  int blur_samples = 8;             // sub-frame instants when exposure > 0
   template <class V>
   void visit(V& v) {
     v("render", render);
@@ -188,6 +193,8 @@ struct SensorConfig {
     v("depth_noise", depth_noise, Range{0, 1});
     v("detection_dropout", detection_dropout, Range{0, 1});
     v("box_jitter", box_jitter, Range{0, 1});
+    v("exposure", exposure, Range{0, 1});
+    v("blur_samples", blur_samples, Range{1, 256});
   }
 };
 
@@ -223,6 +230,9 @@ struct EngineConfig {
   FovConfig fov;
   SensorConfig sensors;
   RewardConfig reward;
+  FailureConfig failure;  // drone failures (off)
+  FaultConfig faults;     // sensing faults and latencies (off)
+  WindConfig wind;        // mean wind and gusts (off)
   template <class V>
   void visit(V& v) {
     v("sim", sim);
@@ -232,6 +242,9 @@ struct EngineConfig {
     v("fov", fov);
     v("sensors", sensors);
     v("reward", reward);
+    v("failure", failure);
+    v("faults", faults);
+    v("wind", wind);
   }
 };
 
