@@ -205,7 +205,14 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
     const std::string key = o.substr(0, o.find('='));
     if (axis_nodes.count(key))
       throw ConfigError("--set " + key + ": '" + key + "' is an axis of " + file + "; change the sweep instead");
-    command_line.push_back(key == "scene" ? key + "=" + fs::absolute(o.substr(o.find('=') + 1)).string() : o);
+    if (key != "scene") {
+      command_line.push_back(o);
+      continue;
+    }
+    std::error_code ec;  // an empty or unresolvable path is the user's, not an internal error
+    const fs::path scene = fs::absolute(o.substr(o.find('=') + 1), ec);
+    if (ec) throw ConfigError("--set " + o + ": not a scene file path (" + ec.message() + ")");
+    command_line.push_back(key + "=" + scene.string());
   }
 
   if (s.base.empty() && !axis_nodes.count("base"))

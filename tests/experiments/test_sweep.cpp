@@ -102,6 +102,8 @@ TEST(Sweep, OverridePrecedenceBaseThenSetThenAxesThenCommandLine) {
   EXPECT_EQ(s.cells[0].name, "seed-1");  // --set does not rename cells
 
   EXPECT_NE(sweep_error(dir / "s.yaml", {"seed=4"}).find("is an axis"), std::string::npos);
+  // Found by tests/fuzz/fuzz_sweep: an empty scene path made fs::absolute throw filesystem_error.
+  EXPECT_NE(sweep_error(dir / "s.yaml", {"scene="}).find("--set scene=: not a scene file path"), std::string::npos);
 }
 
 TEST(Sweep, SceneValuesAreRelativeToTheSweepFile) {
