@@ -93,18 +93,6 @@ void YamlReader::read_scalar(const YAML::Node& node, const std::string& path, st
   v = node.Scalar();
 }
 
-void YamlReader::read_interval(const YAML::Node& node, const std::string& path, Interval& v, Range r) {
-  if (node.IsScalar()) {
-    read_scalar(node, path, v.lo, r);
-    v.hi = v.lo;
-    return;
-  }
-  if (!node.IsSequence() || node.size() != 2) fail(node, path, "expected a number or a range [min, max]");
-  read_scalar(node[0], path + "[0]", v.lo, r);
-  read_scalar(node[1], path + "[1]", v.hi, r);
-  if (v.lo > v.hi) fail(node, path, "min " + node[0].Scalar() + " exceeds max " + node[1].Scalar());
-}
-
 YAML::Node load_yaml_file(const std::string& file) {
   std::error_code ec;  // a folder opens as a stream on Linux, and reading it throws (fuzz_experiment)
   if (std::filesystem::is_directory(file, ec)) throw ConfigError(file + ": is a folder, not a YAML file");

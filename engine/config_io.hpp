@@ -4,6 +4,7 @@
 // out-of-range values with file, key and line) or write the resolved config back out.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -29,11 +30,26 @@ struct Range {
 };
 
 // A number a scene distribution draws per episode: `0.5` (fixed) or `[0.4, 0.8]` (uniform
-// between), read and written in those two spellings; min above max is an error.
-struct Interval {
-  double lo = 0, hi = 0;
-  double at(double u) const { return lo + (hi - lo) * u; }  // u in [0, 1): lo exactly when fixed
+// between), read and written in those two spellings; min above max is an error. A count
+// (CountInterval) is drawn uniformly from the integers lo..hi, both included.
+template <class T>
+struct BasicInterval {
+  T lo = 0, hi = 0;
+  bool fixed() const { return lo == hi; }
+  T at(double u) const {  // u in [0, 1): lo exactly when fixed
+    if constexpr (std::is_integral_v<T>) return lo + std::min(static_cast<T>((hi - lo + 1.0) * u), T(hi - lo));
+    else return lo + (hi - lo) * u;
+  }
 };
+using Interval = BasicInterval<double>;
+using CountInterval = BasicInterval<int>;
+
+namespace detail {
+template <class T>
+struct is_interval : std::false_type {};
+template <class T>
+struct is_interval<BasicInterval<T>> : std::true_type {};
+}  // namespace detail
 
 // A choice field is an enum with its YAML spellings, in enumerator order, declared beside it as
 //   enum class Loss { kL1, kL2 };
@@ -114,7 +130,7 @@ class YamlReader {
         read_value(node[i], path + "[" + std::to_string(i) + "]", item, range);
         value.push_back(std::move(item));
       }
-    } else if constexpr (std::is_same_v<T, Interval>) {
+    } else if constexpr (detail::is_interval<T>::value) {
       read_interval(node, path, value, range);
     } else if constexpr (NamedEnum<T>) {
       std::string name;
@@ -140,7 +156,18 @@ class YamlReader {
   void read_scalar(const YAML::Node& node, const std::string& path, std::uint64_t& v, Range r);
   void read_scalar(const YAML::Node& node, const std::string& path, bool& v, Range r);
   void read_scalar(const YAML::Node& node, const std::string& path, std::string& v, Range r);
-  void read_interval(const YAML::Node& node, const std::string& path, Interval& v, Range r);
+  template <class T>
+  void read_interval(const YAML::Node& node, const std::string& path, BasicInterval<T>& v, Range r) {
+    if (node.IsScalar()) {
+      read_scalar(node, path, v.lo, r);
+      v.hi = v.lo;
+      return;
+    }
+    if (!node.IsSequence() || node.size() != 2) fail(node, path, "expected a number or a range [min, max]");
+    read_scalar(node[0], path + "[0]", v.lo, r);
+    read_scalar(node[1], path + "[1]", v.hi, r);
+    if (v.lo > v.hi) fail(node, path, "min " + node[0].Scalar() + " exceeds max " + node[1].Scalar());
+  }
   template <NamedEnum E>
   void read_enum(const YAML::Node& node, const std::string& path, const std::string& name, E& value) {
     if (const auto e = enum_from_name<E>(name)) {
@@ -184,8 +211,8 @@ class YamlWriter {
       out_ << (scalar ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
       for (const auto& item : value) write_value(item);
       out_ << YAML::EndSeq;
-    } else if constexpr (std::is_same_v<T, Interval>) {
-      if (value.lo == value.hi) write_value(value.lo);
+    } else if constexpr (detail::is_interval<T>::value) {
+      if (value.fixed()) write_value(value.lo);
       else out_ << YAML::Flow << YAML::BeginSeq << YAML::Precision(17) << value.lo << value.hi << YAML::EndSeq;
     } else if constexpr (NamedEnum<T>) {
       out_ << name_of(value);

@@ -101,10 +101,11 @@ struct RandomStreet {
 };
 
 // Start positions drawn in a box (scenes/random_starts): `count` drones at least min_separation
-// apart, in place of Scene::starts. The swarm size is fixed per experiment (one Model, one n).
+// apart, in place of Scene::starts. A count range draws the swarm size too; a run then
+// compiles one Model per size it drew (experiments/runner).
 struct RandomStarts {
   bool enabled = false;
-  int count = 5;                  // drones
+  CountInterval count{5, 5};      // drones
   Triple region_min{-5, -5, 3};   // m, the box the starts are drawn in (equal z: one altitude)
   Triple region_max{5, 5, 3};     // m
   double min_separation = 2.0;    // m, between any two starts

@@ -43,7 +43,7 @@ void render_command(const RenderCommand& c) {
   if (!c.isa.empty()) opt.overrides.push_back("sensors.isa=" + c.isa);
   const Experiment e = load(opt);
   auto policy = make_policy(e, e.policy);
-  const engine::Model m = compile_model(e, policy->reads_frames(), true, true);
+  const engine::Model m = compile_model(with_swarm_size_of(e, e.seed), policy->reads_frames(), true, true);
   if (c.agent < 0 || c.agent >= m.n_agents)
     throw engine::ConfigError("--agent " + std::to_string(c.agent) + ": the scene has " +
                               std::to_string(m.n_agents) + " drones");

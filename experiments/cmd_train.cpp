@@ -70,6 +70,7 @@ void run_train(const TrainCommand& c) {
   dc.set.insert(dc.set.end(), c.overrides.begin(), c.overrides.end());
   if (c.threads > 0) omp_set_num_threads(c.threads);
   const Experiment e = load_experiment(exp_file.string(), dc.set);
+  require_one_swarm_size(e, "swarmsim train");
   if (c.refit.empty()) check_resources(estimate_train(e, dc), c.yes);
   const engine::Model m = compile_model(e, /*policy_reads_frames=*/true, /*gray_read=*/false);
 

@@ -27,7 +27,7 @@ constexpr double kMaxFps = 30.0;  // faster clocks keep every k-th tick instead
 void video_command(const VideoCommand& c) {
   const Experiment e = load(c.exp);
   auto policy = make_policy(e, e.policy);
-  const engine::Model m = compile_model(e, policy->reads_frames(), true, true);
+  const engine::Model m = compile_model(with_swarm_size_of(e, e.seed), policy->reads_frames(), true, true);
   if (c.agent >= m.n_agents)
     throw engine::ConfigError("--agent " + std::to_string(c.agent) + ": the scene has " + std::to_string(m.n_agents) +
                               " drones");

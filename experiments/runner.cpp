@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <span>
 
 #include "engine/atomic_file.hpp"
 #include "engine/render.hpp"
@@ -20,61 +22,101 @@ engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool 
   return engine::compile(cfg, e.scene, policy_reads_frames, gray_read || force_render, std::move(draw));
 }
 
+Experiment with_swarm_size_of(const Experiment& e, std::uint64_t seed) {
+  if (!scenes::draws_swarm_size(e.scene)) return e;
+  Experiment one = e;
+  one.scene = scenes::with_swarm_size(e.scene, scenes::drawn_swarm_size(e.scene, seed));
+  return one;
+}
+
+void require_one_swarm_size(const Experiment& e, const std::string& what) {
+  if (!scenes::draws_swarm_size(e.scene)) return;
+  const auto& c = e.scene.random_starts.count;
+  throw engine::ConfigError(e.file + ": key 'scene.random_starts.count': " + what + " steps one swarm size, " +
+                            "not a range [" + std::to_string(c.lo) + ", " + std::to_string(c.hi) +
+                            "]; fix it, e.g. --set scene.random_starts.count=" + std::to_string(c.hi));
+}
+
+namespace {
+
+// The episodes of a run that share one Model: all of them, or one swarm size each when the
+// scene draws it. Seeds ascend within a group.
+struct EpisodeGroup {
+  Experiment experiment;
+  std::vector<std::uint64_t> seeds;
+};
+
+std::vector<EpisodeGroup> group_by_swarm_size(const Experiment& e) {
+  std::map<int, std::vector<std::uint64_t>> seeds;
+  for (int k = 0; k < e.episodes; ++k)
+    seeds[scenes::drawn_swarm_size(e.scene, e.seed + k)].push_back(e.seed + k);
+  std::vector<EpisodeGroup> groups;
+  for (auto& [n, s] : seeds)
+    groups.push_back({scenes::draws_swarm_size(e.scene) ? with_swarm_size_of(e, s.front()) : e, std::move(s)});
+  return groups;
+}
+
+}  // namespace
+
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt) {
   using Clock = std::chrono::steady_clock;
-  const engine::Model m = compile_model(e, policy.reads_frames(), policy.reads_gray(), opt.frame_digest);
   RunOutput out;
   out.episodes.resize(e.episodes);
   if (opt.trajectories) out.trajectories.assign(e.episodes, trajectory_header());
-  if (m.draw) out.scenes.resize(e.episodes);
+  if (e.scene.per_episode) out.scenes.resize(e.episodes);
   std::vector<std::string> digests(e.episodes);
   int finished = 0;
-  for (int first = 0; first < e.episodes; first += e.parallel_episodes) {
-    const int count = std::min(e.parallel_episodes, e.episodes - first);
-    engine::Batch batch(m, e.seed + first, count);
-    std::vector<engine::Digest> frames(count);
-    policy.begin(m, batch.all());
-    const auto start = Clock::now();
-    auto last_report = start;
-    engine::rollout(
-        m, batch,
-        [&](std::span<engine::Data* const> live) {
-          // A lockstep batch finishes its episodes together: say where it is every 30 s.
-          if (opt.progress && Clock::now() - last_report > std::chrono::seconds(30)) {
-            last_report = Clock::now();
-            std::fprintf(stderr, "[%s] episodes %d-%d of %d: %.1f s simulated, %zu live, %.0f s wall\n",
-                         opt.label.c_str(), first + 1, first + count, e.episodes, live[0]->t,
-                         live.size(), std::chrono::duration<double>(last_report - start).count());
-          }
-          policy.act(m, live);
-        },
-        [&](const engine::Data& d) {
-          const int slot = d.slot, k = first + slot;
-          if (opt.trajectories) append_trajectory(out.trajectories[k], m, d);
-          if (opt.frame_digest) {
-            frames[slot].update(d.gray);
-            frames[slot].update(d.depth);
-          }
-          if (!d.done) return;
-          auto& r = out.episodes[k];
-          r.seed = d.seed;
-          if (m.draw) out.scenes[k] = engine::write_config(d.world->scene);
-          r.metrics = engine::episode_metrics(m, d);
-          r.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-          r.digest = opt.frame_digest ? engine::combine_digests({d.digest.hex(), frames[slot].hex()})
-                                      : d.digest.hex();
-          digests[k] = r.digest;
-          ++finished;
-          if (opt.progress)
-            std::fprintf(stderr, "[%s] episode %d/%d seed %llu: %s, %.1f s simulated, %.1f s wall\n",
-                         opt.label.c_str(), finished, e.episodes,
-                         static_cast<unsigned long long>(d.seed),
-                         r.metrics.success ? "success" : (r.metrics.crashes ? "crash" : "timeout"),
-                         d.t, r.wall_time_s);
-        });
+  for (const EpisodeGroup& group : group_by_swarm_size(e)) {
+    const engine::Model m = compile_model(group.experiment, policy.reads_frames(), policy.reads_gray(), opt.frame_digest);
+    for (std::size_t first = 0; first < group.seeds.size(); first += e.parallel_episodes) {
+      const auto seeds = std::span(group.seeds).subspan(first, std::min<std::size_t>(e.parallel_episodes, group.seeds.size() - first));
+      engine::Batch batch(m, seeds);
+      std::vector<engine::Digest> frames(seeds.size());
+      policy.begin(m, batch.all());
+      const auto start = Clock::now();
+      auto last_report = start;
+      engine::rollout(
+          m, batch,
+          [&](std::span<engine::Data* const> live) {
+            // A lockstep batch finishes its episodes together: say where it is every 30 s.
+            if (opt.progress && Clock::now() - last_report > std::chrono::seconds(30)) {
+              last_report = Clock::now();
+              std::fprintf(stderr, "[%s] seeds %llu-%llu (%d drones), %d of %d episodes done: %.1f s simulated, %zu live, %.0f s wall\n",
+                           opt.label.c_str(), static_cast<unsigned long long>(seeds.front()),
+                           static_cast<unsigned long long>(seeds.back()), m.n_agents, finished, e.episodes,
+                           live[0]->t, live.size(), std::chrono::duration<double>(last_report - start).count());
+            }
+            policy.act(m, live);
+          },
+          [&](const engine::Data& d) {
+            const int slot = d.slot;
+            const auto k = static_cast<std::size_t>(d.seed - e.seed);
+            if (opt.trajectories) append_trajectory(out.trajectories[k], m, d);
+            if (opt.frame_digest) {
+              frames[slot].update(d.gray);
+              frames[slot].update(d.depth);
+            }
+            if (!d.done) return;
+            auto& r = out.episodes[k];
+            r.seed = d.seed;
+            if (m.draw) out.scenes[k] = engine::write_config(d.world->scene);
+            r.metrics = engine::episode_metrics(m, d);
+            r.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+            r.digest = opt.frame_digest ? engine::combine_digests({d.digest.hex(), frames[slot].hex()})
+                                        : d.digest.hex();
+            digests[k] = r.digest;
+            ++finished;
+            if (opt.progress)
+              std::fprintf(stderr, "[%s] episode %d/%d seed %llu: %s, %.1f s simulated, %.1f s wall\n",
+                           opt.label.c_str(), finished, e.episodes,
+                           static_cast<unsigned long long>(d.seed),
+                           r.metrics.success ? "success" : (r.metrics.crashes ? "crash" : "timeout"),
+                           d.t, r.wall_time_s);
+          });
+    }
+    if (m.world->render) out.isa = engine::render_isa(*m.world->render);
   }
   out.digest = engine::combine_digests(digests);
-  if (m.world->render) out.isa = engine::render_isa(*m.world->render);
   return out;
 }
 

@@ -1,5 +1,6 @@
 // Runs the episodes of an experiment with one policy, in lockstep batches of
-// `parallel_episodes`, and gathers metrics, digests and trajectories.
+// `parallel_episodes` (per swarm size when the scene draws it), and gathers metrics, digests and
+// trajectories.
 #pragma once
 
 #include <string>
@@ -28,6 +29,12 @@ struct RunOutput {
 };
 
 engine::Model compile_model(const Experiment& e, bool policy_reads_frames, bool gray_read, bool force_render = false);
+// The experiment restricted to the swarm size its scene draws for this seed (itself when the
+// size is fixed): what a single-episode command (render, video) compiles.
+Experiment with_swarm_size_of(const Experiment& e, std::uint64_t seed);
+// ConfigError naming the key when the scene draws the swarm size: `what` (a command, the
+// Python VecEnv) steps episodes of one size in lockstep.
+void require_one_swarm_size(const Experiment& e, const std::string& what);
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt);
 
 // Runs with the experiment's policy and writes config.yaml, trajectories, scene_<seed>.yaml (a scene

@@ -127,7 +127,11 @@ std::vector<engine::Triple> grid_starts(const engine::Scene& scene, int n) {
 StepBench::StepBench(const Experiment& e, const Workload& w) : e_(e), w_(w) {
   if (w.episodes < 1 || w.steps < 1 || w.agents < 0)
     throw engine::ConfigError("bench: --episodes and --steps must be >= 1, --agents >= 0");
+  if (w.agents > 0 && e_.scene.random_starts.enabled)
+    throw engine::ConfigError(e_.file + ": bench --agents: the scene draws its starts (random_starts); set " +
+                              "scene.random_starts.count instead");
   if (w.agents > 0) e_.scene.starts = grid_starts(e_.scene, w.agents);
+  require_one_swarm_size(e_, "swarmsim bench");
   if (w.policy == "student") {
     policy_ = random_student(e_);
   } else {

@@ -50,6 +50,7 @@ VecEnv::VecEnv(const experiments::Experiment& e, int num_envs, std::uint64_t see
   }
   const bool frames = reads(Observation::kGray) || reads(Observation::kDepth) || reads(Observation::kDetections) ||
                       reads(Observation::kFeatures);
+  experiments::require_one_swarm_size(e_, "VecEnv");
   m_ = experiments::compile_model(e_, frames, reads(Observation::kGray));
   if (frames && !m_.render_frames)
     throw engine::ConfigError(e_.file + ": key 'sensors.render': never, but frame observations were asked for");

@@ -6,9 +6,14 @@
 
 namespace swarmsim::scenes {
 
+int swarm_size(const engine::RandomStarts& p) {
+  const engine::RngKey key{p.seed, 4, 0, engine::Stream::kScene};  // agent slot 4: the swarm size
+  return p.count.at(engine::uniform(key, 0));
+}
+
 std::optional<std::vector<engine::Triple>> generate_starts(const engine::RandomStarts& p) {
   const engine::RngKey key{p.seed, 2, 0, engine::Stream::kScene};  // agent slot 2: the starts' draws
-  const auto count = static_cast<std::size_t>(p.count);
+  const auto count = static_cast<std::size_t>(swarm_size(p));
   std::vector<engine::Triple> starts;
   for (std::uint64_t a = 0; a < 1000 * count && starts.size() < count; ++a) {
     engine::Triple s;

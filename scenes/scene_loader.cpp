@@ -67,8 +67,10 @@ void validate_scene(const engine::Scene& s, const std::string& file) {
     coordinates("random_starts.region_max", {r.region_max[0], r.region_max[1], r.region_max[2]});
     for (int k = 0; k < 3; ++k)
       if (r.region_min[k] > r.region_max[k]) fail("key 'random_starts.region_min': exceeds region_max");
-    if (!generate_starts(r))
-      fail("key 'random_starts.count': " + std::to_string(r.count) + " drones do not fit in the region " + num(r.min_separation) +
+    auto largest = r;  // a smaller swarm's starts are the first of the largest's
+    largest.count = {r.count.hi, r.count.hi};
+    if (!generate_starts(largest))
+      fail("key 'random_starts.count': " + std::to_string(r.count.hi) + " drones do not fit in the region " + num(r.min_separation) +
            " m apart");
   }
   if (s.per_episode && !f.enabled && !s.random_street.enabled && !s.random_starts.enabled && !s.waypoint_jitter.enabled)

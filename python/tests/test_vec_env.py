@@ -177,6 +177,10 @@ def test_bad_input_raises_value_error_with_the_cli_message(tmp_path):
         env.step(np.zeros((2, 4, 3)))
     with pytest.raises(ValueError, match="reads frames"):
         env.act(swarmsim.policy("student:" + os.path.join(SRC, "policies/models/street.weights"), exp))
+    sizes = swarmsim.Experiment(STREET, overrides={"scene.per_episode": "true", "scene.random_starts.enabled": "true",
+                                                   "scene.random_starts.count": "[3, 6]"})
+    with pytest.raises(ValueError, match=r"random_starts.count': VecEnv steps one swarm size"):
+        swarmsim.VecEnv(sizes, observations=["state"])
 
 
 def test_a_nan_action_raises_naming_the_episode_agent_and_tick():

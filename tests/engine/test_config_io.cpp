@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "engine/config.hpp"
 #include "engine/config_io.hpp"
 
@@ -103,6 +105,28 @@ TEST(ConfigIo, IntervalsReadAsANumberOrARangeAndRoundTrip) {
   EXPECT_EQ(error("gap: [4, 1.5]\n"), "drawn.yaml:1: key 'gap': min 4 exceeds max 1.5");
   EXPECT_NE(error("gap: [1, 11]\n").find("key 'gap[1]': value 11 is out of range [0, 10]"), std::string::npos);
   EXPECT_NE(error("gap: {lo: 1}\n").find("expected a number or a range [min, max]"), std::string::npos);
+}
+
+// A count: drawn uniformly from the integers lo..hi, both ends included.
+struct Counted {
+  CountInterval count{5, 5};
+  template <class V>
+  void visit(V& v) { v("count", count, Range{1, 1000}); }
+};
+
+TEST(ConfigIo, CountIntervalsDrawEveryIntegerOfTheRangeAlike) {
+  auto read = [](const std::string& text) { return read_config<Counted>(YAML::Load(text), "counted.yaml"); };
+  EXPECT_TRUE(read("count: 4\n").count.fixed());
+  EXPECT_EQ(read("count: 4\n").count.at(0.99), 4);
+  const CountInterval c = read("count: [3, 10]\n").count;
+  EXPECT_EQ(write_config(Counted{c}), "count: [3, 10]\n");
+  EXPECT_EQ(c.at(0.0), 3);
+  EXPECT_EQ(c.at(std::nextafter(1.0, 0.0)), 10);
+  std::vector<int> hits(11, 0);
+  for (int k = 0; k < 8000; ++k) ++hits[c.at((k + 0.5) / 8000)];
+  for (int n = 3; n <= 10; ++n) EXPECT_EQ(hits[n], 1000) << n;
+  EXPECT_THROW(read("count: [3, 2.5]\n"), ConfigError);  // not an integer
+  EXPECT_THROW(read("count: [0, 4]\n"), ConfigError);    // out of range
 }
 
 }  // namespace

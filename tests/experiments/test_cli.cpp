@@ -275,6 +275,41 @@ TEST(Cli, DrawnScenesAreWrittenPerEpisodeAndReplayAlone) {
   EXPECT_EQ(read(dir / "render" / "scene.yaml"), read(dir / "all" / "scene_11.yaml"));
 }
 
+// The swarm size drawn per episode: each size runs in its own lockstep batches (its own Model).
+TEST(Cli, SwarmSizeRangesDrawTheSizePerEpisode) {
+  const auto dir = temp_dir("drawn_size");
+  std::string text = kDrawnForest;
+  text.replace(text.find("  starts:"), 0,
+               "  random_starts: {enabled: true, count: [2, 5], region_min: [14, -8, 3], region_max: [28, -2, 3]}\n");
+  std::ofstream(dir / "exp.yaml") << text;
+  const auto r = swarmsim("run " + (dir / "exp.yaml").string() + " --episodes 8 --seed 10 --out " + (dir / "all").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto metrics = nlohmann::json::parse(read(dir / "all" / "metrics.json"));
+  std::set<std::size_t> sizes;
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_EQ(metrics["episodes"][k]["seed"], 10 + k);  // seed order, whatever order the sizes ran in
+    const auto scene = YAML::LoadFile((dir / "all" / ("scene_" + std::to_string(10 + k) + ".yaml")).string());
+    sizes.insert(scene["starts"].size());
+  }
+  EXPECT_GE(sizes.size(), 2u);
+  EXPECT_GE(*sizes.begin(), 2u);
+  EXPECT_LE(*sizes.rbegin(), 5u);
+  for (int seed : {12, 15}) {  // alone, an episode draws its size and flies the same
+    const auto one = swarmsim("run " + (dir / "exp.yaml").string() + " --episodes 1 --seed " + std::to_string(seed) +
+                              " --out " + (dir / ("one" + std::to_string(seed))).string());
+    ASSERT_EQ(one.code, 0) << one.output;
+    EXPECT_EQ(nlohmann::json::parse(read(dir / ("one" + std::to_string(seed)) / "metrics.json"))["episodes"][0]["digest"],
+              metrics["episodes"][seed - 10]["digest"]);
+  }
+  const auto verify = swarmsim("verify " + (dir / "exp.yaml").string() + " --set episodes=8 --set seed=10");
+  EXPECT_EQ(verify.code, 0) << verify.output;
+  std::ofstream(dir / "dagger.yaml") << "experiment: exp.yaml\n";
+  const auto train = swarmsim("train " + (dir / "dagger.yaml").string() + " --out " + (dir / "train").string());
+  EXPECT_EQ(train.code, 2) << train.output;
+  EXPECT_NE(train.output.find("key 'scene.random_starts.count': swarmsim train steps one swarm size"), std::string::npos)
+      << train.output;
+}
+
 TEST(Cli, BadSceneRangeExitsTwoNamingFileAndKey) {
   const auto dir = temp_dir("bad_range");
   std::string text = kDrawnForest;

@@ -152,5 +152,34 @@ TEST(SceneDraw, StartsAndWaypointsAreDrawnWithinBounds) {
   EXPECT_NE(crowded.find("key 'random_starts.count': 20 drones do not fit in the region 2 m apart"), std::string::npos) << crowded;
 }
 
+TEST(SceneDraw, ASwarmSizeRangeDrawsTheSizePerEpisodeAndEachSizeIsItsOwnDistribution) {
+  const auto dist = from_text(
+      "per_episode: true\nwaypoints: [[20, 30, 3]]\n"
+      "random_starts: {enabled: true, count: [3, 8], region_min: [-8, -8, 2], region_max: [8, 0, 2]}\n"
+      "random_forest: {enabled: true, density: [0.005, 0.01], keep_clear: [[0, -4, 10]]}\n");
+  ASSERT_TRUE(draws_swarm_size(dist));
+  std::set<int> sizes;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    const int n = drawn_swarm_size(dist, seed);
+    const auto s = draw_scene(dist, seed);
+    ASSERT_EQ(static_cast<int>(s.starts.size()), n) << seed;
+    sizes.insert(n);
+    // The Model of size n draws the very episode the full distribution draws for this seed.
+    EXPECT_EQ(text_of(draw_scene(with_swarm_size(dist, n), seed)), text_of(s)) << seed;
+  }
+  EXPECT_EQ(*sizes.begin(), 3);
+  EXPECT_EQ(*sizes.rbegin(), 8);
+  EXPECT_EQ(sizes.size(), 6u);
+  const auto five = with_swarm_size(dist, 5);
+  EXPECT_FALSE(draws_swarm_size(five));
+  EXPECT_EQ(five.starts.size(), 5u);
+  // A fixed count draws no size, and a range is checked at its largest swarm.
+  EXPECT_FALSE(draws_swarm_size(from_text("per_episode: true\nwaypoints: [[0, 9, 1]]\n"
+                                          "random_starts: {enabled: true, count: 4}\n")));
+  const std::string crowded = error_of(
+      "waypoints: [[0, 9, 1]]\nrandom_starts: {enabled: true, count: [2, 20], region_min: [0, 0, 1], region_max: [4, 4, 1]}\n");
+  EXPECT_NE(crowded.find("key 'random_starts.count': 20 drones do not fit"), std::string::npos) << crowded;
+}
+
 }  // namespace
 }  // namespace swarmsim::scenes
