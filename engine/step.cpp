@@ -126,7 +126,7 @@ void begin_observe(const Model& m, Data& d, ItemClock* clock) {
 
 void observe_agent(const Model& m, Data& d, int i, ItemClock* clock) {
   timed(clock, kPerception, [&] { imu_sample(m, d, i); });
-  if (m.render_frames) {
+  if (m.render_frames && !failed(d, i)) {  // a failed drone's cameras are off: its frames keep the last ones
     const bool dropped = frame_dropped(m, d, i);
     if (!dropped) {
       timed(clock, kRender, [&] { render_agent(m, d, i); });

@@ -186,6 +186,22 @@ TEST(Failure, AVanishedDroneIsNeitherSeenNorRenderedNorCounted) {
   EXPECT_EQ(d.detection_count[0], 1);
 }
 
+TEST(Failure, AFailedDronesCamerasAreOff) {
+  EngineConfig cfg = with_frames(calm());
+  cfg.fov.omega_deg = 360;
+  cfg.failure = {.count = 1, .t_min = 0.0, .t_max = 0.0, .mode = FailureMode::kHover};
+  const Model m = compile(cfg, two_drones({0.0, 0.0, 3.0}, {6.0, 0.0, 3.0}, {50.0, 0.0, 3.0}), true);
+  Data d = make_data(m, 2);
+  const int f = scheduled(d).at(0), other = 1 - f;
+  const std::vector<float> before_f(depth_of(m, d, f).begin(), depth_of(m, d, f).end());
+  const std::vector<float> before_other(depth_of(m, d, other).begin(), depth_of(m, d, other).end());
+  observe(m, d);
+  ASSERT_EQ(d.failed[f], kHovering);
+  EXPECT_TRUE(std::equal(before_f.begin(), before_f.end(), depth_of(m, d, f).begin()));  // not rendered
+  EXPECT_FALSE(std::equal(before_other.begin(), before_other.end(), depth_of(m, d, other).begin()));
+  EXPECT_EQ(d.detection_count[f], 0);
+}
+
 TEST(Failure, ASurvivorThatHitsAHoveringFailedDroneCrashesAlone) {
   EngineConfig cfg = calm();
   cfg.failure = {.count = 1, .t_min = 0.0, .t_max = 0.0, .mode = FailureMode::kHover};
