@@ -51,8 +51,7 @@ std::vector<EpisodeGroup> group_by_swarm_size(const Experiment& e) {
   for (int k = 0; k < e.episodes; ++k)
     seeds[scenes::drawn_swarm_size(e.scene, e.seed + k)].push_back(e.seed + k);
   std::vector<EpisodeGroup> groups;
-  for (auto& [n, s] : seeds)
-    groups.push_back({scenes::draws_swarm_size(e.scene) ? with_swarm_size_of(e, s.front()) : e, std::move(s)});
+  for (auto& [n, s] : seeds) groups.push_back({with_swarm_size_of(e, s.front()), std::move(s)});
   return groups;
 }
 
