@@ -177,6 +177,9 @@ PYBIND11_MODULE(_core, m) {
                               as_bool(env.ended(), {E}));
       })
       .def_property_readonly("episode_seeds", [](const VecEnv& env) { return env.episode_seed(); })
+      .def("scene", [](const VecEnv& env, int e) { return engine::write_config(env.scene(e)); }, "env"_a,
+           "The scene env `e`'s current episode flies, as YAML (scene_<seed>.yaml when drawn per episode).")
+      .def("waypoints", [](const VecEnv& env, int e) { return env.scene(e).waypoints; }, "env"_a)
       .def("act", [](VecEnv& env, policies::Policy& policy) {
         auto out = python::actions_array(env);
         const std::span<double> o(out.mutable_data(), std::size_t(out.size()));

@@ -84,6 +84,11 @@ VecEnv::~VecEnv() = default;
 
 bool VecEnv::reads(Observation o) const { return reads_[static_cast<int>(o)]; }
 
+const engine::Scene& VecEnv::scene(int e) const {
+  if (e < 0 || e >= num_envs()) throw engine::ConfigError("env: must be in [0, " + std::to_string(num_envs()) + ")");
+  return (*batch_)[e].world->scene;
+}
+
 void VecEnv::start_episode(int e, std::uint64_t seed) {
   engine::reset(m_, (*batch_)[e], seed);
   seeds_[e] = seed;

@@ -85,6 +85,8 @@ class VecEnv {
   const std::vector<std::uint8_t>& truncated() const { return truncated_; }     // (E * N)
   const std::vector<std::uint8_t>& ended() const { return ended_; }             // (E) the episode ended on the last step
   const std::vector<std::uint64_t>& episode_seed() const { return seeds_; }     // (E) of the current episodes
+  // The scene env e's current episode flies: its own draw when the scene is drawn per episode.
+  const engine::Scene& scene(int e) const;
   // The episodes finished so far, in the order they finished (metrics.json's entries).
   const std::vector<experiments::EpisodeResult>& finished() const { return finished_; }
 

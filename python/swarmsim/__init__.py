@@ -95,6 +95,16 @@ class VecEnv:
             info["_final_obs"] = ended
         return self._env.observations(), reward, terminated, truncated, info
 
+    def scene(self, env: int) -> str:
+        """The scene env `env`'s current episode flies, as YAML: its own draw when the scene is
+        drawn per episode (what `swarmsim run` writes as scene_<seed>.yaml), else the experiment's."""
+        return self._env.scene(int(env))
+
+    def waypoints(self, env: int):
+        """The migration points of env `env`'s current episode (Experiment.waypoints is the
+        scene file's, which a scene drawn per episode moves)."""
+        return self._env.waypoints(int(env))
+
     def act(self, policy: Policy):
         """The actions (num_envs, agents, 3) a built-in policy chooses for the current observations."""
         return self._env.act(policy)

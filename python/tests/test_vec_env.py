@@ -50,6 +50,25 @@ def test_scenes_drawn_per_episode_give_the_cli_digests():
     assert want != fixed
 
 
+def test_each_env_reports_the_scene_its_episode_draws(tmp_path):
+    # Drawn streets put the turn and its waypoints elsewhere per episode; env.scene(e) is the
+    # scene_<seed>.yaml the CLI writes, and the direction observation points at env.waypoints(e).
+    overrides = {"scene": "../scenes/street_random.yaml", "scene.random_street.turn": "either", "sim.t_max": 0.2}
+    exp = swarmsim.Experiment(STREET, overrides=overrides)
+    env = swarmsim.VecEnv(exp, num_envs=3, seed=11, observations=["state", "direction"])
+    obs, _ = env.reset()
+    cli("run", STREET, *[a for k, v in overrides.items() for a in ("--set", f"{k}={v}")], "--seed", "11",
+        "--episodes", "3", "--policy", "goal", "--out", str(tmp_path))
+    for e in range(3):
+        assert env.scene(e) == (tmp_path / f"scene_{11 + e}.yaml").read_text()
+        to = np.array(env.waypoints(e)[0]) - obs["state"]["position"][e]
+        np.testing.assert_allclose(obs["direction"][e], to / np.linalg.norm(to, axis=-1, keepdims=True), atol=1e-6)
+    assert len({str(env.waypoints(e)) for e in range(3)}) == 3
+    assert env.waypoints(0) != exp.waypoints
+    with pytest.raises(ValueError, match="env: must be in"):
+        env.scene(3)
+
+
 def test_observations_have_their_shapes_dtypes_and_content():
     exp = swarmsim.Experiment(FOREST)
     env = swarmsim.VecEnv(exp, num_envs=2, seed=0,
