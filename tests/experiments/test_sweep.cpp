@@ -159,8 +159,12 @@ TEST(Sweep, GeneralisationCellsAreDisjointFromTraining) {
       EXPECT_EQ(e.seed, 20u) << c.name;
       EXPECT_EQ(e.episodes, 20) << c.name;
       EXPECT_LT(c.name.size(), 200u) << c.name;  // a folder name
-      if (e.scene.random_forest.enabled) EXPECT_EQ(e.scene.random_forest.seed, 2u) << c.name;
-      if (e.scene.random_street.enabled) EXPECT_EQ(e.scene.random_street.seed, 2u) << c.name;
+      if (e.scene.random_forest.enabled) {
+        EXPECT_EQ(e.scene.random_forest.seed, 2u) << c.name;
+      }
+      if (e.scene.random_street.enabled) {
+        EXPECT_EQ(e.scene.random_street.seed, 2u) << c.name;
+      }
       drawn += e.scene.per_episode;
     }
   }
