@@ -4,7 +4,7 @@
 # then: swarmsim sweep experiments/studies/generalisation_street.yaml --out runs/generalisation_street
 #       (and generalisation_swarm.yaml)
 # policies/models/street_random.weights is this run's student.weights (round 7), chosen over rounds
-# 5 and 6 on validation layouts (family 3, seeds 500-519): 1h07 on 2 cores at 6ddf0f3, beside a sweep.
+# 5 and 6 on validation layouts (family 3, seeds 500-519): 1h07 on 2 cores at f8634b3, beside a sweep.
 # The training distribution, stated in scenes/street_random.yaml: right turns only, main street
 # 14-20 m wide (the paper's 16 m inside), cross street 14-18 m wide meeting it at y = 38-50 m,
 # blocks 12-26 m high, layout family random_street.seed 1. The generalisation table evaluates the
