@@ -29,7 +29,7 @@ ObservedSizes observed_sizes(const Model& m) {
 Data::Data(const Model& m, const Observed* into) : n(m.n_agents), world(m.world) {
   const auto un = static_cast<std::size_t>(n);
   pos.resize(un), vel.resize(un), acc.resize(un), att.resize(un), rate.resize(un);
-  thrust.resize(un), heading.resize(un), waypoint.resize(un), crashed.resize(un);
+  thrust.resize(un), heading.resize(un), waypoint.resize(un), crashed.resize(un), crash_hit.resize(un), crash_time.resize(un);
   action.resize(un), cmd.resize(un);
   fault.resize(un), failed.resize(un), fail_time.resize(un);
   queued.resize(un * m.cfg.faults.command_latency);
@@ -105,6 +105,8 @@ void reset(const Model& m, Data& d, std::uint64_t seed) {
     d.heading[i] = yaw;
     d.waypoint[i] = 0;
     d.crashed[i] = 0;
+    d.crash_hit[i] = CrashHit::kNothing;
+    d.crash_time[i] = 0;
     d.fault[i].clear();
     d.action[i] = d.cmd[i] = Vec3::Zero();
   }

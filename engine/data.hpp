@@ -2,6 +2,7 @@
 // Every stage is a function of (const Model&, Data&); nothing else holds episode state.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -26,6 +27,10 @@ inline constexpr int kImuSize = 18;
 inline constexpr int kBoxSize = 4;
 // Data::seen_step before a drone was first seen (far enough back for any fov.memory).
 inline constexpr int kNeverSeen = -(1 << 30);
+
+// Data::crash_hit of one agent: what it touched first (a failed drone counts as a drone).
+enum class CrashHit : std::uint8_t { kNothing, kGround, kObstacle, kDrone };
+constexpr std::array<const char*, 4> enum_names(CrashHit) { return {"nothing", "ground", "obstacle", "drone"}; }
 
 // Running sums of paper 3.3.1 (eqs. 12-18), updated every control tick.
 struct MetricSums {
@@ -92,6 +97,8 @@ struct Data {
   std::vector<double> heading; // (n) rad, line of sight L_i of eq. (2)
   std::vector<int> waypoint;   // (n) index of the current migration point; == count when done
   std::vector<std::uint8_t> crashed;  // (n) 1 once the agent hit something
+  std::vector<CrashHit> crash_hit;      // (n) what it hit; kNothing while it has not
+  std::vector<double> crash_time;       // (n) s, the inner tick of the contact
   std::vector<QuadrotorIntegrator> integrators;  // (n) CVODE workspace per agent, no state
   // (n) why agent i's state can no longer be trusted ("" while it can): set by advance_agent
   // inside the parallel loop (which must not throw), raised as a NumericFault after it.

@@ -56,6 +56,9 @@ EpisodeMetrics episode_metrics(const Model& m, const Data& d) {
   e.speed = s.ticks ? s.speed_sum / s.ticks : 0.0;
   e.success = d.success;
   e.crashes = s.crashes;
+  for (int i = 0; i < d.n; ++i)
+    if (d.crashed[i]) e.crash_log.push_back({i, d.crash_time[i], d.crash_hit[i]});
+  std::stable_sort(e.crash_log.begin(), e.crash_log.end(), [](const Crash& a, const Crash& b) { return a.t < b.t; });
   e.policy_failures = d.policy_failures;
   e.sim_time_s = d.t;
   if (m.cfg.failure.count > 0) {

@@ -20,6 +20,13 @@ struct FailedAgent {
   std::string mode;  // failure.mode
 };
 
+// A crashed agent: when and into what (a failure analysis without replaying the trajectory).
+struct Crash {
+  int agent = 0;
+  double t = 0;  // s, the inner tick of the contact
+  CrashHit hit = CrashHit::kNothing;
+};
+
 struct EpisodeMetrics {
   std::optional<double> d_min_obs;  // m, null where the scene has no obstacle metric
   double d_min_uav = 0;             // m
@@ -28,6 +35,7 @@ struct EpisodeMetrics {
   double speed = 0;                 // m/s
   bool success = false;
   int crashes = 0;
+  std::vector<Crash> crash_log;     // every crashed agent, in the order they crashed
   int policy_failures = 0;          // expert fallbacks
   double sim_time_s = 0;
   std::optional<std::vector<FailedAgent>> failed_agents;  // set when failure.count > 0

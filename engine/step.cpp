@@ -61,9 +61,11 @@ double line_of_sight(const Model& m, const Data& d, int i) {
   return std::remainder(base + eps, 2 * M_PI);
 }
 
-void mark_crash(Data& d, int i) {
+void mark_crash(Data& d, int i, CrashHit hit, double t) {
   if (d.crashed[i]) return;
   d.crashed[i] = 1;
+  d.crash_hit[i] = hit;
+  d.crash_time[i] = t;
   ++d.metrics.crashes;
 }
 
@@ -75,10 +77,12 @@ void contacts(const Model& m, Data& d) {
   thread_local std::vector<int> order;
   for (int k = 0; k < steps; ++k) {
     auto p = [&](int i) -> const Vec3& { return d.inner_pos[static_cast<std::size_t>(i) * steps + k]; };
+    const double t = d.t + (k + 1) * m.dt_inner;  // d.t is still the tick's start
     for (int i = 0; i < d.n; ++i) {
       if (d.crashed[i] || (failed(d, i) && d.failed[i] != kFalling)) continue;
-      if ((w.scene.ground && p(i).z() < r) || w.obstacles.distance(w.scene, p(i), r) < r) {
-        if (!failed(d, i)) mark_crash(d, i);
+      const bool ground = w.scene.ground && p(i).z() < r;
+      if (ground || w.obstacles.distance(w.scene, p(i), r) < r) {
+        if (!failed(d, i)) mark_crash(d, i, ground ? CrashHit::kGround : CrashHit::kObstacle, t);
         else d.failed[i] = kDown, d.pos[i] = p(i), d.vel[i] = d.acc[i] = Vec3::Zero();  // a failure is no crash
       }
     }
@@ -94,8 +98,8 @@ void contacts(const Model& m, Data& d) {
         // A survivor that hits a failed drone crashes; failed drones do not crash.
         if (gone(d, i) || gone(d, j) || (failed(d, i) && failed(d, j))) continue;
         if ((p(i) - p(j)).squaredNorm() < 4 * r * r) {
-          if (!failed(d, i)) mark_crash(d, i);
-          if (!failed(d, j)) mark_crash(d, j);
+          if (!failed(d, i)) mark_crash(d, i, CrashHit::kDrone, t);
+          if (!failed(d, j)) mark_crash(d, j, CrashHit::kDrone, t);
         }
       }
   }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "engine/atomic_file.hpp"
@@ -20,6 +21,12 @@ json summary_of(const std::vector<double>& values) {
   const auto s = engine::mean_std(values);
   return {{"mean", s.mean}, {"std", s.std}};
 }
+
+json crash_log(const std::vector<engine::Crash>& crashes) {
+  json out = json::array();
+  for (const auto& c : crashes) out.push_back({{"agent", c.agent}, {"t", c.t}, {"hit", engine::name_of(c.hit)}});
+  return out;
+}
 }  // namespace
 
 json metrics_json(const std::vector<EpisodeResult>& episodes) {
@@ -27,6 +34,7 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
   std::vector<double> obs, uav, group, order, speed;
   int successes = 0;
   bool has_failures = false;
+  std::map<std::string, int> first_crash;  // episodes by what their first crash hit
   for (const auto& e : episodes) {
     const auto& m = e.metrics;
     // JSON has no NaN (nlohmann writes null): a non-finite metric is a bug to report, not a value.
@@ -41,6 +49,7 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
                     {"speed", m.speed},
                     {"success", m.success},
                     {"crashes", m.crashes},
+                    {"crash_log", crash_log(m.crash_log)},
                     {"expert_failures", m.policy_failures},
                     {"sim_time_s", m.sim_time_s},
                     {"wall_time_s", e.wall_time_s},
@@ -55,6 +64,7 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
     uav.push_back(m.d_min_uav), group.push_back(m.d_g), order.push_back(m.phi_order);
     speed.push_back(m.speed);
     successes += m.success;
+    if (!m.crash_log.empty()) ++first_crash[engine::name_of(m.crash_log.front().hit)];
   }
   json summary = {{"d_min_obs", obs.empty() ? json(nullptr) : summary_of(obs)},
                   {"d_min_uav", summary_of(uav)},
@@ -62,6 +72,8 @@ json metrics_json(const std::vector<EpisodeResult>& episodes) {
                   {"phi_order", summary_of(order)},
                   {"speed", summary_of(speed)},
                   {"success_rate", episodes.empty() ? 0.0 : double(successes) / episodes.size()},
+                  {"first_crash", {{"ground", first_crash["ground"]}, {"obstacle", first_crash["obstacle"]},
+                                   {"drone", first_crash["drone"]}}},
                   {"episodes", episodes.size()}};
   if (has_failures)
     summary["failed_agents"] = "left out: success and every metric are over the drones that did not fail";

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "engine/metrics.hpp"
 #include "engine/perception.hpp"
 #include "engine/rollout.hpp"
 #include "engine/step.hpp"
@@ -157,6 +158,22 @@ TEST(Step, HeadOnDronesCrashAndEndTheEpisode) {
   EXPECT_EQ(d.metrics.crashes, 2);
   // They meet near x = 3 after about 1.5 s of flight, not later.
   EXPECT_LT(d.t, 2.5);
+  // Both hit a drone at the same inner tick of the last control tick, where their traces touch.
+  EXPECT_EQ(d.crash_hit[0], CrashHit::kDrone);
+  EXPECT_EQ(d.crash_hit[1], CrashHit::kDrone);
+  EXPECT_EQ(d.crash_time[0], d.crash_time[1]);
+  EXPECT_GT(d.crash_time[0], d.t - m.cfg.sim.dt_control);
+  EXPECT_LE(d.crash_time[0], d.t + 1e-12);
+  const int k = static_cast<int>(std::lround((d.crash_time[0] - (d.t - m.cfg.sim.dt_control)) / m.dt_inner)) - 1;
+  const int steps = m.cfg.sim.inner_steps;
+  const auto gap = [&](int tick) { return (d.inner_pos[tick] - d.inner_pos[steps + tick]).norm(); };
+  EXPECT_LT(gap(k), 2 * m.cfg.quad.r_body);
+  if (k > 0) EXPECT_GE(gap(k - 1), 2 * m.cfg.quad.r_body);
+  const EpisodeMetrics e = episode_metrics(m, d);
+  ASSERT_EQ(e.crash_log.size(), 2u);
+  EXPECT_EQ(e.crash_log[0].agent, 0);
+  EXPECT_EQ(e.crash_log[1].agent, 1);
+  EXPECT_EQ(e.crash_log[0].hit, CrashHit::kDrone);
 }
 
 TEST(Step, FlyingIntoATreeOrTheGroundCrashes) {
@@ -174,6 +191,16 @@ TEST(Step, FlyingIntoATreeOrTheGroundCrashes) {
   EXPECT_LT(d.pos[0].y(), 4.0 - 1.0 - 0.25 + 0.05);
   EXPECT_EQ(d.crashed[1], 1);
   EXPECT_LT(d.pos[1].z(), 0.3);
+  EXPECT_EQ(d.crash_hit[0], CrashHit::kObstacle);
+  EXPECT_EQ(d.crash_hit[1], CrashHit::kGround);
+  const EpisodeMetrics e = episode_metrics(m, d);
+  ASSERT_EQ(e.crash_log.size(), 2u);
+  EXPECT_LE(e.crash_log[0].t, e.crash_log[1].t);  // in the order they crashed
+  for (const Crash& c : e.crash_log) {
+    EXPECT_EQ(c.hit, d.crash_hit[c.agent]);
+    EXPECT_EQ(c.t, d.crash_time[c.agent]);
+    EXPECT_GT(c.t, 0.5);  // 2.75 m to either surface at 2 m/s, after the velocity loop's lag
+  }
 }
 
 // Issue 30: whatever breaks the numbers stops the run naming the episode, the agent and the

@@ -58,8 +58,9 @@ TEST(Cli, RunWritesConfigMetricsDigestAndTrajectories) {
   const auto metrics = nlohmann::json::parse(read(out / "metrics.json"));
   ASSERT_EQ(metrics["episodes"].size(), 2u);
   for (const char* key : {"seed", "d_min_obs", "d_min_uav", "d_g", "phi_order", "speed", "success",
-                          "crashes", "expert_failures", "sim_time_s", "wall_time_s"})
+                          "crashes", "crash_log", "expert_failures", "sim_time_s", "wall_time_s"})
     EXPECT_TRUE(metrics["episodes"][0].contains(key)) << key;
+  EXPECT_TRUE(metrics["summary"].contains("first_crash"));
   EXPECT_EQ(metrics["episodes"][1]["seed"], 5);
   EXPECT_EQ(metrics["summary"]["episodes"], 2);
   EXPECT_TRUE(fs::exists(out / "traj_4.csv"));
@@ -110,6 +111,32 @@ TEST(Cli, BadInputExitsTwoWithFileAndKeyAndKeepsEarlierResults) {
   EXPECT_NE(r.output.find("broken.yaml:"), std::string::npos) << r.output;
 
   EXPECT_EQ(read(out / "metrics.json"), before);
+}
+
+// metrics.json logs every crash (agent, time, what it hit) and counts episodes by their first.
+TEST(Cli, CrashesAreLoggedWithWhatTheyHit) {
+  const auto out = temp_dir("crash_log");
+  // goal flies straight at the first point: the street's drones meet the buildings or each other.
+  const auto r = swarmsim("run " + kSrc + "/experiments/street.yaml --policy goal --episodes 3 --set sim.t_max=40 --out " +
+                          out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto metrics = nlohmann::json::parse(read(out / "metrics.json"));
+  int first = 0, crashed_episodes = 0;
+  for (const char* hit : {"ground", "obstacle", "drone"}) first += metrics["summary"]["first_crash"][hit].get<int>();
+  for (const auto& e : metrics["episodes"]) {
+    const auto& log = e["crash_log"];
+    EXPECT_EQ(log.size(), e["crashes"].get<std::size_t>()) << e.dump();
+    crashed_episodes += !log.empty();
+    double last = 0;
+    for (const auto& c : log) {
+      EXPECT_TRUE(c["hit"] == "ground" || c["hit"] == "obstacle" || c["hit"] == "drone") << c.dump();
+      EXPECT_GE(c["t"].get<double>(), last);
+      EXPECT_LE(c["t"].get<double>(), e["sim_time_s"].get<double>());
+      last = c["t"].get<double>();
+    }
+  }
+  EXPECT_GT(crashed_episodes, 0) << metrics.dump();
+  EXPECT_EQ(first, crashed_episodes);
 }
 
 // failure: metrics.json names the failed drones and says they are left out; bad keys exit 2.
