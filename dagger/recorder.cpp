@@ -86,7 +86,14 @@ Recorded record_demonstrations(const engine::Model& m, const policies::StudentCo
     };
 
     engine::TickTimer timer;
-    while (!engine::tick(m, batch, act, &timer).empty()) {}
+    const double start = engine::wall_s();
+    double last_report = start;
+    for (auto live = engine::tick(m, batch, act, &timer); !live.empty(); live = engine::tick(m, batch, act, &timer)) {
+      if (!req.progress || engine::wall_s() - last_report < req.progress_every) continue;
+      last_report = engine::wall_s();
+      req.progress({st.episodes, total, req.seeds[first], req.seeds[first + count - 1], live[0]->t,
+                    static_cast<int>(live.size()), last_report - start});
+    }
     const engine::StageTimes& t = timer.times;
     st.observe_s += t.seconds[engine::kRender] + t.seconds[engine::kPerception];
     st.advance_s += t.seconds[engine::kDynamics] + t.seconds[engine::kBookkeeping];

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -71,12 +72,25 @@ struct Recorded {
   RecordStats stats;
 };
 
+// Where a collection stands, for a progress line: a forest round runs for many minutes.
+struct RecordProgress {
+  int episodes_done = 0;   // finished, over every batch so far
+  int episodes = 0;        // in the request
+  std::uint64_t first_seed = 0, last_seed = 0;  // of the batch in flight
+  double t = 0;            // s, simulated time of the batch in flight
+  int live = 0;            // its episodes still flying
+  double wall = 0;         // s, since the batch started
+};
+using RecordProgressFn = std::function<void(const RecordProgress&)>;
+
 struct RecordRequest {
   std::span<const std::uint64_t> seeds;  // one episode per seed
   int parallel_episodes = 8;             // episodes per lockstep batch
   int iteration = 0;                     // 0: the expert executes everything
   double beta = 1.0;                     // P(expert) under the beta rule
   MixConfig mix;
+  RecordProgressFn progress;             // optional: called every `progress_every` s of wall time
+  double progress_every = 30;            // s
 };
 
 // `student` may be null only for iteration 0. The model must render (policy_reads_frames).

@@ -208,6 +208,7 @@ policies::Weights train_dagger(const TrainSetup& s, const std::string& out, bool
       req.iteration = r;
       req.beta = beta_of(dc.mix, r);
       req.mix = dc.mix;
+      if (s.during_collection) req.progress = [&](const RecordProgress& p) { s.during_collection(r, p); };
       Recorded got = record_demonstrations(*s.model, s.student, labeller, student ? &*student : nullptr, req);
       rep.collected = true;
       rep.collect = got.stats;

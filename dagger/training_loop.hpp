@@ -34,6 +34,7 @@ struct TrainSetup {
   std::string dagger_yaml;      // resolved DAgger file (DIR/dagger.yaml)
   int threads = 1;              // training threads (the result does not depend on it)
   policies::EpochFn after_epoch;  // progress inside each training (optional)
+  std::function<void(int round, const RecordProgress&)> during_collection;  // progress inside each collection (optional)
 };
 
 struct RoundReport {

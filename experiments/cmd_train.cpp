@@ -86,6 +86,11 @@ void run_train(const TrainCommand& c) {
     std::fprintf(stderr, "[train]   epoch %d/%d: loss %.4f (val %.4f) %.0f s\n", t.epochs, epochs, t.train_loss.back(),
                  t.val_loss.back(), t.seconds);
   };
+  setup.during_collection = [rounds = dc.iterations + 1](int round, const dagger::RecordProgress& p) {
+    std::fprintf(stderr, "[train] round %d/%d: collecting seeds %llu-%llu, %d of %d episodes done: %.1f s simulated, "
+                 "%d live, %.0f s wall\n", round, rounds, static_cast<unsigned long long>(p.first_seed),
+                 static_cast<unsigned long long>(p.last_seed), p.episodes_done, p.episodes, p.t, p.live, p.wall);
+  };
   if (!c.refit.empty() && c.resume) throw engine::ConfigError("--refit and --resume exclude each other");
   if (!c.init.empty() && c.refit.empty()) throw engine::ConfigError("--init needs --refit");
   std::optional<policies::Weights> start;

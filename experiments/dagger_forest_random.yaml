@@ -8,9 +8,12 @@
 # m^2 (the paper's grid, 0.0133, inside), trunk radius 0.5-1.0 m, 3.6-5 m between trunks, forest
 # family random_forest.seed 1. The generalisation table evaluates family 2 on seeds 20-39, so no
 # forest and no episode seed it reports was trained on (collection seeds are 1000+).
-# Twice the grid student's episodes per round: each episode is one forest, and the student has
-# to see many to learn forests rather than one grid (agile_autonomy's DAgger likewise collects
-# over several tree spacings).
+# Each episode is one forest, and the student has to see many to learn forests rather than one
+# grid (agile_autonomy's DAgger likewise collects over several tree spacings): twice the grid
+# student's expert rollouts, then its 8 episodes per round, for 6 rounds as the street's random run
+# (`--resume --param iterations=10` extends it to the grid student's 10). Training on the
+# aggregate, 10 epochs each round, is most of the cost and grows with every round: 16 episodes a
+# round for 10 rounds would take about 7 h on 2 cores (round 0: 708 s; 30 s per epoch on its 74k samples).
 experiment: forest.yaml
 # Frames as in the experiment (gray 720x360 panorama; depth 224x224, pooled to 32x32).
 set:
@@ -20,9 +23,9 @@ set:
   - expert.d_agent_safety=1.6   # m, the Table 1 expert keeps 1.4 (as dagger_forest.yaml)
   - expert.d_obs_safety=2.0     # m, the Table 1 expert keeps 1.8
 seed: 1000              # collection episodes use seeds 1000+, forest family 1
-iterations: 10          # DAgger collection rounds with the student after the expert rollouts
+iterations: 6           # DAgger collection rounds with the student after the expert rollouts
 initial_episodes: 16    # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
-episodes: 16            # episodes per DAgger iteration
+episodes: 8             # episodes per DAgger iteration
 parallel_episodes: 8
 epochs: 10              # training epochs per round (each round continues from the last weights)
 warm_start: true

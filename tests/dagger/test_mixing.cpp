@@ -147,5 +147,37 @@ TEST(Collector, ExecutedActionDrivesTheEpisode) {
   EXPECT_LT(vx(by_student), vx(by_expert) - 0.1);
 }
 
+TEST(Collector, ProgressSaysWhereEachBatchIsAndChangesNothing) {
+  const engine::Model m = small_model(1.0);
+  policies::StudentConfig scfg;
+  StubExpert expert(1.0);
+  StubStudent student(Vec3(1.2, 0, 0));
+  const std::vector<std::uint64_t> seeds{3, 4, 5};
+  RecordRequest req;
+  req.seeds = seeds;
+  req.parallel_episodes = 2;
+  req.iteration = 1;
+  const Recorded quiet = record_demonstrations(m, scfg, expert, &student, req);
+  std::vector<RecordProgress> seen;
+  req.progress = [&](const RecordProgress& p) { seen.push_back(p); };
+  req.progress_every = 0;  // every tick
+  const Recorded told = record_demonstrations(m, scfg, expert, &student, req);
+  ASSERT_EQ(seen.size(), 20u);  // two batches of 10 ticks (1 s at 10 Hz)
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    const bool second = k >= 10;
+    EXPECT_EQ(seen[k].episodes, 3);
+    EXPECT_EQ(seen[k].episodes_done, second ? 2 : 0);
+    EXPECT_EQ(seen[k].first_seed, second ? 5u : 3u);
+    EXPECT_EQ(seen[k].last_seed, second ? 5u : 4u);
+    EXPECT_EQ(seen[k].live, second ? 1 : 2);
+    EXPECT_NEAR(seen[k].t, 0.1 * double(k % 10 + 1), 1e-9);
+  }
+  ASSERT_EQ(told.demos.size(), quiet.demos.size());
+  for (std::size_t k = 0; k < told.demos.size(); ++k) {
+    EXPECT_EQ(told.demos[k].seq.actions, quiet.demos[k].seq.actions);
+    EXPECT_EQ(told.demos[k].seq.imu, quiet.demos[k].seq.imu);
+  }
+}
+
 }  // namespace
 }  // namespace swarmsim::dagger
