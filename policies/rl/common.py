@@ -208,7 +208,23 @@ def save_checkpoint(path: str, state: dict) -> None:
 
 
 def load_checkpoint(path: str) -> dict:
-    return torch.load(path, weights_only=False)
+    try:
+        return torch.load(path, weights_only=False)
+    except Exception as e:  # torch raises several kinds for a truncated or foreign file
+        raise SystemExit(f"{path}: not a checkpoint written by these trainers ({type(e).__name__}: {e})") from None
+
+
+class Run:
+    """A trainer's run folder and environment: OUT/checkpoint.pt (loaded with --resume when it
+    exists) and the swarm, whose episodes continue after the ones the checkpoint had started."""
+
+    def __init__(self, args):
+        os.makedirs(args.out, exist_ok=True)
+        seed_everything(args.seed)
+        self.ckpt_path = os.path.join(args.out, "checkpoint.pt")
+        self.ckpt = load_checkpoint(self.ckpt_path) if args.resume and os.path.exists(self.ckpt_path) else None
+        self.env = SwarmEnv(args.exp, args.num_envs, args.seed, parse_overrides(args.set),
+                            episodes_started=self.ckpt["episodes_started"] if self.ckpt else 0)
 
 
 def rng_state() -> dict:
@@ -340,7 +356,7 @@ class Clock:
 
 
 def add_off_policy_args(p) -> None:
-    """The replay and update settings SAC and DDPG share (off_policy_loop reads them)."""
+    """The replay and update settings SAC and DDPG share (OffPolicyRun.loop reads them)."""
     p.add_argument("--buffer-size", type=int, default=200_000, help="transitions (agent-steps) kept")
     p.add_argument("--batch-size", type=int, default=256)
     p.add_argument("--learning-starts", type=int, default=10_000, help="agent-steps of uniform actions first")
@@ -350,72 +366,86 @@ def add_off_policy_args(p) -> None:
     p.add_argument("--tau", type=float, default=0.005)
 
 
-def off_policy_loop(args, env: SwarmEnv, replay: Replay, obs_norm: FeatureNormalizer, progress: Progress,
-                    counters: dict, rng: np.random.Generator, explore, update, checkpoint, status) -> None:
-    """SAC's and DDPG's collection loop: uniform actions for the first args.learning_starts
-    agent-steps, then explore(normalised features) -> actions in [-1, 1]; every tick stores the
-    B transitions and, once learning, runs args.updates_per_step update() calls. counters holds
-    "agent_steps" and "grad_steps" (what checkpoint() saves); status() adds to the progress line."""
-    clock = Clock(args)
-    next_report = counters["agent_steps"] + args.report_steps
-    collect_s = update_s = 0.0
-    n_collect = n_update = 0
-    while counters["agent_steps"] < args.budget_steps and not clock.out_of_time():
-        t0 = time.time()
-        obs = env.obs
-        if counters["agent_steps"] < args.learning_starts:
-            act = rng.uniform(-1, 1, (env.B, 3)).astype(np.float32)
-        else:
-            with torch.no_grad():
-                act = explore(torch.from_numpy(obs_norm(obs)))
-        obs_norm.rms.update(obs)
-        nxt, reward, term, trunc, final, episodes = env.step(act)
-        stored_next, done = transition_targets(nxt, final, term)
-        replay.add(obs, act, reward, stored_next, done)
-        progress.add(episodes)
-        counters["agent_steps"] += env.B
-        collect_s += time.time() - t0
-        n_collect += env.B
-        if counters["agent_steps"] >= args.learning_starts:
+class OffPolicyRun:
+    """What SAC and DDPG keep beside their networks: the feature normaliser, the replay buffer, the
+    counters ("agent_steps", "grad_steps") and the learning curve, restored from the run's
+    checkpoint when there is one; save() writes it back with every network, optimiser and tensor
+    of `modules` and every RNG state, and exports the actor."""
+
+    def __init__(self, args, run: Run, modules: dict, rng: np.random.Generator, algorithm: str):
+        self.args, self.run, self.modules, self.rng, self.algorithm = args, run, modules, rng, algorithm
+        self.obs_norm = FeatureNormalizer(run.env.F)
+        self.replay = Replay(args.buffer_size, run.env.F)
+        self.counters = {"agent_steps": 0, "grad_steps": 0}
+        if run.ckpt:
+            self._restore(run.ckpt)
+            print(f"resumed {run.ckpt_path} at {self.counters['agent_steps']} agent-steps", flush=True)
+        self.progress = Progress(args.out, resume_steps=self.counters["agent_steps"] if run.ckpt else None)
+
+    def _restore(self, ckpt: dict) -> None:
+        for k, v in self.modules.items():
+            if isinstance(v, torch.Tensor):
+                with torch.no_grad():
+                    v.copy_(ckpt["modules"][k])
+            else:
+                v.load_state_dict(ckpt["modules"][k])
+        self.obs_norm.rms.load(ckpt["obs_rms"])
+        self.replay.load(ckpt["replay"])
+        set_rng_state(ckpt["rng"])
+        self.rng.bit_generator.state = ckpt["np_rng"]
+        self.counters = {"agent_steps": ckpt["agent_steps"], "grad_steps": ckpt["grad_steps"]}
+
+    def save(self, actor_net: nn.Sequential) -> None:
+        state = {k: (v.detach().clone() if isinstance(v, torch.Tensor) else v.state_dict())
+                 for k, v in self.modules.items()}
+        save_checkpoint(self.run.ckpt_path, {
+            "modules": state, "obs_rms": self.obs_norm.rms.state(), "replay": self.replay.state(), **self.counters,
+            "rng": rng_state(), "np_rng": self.rng.bit_generator.state,
+            "episodes_started": self.run.env.episodes_started, "args": vars(self.args)})
+        export_actor(os.path.join(self.args.out, "actor.bin"), self.run.env, self.algorithm, "relu", actor_net,
+                     self.obs_norm)
+
+    def loop(self, explore, update, actor_net, status) -> None:
+        """The collection loop: uniform actions for the first args.learning_starts agent-steps,
+        then explore(normalised features) -> actions in [-1, 1]; every tick stores the B
+        transitions and, once learning, runs args.updates_per_step update() calls; actor_net()
+        is the network to export, status() adds to the progress line."""
+        args, env, counters = self.args, self.run.env, self.counters
+        clock = Clock(args)
+        next_report = counters["agent_steps"] + args.report_steps
+        collect_s = update_s = 0.0
+        n_collect = n_update = 0
+        while counters["agent_steps"] < args.budget_steps and not clock.out_of_time():
             t0 = time.time()
-            for _ in range(args.updates_per_step):
-                update()
-                counters["grad_steps"] += 1
-            update_s += time.time() - t0
-            n_update += args.updates_per_step * args.batch_size
-        if counters["agent_steps"] >= next_report:
-            next_report += args.report_steps
-            progress.report(counters["agent_steps"], f"{status()}collect {n_collect / max(collect_s, 1e-9):.0f}/s  "
-                                                     f"update {n_update / max(update_s, 1e-9):.0f} samples/s")
-            collect_s = update_s = 0.0
-            n_collect = n_update = 0
-        if clock.checkpoint_due():
-            checkpoint()
-    checkpoint()
-    print(f"wrote {os.path.join(args.out, 'actor.bin')}", flush=True)
-
-
-def off_policy_state(modules: dict, obs_norm: FeatureNormalizer, replay: Replay, counters: dict,
-                     rng: np.random.Generator, env: SwarmEnv, args) -> dict:
-    """What an off-policy checkpoint holds: every network, optimiser and tensor of `modules`, the
-    normaliser, the replay buffer, the counters and every RNG state."""
-    state = {k: (v.detach().clone() if isinstance(v, torch.Tensor) else v.state_dict()) for k, v in modules.items()}
-    return {"modules": state, "obs_rms": obs_norm.rms.state(), "replay": replay.state(), **counters,
-            "rng": rng_state(), "np_rng": rng.bit_generator.state, "episodes_started": env.episodes_started,
-            "args": vars(args)}
-
-
-def restore_off_policy(ckpt: dict, modules: dict, obs_norm: FeatureNormalizer, replay: Replay,
-                       rng: np.random.Generator) -> dict:
-    """Loads off_policy_state() back; returns the counters."""
-    for k, v in modules.items():
-        if isinstance(v, torch.Tensor):
-            with torch.no_grad():
-                v.copy_(ckpt["modules"][k])
-        else:
-            v.load_state_dict(ckpt["modules"][k])
-    obs_norm.rms.load(ckpt["obs_rms"])
-    replay.load(ckpt["replay"])
-    set_rng_state(ckpt["rng"])
-    rng.bit_generator.state = ckpt["np_rng"]
-    return {"agent_steps": ckpt["agent_steps"], "grad_steps": ckpt["grad_steps"]}
+            obs = env.obs
+            if counters["agent_steps"] < args.learning_starts:
+                act = self.rng.uniform(-1, 1, (env.B, 3)).astype(np.float32)
+            else:
+                with torch.no_grad():
+                    act = explore(torch.from_numpy(self.obs_norm(obs)))
+            self.obs_norm.rms.update(obs)
+            nxt, reward, term, trunc, final, episodes = env.step(act)
+            stored_next, done = transition_targets(nxt, final, term)
+            self.replay.add(obs, act, reward, stored_next, done)
+            self.progress.add(episodes)
+            counters["agent_steps"] += env.B
+            collect_s += time.time() - t0
+            n_collect += env.B
+            if counters["agent_steps"] >= args.learning_starts:
+                t0 = time.time()
+                for _ in range(args.updates_per_step):
+                    update()
+                    counters["grad_steps"] += 1
+                update_s += time.time() - t0
+                n_update += args.updates_per_step * args.batch_size
+            if counters["agent_steps"] >= next_report:
+                next_report += args.report_steps
+                self.progress.report(counters["agent_steps"],
+                                     f"{status()}collect {n_collect / max(collect_s, 1e-9):.0f}/s  "
+                                     f"update {n_update / max(update_s, 1e-9):.0f} samples/s")
+                collect_s = update_s = 0.0
+                n_collect = n_update = 0
+            if clock.checkpoint_due():
+                self.save(actor_net())
+        self.save(actor_net())
+        print(f"wrote {os.path.join(args.out, 'actor.bin')}", flush=True)

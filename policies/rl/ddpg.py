@@ -43,15 +43,9 @@ def parse_args(argv=None):
 
 def main(argv=None):
     args = parse_args(argv)
-    os.makedirs(args.out, exist_ok=True)
-    common.seed_everything(args.seed)
+    run = common.Run(args)
     rng = np.random.default_rng(args.seed)
-    name = "td3" if args.td3 else "ddpg"
-    ckpt_path = os.path.join(args.out, "checkpoint.pt")
-    ckpt = common.load_checkpoint(ckpt_path) if args.resume and os.path.exists(ckpt_path) else None
-    env = common.SwarmEnv(args.exp, args.num_envs, args.seed, common.parse_overrides(args.set),
-                          episodes_started=ckpt["episodes_started"] if ckpt else 0)
-    F = env.F
+    F = run.env.F
     n_q = 2 if args.td3 else 1
     actor, actor_target = (common.mlp([F, *args.hidden, 3], "relu") for _ in range(2))
     qs = [common.mlp([F + 3, *args.hidden, 1], "relu") for _ in range(n_q)]
@@ -61,19 +55,10 @@ def main(argv=None):
         qt.load_state_dict(q.state_dict())
     q_opt = torch.optim.Adam([p for q in qs for p in q.parameters()], lr=args.lr)
     a_opt = torch.optim.Adam(actor.parameters(), lr=args.lr)
-    obs_norm = common.FeatureNormalizer(F)
-    replay = common.Replay(args.buffer_size, F)
     modules = {"actor": actor, "actor_target": actor_target, "q_opt": q_opt, "a_opt": a_opt,
                **{f"q{k}": q for k, q in enumerate(qs)}, **{f"q{k}_target": q for k, q in enumerate(q_targets)}}
-    counters = {"agent_steps": 0, "grad_steps": 0}
-    if ckpt:
-        counters = common.restore_off_policy(ckpt, modules, obs_norm, replay, rng)
-        print(f"resumed {ckpt_path} at {counters['agent_steps']} agent-steps", flush=True)
-    progress = common.Progress(args.out, resume_steps=counters["agent_steps"] if ckpt else None)
-
-    def checkpoint():
-        common.save_checkpoint(ckpt_path, common.off_policy_state(modules, obs_norm, replay, counters, rng, env, args))
-        common.export_actor(os.path.join(args.out, "actor.bin"), env, name, "relu", actor, obs_norm)
+    off = common.OffPolicyRun(args, run, modules, rng, "td3" if args.td3 else "ddpg")
+    obs_norm, replay, counters = off.obs_norm, off.replay, off.counters
 
     def update():
         o, a, r, o2, d = replay.sample(args.batch_size, rng)
@@ -106,9 +91,7 @@ def main(argv=None):
         act = torch.tanh(actor(x)).numpy()
         return np.clip(act + rng.normal(0, args.exploration_noise, act.shape), -1, 1).astype(np.float32)
 
-    common.off_policy_loop(args, env, replay, obs_norm, progress, counters, rng, explore=explore, update=update,
-                           checkpoint=checkpoint, status=lambda: "")
-
+    off.loop(explore, update, actor_net=lambda: actor, status=lambda: "")
 
 if __name__ == "__main__":
     main()

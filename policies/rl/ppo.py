@@ -84,13 +84,8 @@ def update(agent, opt, args, b_obs, b_u, b_logp, b_adv, b_ret):
 
 def main(argv=None):
     args = parse_args(argv)
-    os.makedirs(args.out, exist_ok=True)
-    common.seed_everything(args.seed)
-    ckpt_path = os.path.join(args.out, "checkpoint.pt")
-    ckpt = common.load_checkpoint(ckpt_path) if args.resume and os.path.exists(ckpt_path) else None
-    overrides = common.parse_overrides(args.set)
-    env = common.SwarmEnv(args.exp, args.num_envs, args.seed, overrides,
-                          episodes_started=ckpt["episodes_started"] if ckpt else 0)
+    run = common.Run(args)
+    env, ckpt, ckpt_path = run.env, run.ckpt, run.ckpt_path
     B, F, T = env.B, env.F, args.num_steps
     batch = B * T
     agent = Agent(F, args.hidden, args.init_logstd)

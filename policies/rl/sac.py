@@ -70,14 +70,9 @@ class Actor(nn.Module):
 
 def main(argv=None):
     args = parse_args(argv)
-    os.makedirs(args.out, exist_ok=True)
-    common.seed_everything(args.seed)
+    run = common.Run(args)
     rng = np.random.default_rng(args.seed)
-    ckpt_path = os.path.join(args.out, "checkpoint.pt")
-    ckpt = common.load_checkpoint(ckpt_path) if args.resume and os.path.exists(ckpt_path) else None
-    env = common.SwarmEnv(args.exp, args.num_envs, args.seed, common.parse_overrides(args.set),
-                          episodes_started=ckpt["episodes_started"] if ckpt else 0)
-    F = env.F
+    F = run.env.F
     actor = Actor(F, args.hidden)
     qs = [common.mlp([F + 3, *args.hidden, 1], "relu") for _ in range(2)]
     q_targets = [common.mlp([F + 3, *args.hidden, 1], "relu") for _ in range(2)]
@@ -88,19 +83,10 @@ def main(argv=None):
     target_entropy = -3.0
     log_alpha = torch.tensor(np.log(args.alpha), dtype=torch.float32, requires_grad=True)
     alpha_opt = torch.optim.Adam([log_alpha], lr=args.q_lr)
-    obs_norm = common.FeatureNormalizer(F)
-    replay = common.Replay(args.buffer_size, F)
     modules = {"actor": actor, "q0": qs[0], "q1": qs[1], "q0_target": q_targets[0], "q1_target": q_targets[1],
                "q_opt": q_opt, "a_opt": a_opt, "alpha_opt": alpha_opt, "log_alpha": log_alpha}
-    counters = {"agent_steps": 0, "grad_steps": 0}
-    if ckpt:
-        counters = common.restore_off_policy(ckpt, modules, obs_norm, replay, rng)
-        print(f"resumed {ckpt_path} at {counters['agent_steps']} agent-steps", flush=True)
-    progress = common.Progress(args.out, resume_steps=counters["agent_steps"] if ckpt else None)
-
-    def checkpoint():
-        common.save_checkpoint(ckpt_path, common.off_policy_state(modules, obs_norm, replay, counters, rng, env, args))
-        common.export_actor(os.path.join(args.out, "actor.bin"), env, "sac", "relu", actor.deterministic(), obs_norm)
+    off = common.OffPolicyRun(args, run, modules, rng, "sac")
+    obs_norm, replay, counters = off.obs_norm, off.replay, off.counters
 
     def update():
         o, a, r, o2, d = replay.sample(args.batch_size, rng)
@@ -138,10 +124,8 @@ def main(argv=None):
                 for p, pt in zip(q.parameters(), qt.parameters()):
                     pt.mul_(1 - args.tau).add_(args.tau * p)
 
-    common.off_policy_loop(args, env, replay, obs_norm, progress, counters, rng,
-                           explore=lambda x: actor.sample(x)[0].numpy(), update=update, checkpoint=checkpoint,
-                           status=lambda: f"alpha {log_alpha.exp().item():.3f}  ")
-
+    off.loop(lambda x: actor.sample(x)[0].numpy(), update, actor_net=actor.deterministic,
+             status=lambda: f"alpha {log_alpha.exp().item():.3f}  ")
 
 if __name__ == "__main__":
     main()

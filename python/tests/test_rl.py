@@ -128,3 +128,16 @@ def test_trainer_end_to_end_with_resume(tmp_path, name):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert os.path.exists(tmp_path / "eval" / "metrics.json")
+
+
+@pytest.mark.parametrize("name", list(TRAINERS))
+def test_resume_refuses_a_corrupt_checkpoint_and_leaves_it(tmp_path, name):
+    module, extra, _, _ = TRAINERS[name]
+    out = tmp_path / name
+    out.mkdir()
+    junk = b"not a torch file" * 8
+    (out / "checkpoint.pt").write_bytes(junk)
+    with pytest.raises(SystemExit, match="checkpoint.pt: not a checkpoint"):
+        module.main(["--exp", STREET, "--seed", "3", "--out", str(out), "--num-envs", "1", "--resume",
+                     "--budget-steps", "100", *sum((["--set", s] for s in SMALL_SET), []), *extra])
+    assert (out / "checkpoint.pt").read_bytes() == junk
