@@ -364,6 +364,10 @@ def add_off_policy_args(p) -> None:
                    help="gradient steps per lockstep tick (E * N agent-steps; 256 samples per 40 new ones at E=8)")
     p.add_argument("--gamma", type=float, default=0.99)
     p.add_argument("--tau", type=float, default=0.005)
+    p.add_argument("--reward-scale", type=float, default=1.0, help="rewards are multiplied by this for learning")
+    p.add_argument("--hidden", type=int, nargs="+", default=[128, 128],
+                   help="CleanRL uses 256 256; 128 128 keeps updates near the engine's collection rate on one core")
+    p.add_argument("--report-steps", type=int, default=10_000)
 
 
 class OffPolicyRun:

@@ -34,10 +34,6 @@ def parse_args(argv=None):
     p.add_argument("--policy-noise", type=float, default=0.2, help="TD3 target smoothing")
     p.add_argument("--noise-clip", type=float, default=0.5)
     p.add_argument("--policy-frequency", type=int, default=2)
-    p.add_argument("--reward-scale", type=float, default=1.0, help="rewards are multiplied by this for learning")
-    p.add_argument("--hidden", type=int, nargs="+", default=[128, 128],
-                   help="CleanRL uses 256 256; 128 128 keeps updates near the engine's collection rate on one core")
-    p.add_argument("--report-steps", type=int, default=10_000)
     return p.parse_args(argv)
 
 
