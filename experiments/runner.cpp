@@ -55,6 +55,16 @@ std::vector<EpisodeGroup> group_by_swarm_size(const Experiment& e) {
   return groups;
 }
 
+// "success", "timeout" or the first crash: "crash (agent 2 hit obstacle at 34.0 s)".
+std::string outcome(const engine::EpisodeMetrics& m) {
+  if (m.success) return "success";
+  if (m.crash_log.empty()) return "timeout";
+  const engine::Crash& c = m.crash_log.front();
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "crash (agent %d hit %s at %.1f s)", c.agent, engine::name_of(c.hit), c.t);
+  return buf;
+}
+
 }  // namespace
 
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt) {
@@ -108,9 +118,7 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
             if (opt.progress)
               std::fprintf(stderr, "[%s] episode %d/%d seed %llu: %s, %.1f s simulated, %.1f s wall\n",
                            opt.label.c_str(), finished, e.episodes,
-                           static_cast<unsigned long long>(d.seed),
-                           r.metrics.success ? "success" : (r.metrics.crashes ? "crash" : "timeout"),
-                           d.t, r.wall_time_s);
+                           static_cast<unsigned long long>(d.seed), outcome(r.metrics).c_str(), d.t, r.wall_time_s);
           });
     }
     if (m.world->render) out.isa = engine::render_isa(*m.world->render);

@@ -127,6 +127,13 @@ TEST(Cli, CrashesAreLoggedWithWhatTheyHit) {
     const auto& log = e["crash_log"];
     EXPECT_EQ(log.size(), e["crashes"].get<std::size_t>()) << e.dump();
     crashed_episodes += !log.empty();
+    if (!log.empty()) {  // the episode's progress line names its first crash
+      char line[128];
+      std::snprintf(line, sizeof line, "seed %llu: crash (agent %d hit %s at %.1f s)",
+                    e["seed"].get<unsigned long long>(), log[0]["agent"].get<int>(),
+                    log[0]["hit"].get<std::string>().c_str(), log[0]["t"].get<double>());
+      EXPECT_NE(r.output.find(line), std::string::npos) << line << "\n" << r.output;
+    }
     double last = 0;
     for (const auto& c : log) {
       EXPECT_TRUE(c["hit"] == "ground" || c["hit"] == "obstacle" || c["hit"] == "drone") << c.dump();
