@@ -3,7 +3,8 @@
 #   swarmsim train experiments/dagger_forest_random.yaml --out runs/forest_random
 # then: swarmsim sweep experiments/studies/generalisation_forest.yaml --out runs/generalisation_forest
 #       (and generalisation_swarm.yaml)
-# policies/models/forest_random.weights is to be this run's student.weights (not trained yet).
+# policies/models/forest_random.weights is to be a checkpoint of this run chosen on validation forests
+# (family 3, seeds 500-519); none flies them yet (results/generalisation.md, rounds 1-6).
 # The training distribution, stated in scenes/forest_random.yaml: density 0.008-0.016 trees per
 # m^2 (the paper's grid, 0.0133, inside), trunk radius 0.5-1.0 m, 3.6-5 m between trunks, forest
 # family random_forest.seed 1. The generalisation table evaluates family 2 on seeds 20-39, so no
