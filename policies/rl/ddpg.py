@@ -89,5 +89,6 @@ def main(argv=None):
 
     off.loop(explore, update, actor_net=lambda: actor, status=lambda: "")
 
+
 if __name__ == "__main__":
     main()

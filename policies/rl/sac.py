@@ -123,5 +123,6 @@ def main(argv=None):
     off.loop(lambda x: actor.sample(x)[0].numpy(), update, actor_net=actor.deterministic,
              status=lambda: f"alpha {log_alpha.exp().item():.3f}  ")
 
+
 if __name__ == "__main__":
     main()
