@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Draws the paper's figures from swarmsim outputs, as PNG.
 
-usage: /usr/bin/python3 experiments/plot.py DIR... [--out FIGDIR] [--all] [--seed N] [--tails] [--against KEY]
+usage: /usr/bin/python3 experiments/plot.py DIR... [--out FIGDIR] [--all] [--seed N] [--tails]
+                                         [--against KEY [--by KEY]...]
 
 DIR is a `swarmsim run/eval --out` folder or a `swarmsim sweep --out` folder. For every run folder
 with trajectories (one per scene and policy unless --all) it writes
@@ -18,7 +19,9 @@ are each episode's minimum, the extreme of that distribution; the tails show how
 
 --against KEY (a dotted config key a sweep varies, e.g. fov.omega_deg) draws every Table 1 metric
 against that key, one line per scene and policy, from each run folder's metrics.json and
-config.yaml: <key>_study.png, and prints the same means as a markdown table.
+config.yaml: <key>_study.png, and prints the same means as a markdown table. --by KEY splits the
+lines by another sweep axis too (as the cell's folder name spells it, e.g. base or failure.mode) or
+by a config key; a study that varies two axes needs it, or its cells' episodes are pooled.
 """
 import argparse
 import json
@@ -251,8 +254,19 @@ def policy_label(policy):
     return policy.split(":")[0]
 
 
-def study_rows(roots, key):
-    """(scene, policy, value) -> the episodes of every run folder with metrics.json under roots."""
+def cell_axes(folder):
+    """A sweep cell's axes as its folder name spells them: {"base": "forest", "failure.count": "1"}."""
+    cell = folder / "cell.json"
+    if not cell.exists():
+        return {}
+    cell = json.loads(cell.read_text())
+    # The name is key-value parts in the order of the keys; values are the short forms (paths -> stems).
+    return {key: part[len(key) + 1:] for (key, _), part in zip(cell["keys"], cell["name"].split("__"))}
+
+
+def study_rows(roots, key, by=()):
+    """(scene, policy, *by values, value) -> the episodes of every run folder with metrics.json under
+    roots. A `by` key is a sweep axis of the cell (as its folder name spells it) or a config key."""
     rows = {}
     for root in roots:
         for metrics in sorted(root.rglob("metrics.json")):
@@ -260,38 +274,47 @@ def study_rows(roots, key):
             if not config_path.exists():
                 continue
             config = yaml.safe_load(config_path.read_text())
+            axes = cell_axes(metrics.parent)
             value = config_value(config, key)
             if value is None:
                 sys.exit(f"plot.py: {config_path} has no key '{key}'")
-            group = (config["scene"]["name"], policy_label(config["policy"]), float(value))
+            split = []
+            for k in by:
+                v = axes.get(k, config_value(config, k))
+                if v is None:
+                    sys.exit(f"plot.py: {config_path} has no key '{k}' and its cell no axis '{k}'")
+                split.append(f"{k}={v}")
+            group = (config["scene"]["name"], policy_label(config["policy"]), *split, float(value))
             rows.setdefault(group, []).extend(json.loads(metrics.read_text())["episodes"])
     return rows
 
 
-def plot_against(roots, key, out):
-    rows = study_rows(roots, key)
+def plot_against(roots, key, out, by=()):
+    rows = study_rows(roots, key, by)
     if not rows:
         sys.exit(f"plot.py: no metrics.json under {', '.join(map(str, roots))}")
-    lines = sorted({(scene, policy) for scene, policy, _ in rows})
+    lines = sorted({group[:-1] for group in rows})
     fig, axes = plt.subplots(1, len(METRICS), figsize=(3.2 * len(METRICS), 3.6))
-    print(f"| scene | policy | {key} | " + " | ".join(label for _, label in METRICS) + " | episodes |")
-    print("|" + " --- |" * (len(METRICS) + 4))
-    for scene, policy in lines:
-        values = sorted(v for s, p, v in rows if (s, p) == (scene, policy))
+    columns = ["scene", "policy", *by, key] + [label for _, label in METRICS] + ["episodes"]
+    print("| " + " | ".join(columns) + " |")
+    print("|" + " --- |" * len(columns))
+    for line in lines:
+        values = sorted(group[-1] for group in rows if group[:-1] == line)
+        named = [part.split("=", 1)[1] if i >= 2 else part for i, part in enumerate(line)]
         stats = {}
         for v in values:
-            episodes = rows[(scene, policy, v)]
+            episodes = rows[(*line, v)]
             cells = []
             for metric, _ in METRICS:
                 x = np.array([float(e[metric]) for e in episodes if e[metric] is not None], dtype=float)
                 stats.setdefault(metric, []).append((x.mean(), x.std()) if len(x) else (np.nan, 0.0))
                 cells.append(f"{x.mean():.3f} ± {x.std():.3f}" if len(x) else "—")
-            print(f"| {scene} | {policy} | {v:g} | " + " | ".join(cells) + f" | {len(episodes)} |")
+            print("| " + " | ".join(named) + f" | {v:g} | " + " | ".join(cells) + f" | {len(episodes)} |")
         for ax, (metric, label) in zip(axes, METRICS):
             mean, std = np.array(stats[metric]).T
             if np.all(np.isnan(mean)):
                 continue
-            ax.errorbar(values, mean, yerr=std, marker="o", capsize=3, label=f"{scene} / {policy}")
+            ax.errorbar(values, mean, yerr=std, marker="o", capsize=3, label=" / ".join(named))
     for ax, (_, label) in zip(axes, METRICS):
         ax.set_title(label)
         ax.set_xlabel(key)
@@ -310,13 +333,17 @@ def main():
     parser.add_argument("--seed", type=int, help="the episode to draw (default: each folder's first)")
     parser.add_argument("--tails", action="store_true", help="also compare every run folder's distance tails")
     parser.add_argument("--against", metavar="KEY", help="draw the metrics against this config key (a sweep axis)")
+    parser.add_argument("--by", metavar="KEY", action="append", default=[],
+                        help="with --against: one line per value of this sweep axis or config key too (repeatable)")
     args = parser.parse_args()
+    if args.by and not args.against:
+        parser.error("--by splits the lines of --against")
     written, tail_folders = [], []
     if args.against:
         out = args.out or args.dirs[0] / "figures"
         out.mkdir(parents=True, exist_ok=True)
         path = out / f"{args.against.split('.')[0]}_study.png"
-        plot_against(args.dirs, args.against, path)
+        plot_against(args.dirs, args.against, path, args.by)
         print(path)
         return
     for root in args.dirs:

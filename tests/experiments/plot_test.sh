@@ -18,6 +18,16 @@ for row in '| forest | goal | 0 |' '| forest | goal | 3 |' '| forest | flocking 
 done
 grep -F '| forest | goal | 3 |' "$work/against.log" | grep -q '| 2 |$' ||
   { echo "FAIL: the seed-3 cell's two episodes are not pooled"; cat "$work/against.log"; exit 1; }
+# Split by a second axis (zipped with the seed here): one line per episode count, named by the cell.
+"$python" "$src/experiments/plot.py" "$work/sweep" --out "$work/figures_by" --against seed --by episodes >"$work/by.log"
+for row in '| forest | goal | 1 | 0 |' '| forest | goal | 2 | 3 |' '| forest | flocking | 2 | 3 |'; do
+  grep -qF "$row" "$work/by.log" || { echo "FAIL: no row '$row' in the --by table"; cat "$work/by.log"; exit 1; }
+done
+[ "$(grep -c '^| forest |' "$work/by.log")" = 4 ] || { echo "FAIL: --by episodes should give 4 rows"; cat "$work/by.log"; exit 1; }
+if "$python" "$src/experiments/plot.py" "$work/sweep" --out "$work/figures_by" --against seed --by no.such_key 2>"$work/by_bad.log"; then
+  echo "FAIL: --by an unknown key was accepted"; exit 1
+fi
+grep -q "no key 'no.such_key'" "$work/by_bad.log" || { echo "FAIL: unclear --by error"; cat "$work/by_bad.log"; exit 1; }
 expected="table1.png distance_tails.png seed_study.png"
 for cell in policy-goal__seed-0__episodes-1 policy-flocking__seed-0__episodes-1; do
   expected+=" ${cell}_trajectories.png ${cell}_distances.png ${cell}_obstacles_speed.png"
