@@ -48,10 +48,21 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
+// The stored config, read by this build, is the cell's: it was written by an older build that had
+// fewer keys, and the keys added since are at their defaults (which leave results unchanged).
+bool resolves_the_same(const fs::path& stored, const std::string& resolved) {
+  try {
+    return resolved_yaml(load_experiment(stored.string())) == resolved;
+  } catch (const engine::ConfigError&) {  // a key this build no longer has, or a value out of its range
+    return false;
+  }
+}
+
 // Finished = the stored config is the one this cell resolves to and every episode is in metrics.json.
 std::string cell_status(const fs::path& dir, const Experiment& e) {
   if (!fs::exists(dir / "metrics.json") || !fs::exists(dir / "digest.txt")) return "todo";
-  if (read_text(dir / "config.yaml") != resolved_yaml(e)) return "stale";
+  const std::string resolved = resolved_yaml(e);
+  if (read_text(dir / "config.yaml") != resolved && !resolves_the_same(dir / "config.yaml", resolved)) return "stale";
   try {
     if (static_cast<int>(read_metrics_json((dir / "metrics.json").string()).size()) == e.episodes) return "done";
   } catch (const engine::ConfigError&) {

@@ -145,6 +145,28 @@ TEST(Shard, ChangedConfigReruns) {
   }
 }
 
+// A cell finished by an older build, whose config.yaml lacks keys added since (at their defaults),
+// is still finished; one whose stored value differs from the cell's is not.
+TEST(Shard, ConfigWithoutNewerKeysAtTheirDefaultsIsStillDone) {
+  const auto dir = test_dir();
+  tiny_experiment(dir);
+  write(dir / "s.yaml", "base: tiny.yaml\ngrid:\n  seed: [0, 1]\n");
+  const std::string sweep = (dir / "s.yaml").string(), out = (dir / "out").string();
+  swarmsim({"sweep", sweep, "--out", out});
+  const fs::path older = fs::path(out) / "seed-0" / "config.yaml", changed = fs::path(out) / "seed-1" / "config.yaml";
+  std::string text = read(older);
+  const std::string key = "  w_agent: 0\n";
+  ASSERT_NE(text.find(key), std::string::npos) << text;
+  write(older, text.erase(text.find(key), key.size()));
+  text = read(changed);
+  write(changed, text.replace(text.find(key), key.size(), "  w_agent: 1\n"));
+  ::testing::internal::CaptureStdout();
+  swarmsim({"sweep", sweep, "--out", out, "--dry-run"});
+  const std::string status = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(status.find("seed-0  done"), std::string::npos) << status;
+  EXPECT_NE(status.find("seed-1  stale"), std::string::npos) << status;
+}
+
 TEST(Shard, FailingCellDoesNotStopTheOthers) {
   const auto dir = test_dir();
   tiny_experiment(dir);
