@@ -199,7 +199,8 @@ struct SensorConfig {
 };
 
 // Rewards for learners (engine/reward.hpp): the NMPC's cost terms with the expert's defaults,
-// plus a crash penalty and a waypoint bonus. Only the Python VecEnv reads them.
+// its constraint penalties (off by default), a crash penalty and a waypoint bonus. Only the
+// Python VecEnv reads them.
 struct RewardConfig {
   double w_sep = 0.02;          // 1/m^4, eq. (4), divided by |N_i(t)|
   double d_ref = 2.5;           // m, preferred neighbour distance of eq. (4)
@@ -207,6 +208,11 @@ struct RewardConfig {
   double v_ref = 2.05;          // m/s, migration speed of eq. (6)
   double goal_smoothing = 1.0;  // m, v* = v_ref r / sqrt(|r|^2 + s^2)
   double w_u = 0.1;             // s^4/m^2, eq. (7)
+  double w_agent = 0.0;         // 1/m^2, eq. (8) as a penalty: per drone closer than d_agent
+  double d_agent = 1.4;         // m, centre to centre (the expert's d_agent_safety)
+  double w_obstacle = 0.0;      // 1/m^2, eq. (9) as a penalty: an obstacle surface closer than d_obstacle
+  double d_obstacle = 1.8;      // m, centre to surface (the expert's d_obs_safety)
+  double z_min = 1.0;           // m, the ground counts with w_obstacle below this altitude (the expert's z_min)
   double crash_penalty = 10.0;  // on the tick an agent crashes
   double waypoint_bonus = 1.0;  // per migration point passed
   template <class V>
@@ -217,6 +223,11 @@ struct RewardConfig {
     v("v_ref", v_ref, Range{0, 100});
     v("goal_smoothing", goal_smoothing, Range{0, 100});
     v("w_u", w_u, Range{0, 1e6});
+    v("w_agent", w_agent, Range{0, 1e9});
+    v("d_agent", d_agent, Range{0, 100});
+    v("w_obstacle", w_obstacle, Range{0, 1e9});
+    v("d_obstacle", d_obstacle, Range{0, 100});
+    v("z_min", z_min, Range{0, 100});
     v("crash_penalty", crash_penalty, Range{0, 1e9});
     v("waypoint_bonus", waypoint_bonus, Range{0, 1e9});
   }

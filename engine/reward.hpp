@@ -1,6 +1,6 @@
 // Per-agent, per-tick rewards for learners (the `reward:` section): the NMPC's own cost terms,
-// eqs. (4)-(7), negated and weighted, plus a crash penalty and a waypoint bonus, so that every
-// learner is scored by one definition. A function of the state before and after one tick.
+// eqs. (4)-(7), and its constraint penalties, eqs. (8)-(9), negated and weighted, plus a crash
+// penalty and a waypoint bonus, so that every learner is scored by one definition. A function of the state before and after one tick.
 #pragma once
 
 #include <array>
@@ -11,9 +11,9 @@
 
 namespace swarmsim::engine {
 
-enum RewardTerm : int { kSeparation, kMigration, kControl, kCrash, kWaypoint, kRewardTerms };
+enum RewardTerm : int { kSeparation, kMigration, kControl, kClearance, kCrash, kWaypoint, kRewardTerms };
 inline constexpr std::array<const char*, kRewardTerms> kRewardTermNames{"separation", "migration", "control",
-                                                                        "crash", "waypoint"};
+                                                                        "clearance", "crash", "waypoint"};
 
 // What an agent was before the tick (end_tick overwrites it).
 struct AgentBefore {
@@ -27,6 +27,9 @@ AgentBefore agent_before(const Data& d, int i);
 //   separation -w_sep / |N_i| sum_{j in N_i(t)} (|p_i - p_j|^2 - d_ref^2)^2    eq. (4)
 //   migration  -w_mig |v_i - v_ref r / sqrt(|r|^2 + s^2)|^2, r to the waypoint  eqs. (5)-(6)
 //   control    -w_u |u_i|^2, u_i = (cmd_i - v_i before) / dt_control              eq. (7)
+//   clearance  the NMPC's soft-constraint penalties, eqs. (8)-(9), on the state:
+//              -w_agent sum_j max(0, d_agent - |p_i - p_j|)^2 over every other drone not gone
+//              -w_obstacle max(0, d_obstacle - d_obs)^2 - w_obstacle max(0, z_min - z)^2
 //   crash      -crash_penalty on the tick the agent crashes
 //   waypoint   +waypoint_bonus per migration point passed on the tick
 // A crashed agent earns nothing after its crash tick.

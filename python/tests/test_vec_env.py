@@ -157,7 +157,7 @@ def test_rewards_are_the_sum_of_their_terms():
     env.reset()
     _, reward, *_, info = env.step(env.expert_actions())
     terms = info["reward_terms"]
-    assert set(terms) == {"separation", "migration", "control", "crash", "waypoint"}
+    assert set(terms) == {"separation", "migration", "control", "clearance", "crash", "waypoint"}
     np.testing.assert_allclose(reward, sum(terms.values()), rtol=1e-12)
     assert (terms["migration"] < 0).all() and (terms["control"] <= 0).all()
 
