@@ -3,7 +3,8 @@
 # metrics are the survivors' (metrics.json lists failed_agents); the unperturbed cells are Table 1's.
 #   swarmsim sweep experiments/studies/failure.yaml --out runs/failure
 #   swarmsim collect runs/failure
-#   /usr/bin/python3 experiments/plot.py runs/failure --against failure.count
+#   /usr/bin/python3 experiments/plot.py runs/failure --against failure.count --by failure.mode --by base
+#   /usr/bin/python3 experiments/studies/failure_crashes.py runs/failure   # crashes into failed drones or survivors
 name: failure
 set:
   seed: 0
