@@ -294,7 +294,8 @@ def plot_against(roots, key, out, by=()):
     if not rows:
         sys.exit(f"plot.py: no metrics.json under {', '.join(map(str, roots))}")
     lines = sorted({group[:-1] for group in rows})
-    fig, axes = plt.subplots(1, len(METRICS), figsize=(3.2 * len(METRICS), 3.6))
+    legend_rows = (len(lines) + 3) // 4
+    fig, axes = plt.subplots(1, len(METRICS), figsize=(3.2 * len(METRICS), 3.6 + 0.2 * legend_rows))
     columns = ["scene", "policy", *by, key] + [label for _, label in METRICS] + ["episodes"]
     print("| " + " | ".join(columns) + " |")
     print("|" + " --- |" * len(columns))
@@ -315,13 +316,21 @@ def plot_against(roots, key, out, by=()):
             if np.all(np.isnan(mean)):
                 continue
             ax.errorbar(values, mean, yerr=std, marker="o", capsize=3, label=" / ".join(named))
+    xs = sorted({group[-1] for group in rows})
     for ax, (_, label) in zip(axes, METRICS):
         ax.set_title(label)
         ax.set_xlabel(key)
         ax.grid(alpha=0.3)
-    next(ax for ax in axes if ax.lines).legend(fontsize=7)  # the first panel may be empty (no obstacles)
+        if len(xs) <= 8:
+            ax.set_xticks(xs)
+    # One legend for the figure: a panel may lack some lines (d_min_obs has none in the street).
+    handles = {}
+    for ax in axes:
+        for handle, name in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(name, handle)
+    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=min(len(handles), 4), fontsize=7)
     fig.suptitle(f"Table 1 metrics against {key}: mean ± std over episodes")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, (0.2 * legend_rows + 0.15) / (3.6 + 0.2 * legend_rows), 1, 1))
     save_png(fig, out)
 
 
