@@ -4,7 +4,7 @@
 #   swarmsim sweep experiments/studies/failure.yaml --out runs/failure
 #   swarmsim collect runs/failure
 #   /usr/bin/python3 experiments/plot.py runs/failure --against failure.count --by failure.mode --by base
-#   /usr/bin/python3 experiments/studies/failure_crashes.py runs/failure   # crashes into failed drones or survivors
+#   /usr/bin/python3 experiments/studies/failure_table.py runs/failure   # crashes by what they hit; failed drones left behind
 name: failure
 set:
   seed: 0
