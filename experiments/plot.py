@@ -299,7 +299,10 @@ def plot_against(roots, key, out, by=()):
     columns = ["scene", "policy", *by, key] + [label for _, label in METRICS] + ["episodes"]
     print("| " + " | ".join(columns) + " |")
     print("|" + " --- |" * len(columns))
-    for line in lines:
+    # Past ten lines the default colour cycle repeats; tab20 keeps twenty apart.
+    colours = plt.cm.tab20.colors if len(lines) > 10 else plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for n, line in enumerate(lines):
+        colour = colours[n % len(colours)]
         values = sorted(group[-1] for group in rows if group[:-1] == line)
         named = [part.split("=", 1)[1] if i >= 2 else part for i, part in enumerate(line)]
         stats = {}
@@ -315,7 +318,7 @@ def plot_against(roots, key, out, by=()):
             mean, std = np.array(stats[metric]).T
             if np.all(np.isnan(mean)):
                 continue
-            ax.errorbar(values, mean, yerr=std, marker="o", capsize=3, label=" / ".join(named))
+            ax.errorbar(values, mean, yerr=std, marker="o", capsize=3, color=colour, label=" / ".join(named))
     xs = sorted({group[-1] for group in rows})
     for ax, (_, label) in zip(axes, METRICS):
         ax.set_title(label)
