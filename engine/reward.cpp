@@ -28,8 +28,8 @@ double clearance_penalty(const Model& m, const Data& d, int i) {
   }
   if (c.w_obstacle > 0) {
     const World& w = *d.world;
-    // The index answers +infinity beyond its horizon, which leaves no shortfall.
-    const double obstacle = w.obstacles.empty() ? INFINITY : w.obstacles.distance(w.scene, d.pos[i], c.d_obstacle);
+    // The index answers +infinity beyond its horizon (or with no obstacles): no shortfall.
+    const double obstacle = w.obstacles.distance(w.scene, d.pos[i], c.d_obstacle);
     p += c.w_obstacle * (shortfall2(c.d_obstacle, obstacle) + (w.scene.ground ? shortfall2(c.z_min, d.pos[i].z()) : 0.0));
   }
   return p;

@@ -1,6 +1,7 @@
 // Per-agent, per-tick rewards for learners (the `reward:` section): the NMPC's own cost terms,
 // eqs. (4)-(7), and its constraint penalties, eqs. (8)-(9), negated and weighted, plus a crash
-// penalty and a waypoint bonus, so that every learner is scored by one definition. A function of the state before and after one tick.
+// penalty and a waypoint bonus, so that every learner is scored by one definition. A function of
+// the state before and after one tick.
 #pragma once
 
 #include <array>

@@ -283,7 +283,7 @@ def study_rows(roots, key, by=()):
                 v = axes.get(k, config_value(config, k))
                 if v is None:
                     sys.exit(f"plot.py: {config_path} has no key '{k}' and its cell no axis '{k}'")
-                split.append(f"{k}={v}")
+                split.append(str(v))
             group = (config["scene"]["name"], policy_label(config["policy"]), *split, float(value))
             rows.setdefault(group, []).extend(json.loads(metrics.read_text())["episodes"])
     return rows
@@ -304,7 +304,6 @@ def plot_against(roots, key, out, by=()):
     for n, line in enumerate(lines):
         colour = colours[n % len(colours)]
         values = sorted(group[-1] for group in rows if group[:-1] == line)
-        named = [part.split("=", 1)[1] if i >= 2 else part for i, part in enumerate(line)]
         stats = {}
         for v in values:
             episodes = rows[(*line, v)]
@@ -313,12 +312,12 @@ def plot_against(roots, key, out, by=()):
                 x = np.array([float(e[metric]) for e in episodes if e[metric] is not None], dtype=float)
                 stats.setdefault(metric, []).append((x.mean(), x.std()) if len(x) else (np.nan, 0.0))
                 cells.append(f"{x.mean():.3f} ± {x.std():.3f}" if len(x) else "—")
-            print("| " + " | ".join(named) + f" | {v:g} | " + " | ".join(cells) + f" | {len(episodes)} |")
+            print("| " + " | ".join(line) + f" | {v:g} | " + " | ".join(cells) + f" | {len(episodes)} |")
         for ax, (metric, label) in zip(axes, METRICS):
             mean, std = np.array(stats[metric]).T
             if np.all(np.isnan(mean)):
                 continue
-            ax.errorbar(values, mean, yerr=std, marker="o", capsize=3, color=colour, label=" / ".join(named))
+            ax.errorbar(values, mean, yerr=std, marker="o", capsize=3, color=colour, label=" / ".join(line))
     xs = sorted({group[-1] for group in rows})
     for ax, (_, label) in zip(axes, METRICS):
         ax.set_title(label)
