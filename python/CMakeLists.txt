@@ -1,7 +1,8 @@
 # swarmsim for Python (issue 25): the pybind11 module swarmsim._core, built beside a copy of the
 # pure-Python package, so that PYTHONPATH=build/python makes `import swarmsim` work.
 find_package(pybind11 CONFIG REQUIRED)
-pybind11_add_module(swarmsim_python module.cpp vec_env.cpp)
+# NO_EXTRAS: no -flto, whose serial link step costs the build more than it gains two small files.
+pybind11_add_module(swarmsim_python NO_EXTRAS module.cpp vec_env.cpp)
 set_target_properties(swarmsim_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/swarmsim)
 target_link_libraries(swarmsim_python PRIVATE swarmsim_cli swarmsim_student)

@@ -34,7 +34,10 @@ if(SWARMSIM_FUZZ_SMOKE AND NOT SWARMSIM_FUZZ AND NOT SWARMSIM_SANITIZE)
     ExternalProject_Add(swarmsim_fuzz
       SOURCE_DIR ${SWARMSIM_ROOT}
       BINARY_DIR ${fuzz_build}
-      CMAKE_ARGS -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=${SWARMSIM_CLANG}
+      # -O0 with line tables: the smoke runs a bounded set of inputs, so this build's compile time
+      # (about half of -O2 -g's) matters more than its speed; ASan reports still name lines.
+      CMAKE_ARGS -DCMAKE_BUILD_TYPE=None "-DCMAKE_C_FLAGS=-O0 -gline-tables-only"
+                 "-DCMAKE_CXX_FLAGS=-O0 -gline-tables-only" -DCMAKE_C_COMPILER=${SWARMSIM_CLANG}
                  -DCMAKE_CXX_COMPILER=${SWARMSIM_CLANGXX} -DSWARMSIM_FUZZ=ON -DSWARMSIM_BUILD_TESTS=OFF
                  -DSWARMSIM_BUILD_BENCH=OFF -DSWARMSIM_WITH_MPI=OFF
       BUILD_COMMAND ${fuzz_build_command}

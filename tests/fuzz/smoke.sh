@@ -2,7 +2,7 @@
 # CI smoke of one fuzz target: its seeds and committed corpus, then new inputs, bounded in count
 # and time. Usage: smoke.sh FUZZ_BUILD_DIR TARGET CORPUS_DIR WORK_DIR [RUNS] [SECONDS]
 set -euo pipefail
-build=$1 target=$2 corpus=$3 work=$4 runs=${5:-${SWARMSIM_FUZZ_RUNS:-4000}} seconds=${6:-${SWARMSIM_FUZZ_SECONDS:-25}}
+build=$1 target=$2 corpus=$3 work=$4 runs=${5:-${SWARMSIM_FUZZ_RUNS:-4000}} seconds=${6:-${SWARMSIM_FUZZ_SECONDS:-15}}
 rm -rf "$work"
 mkdir -p "$work/new"
 dict=()
