@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Writes the scale study's experiments (experiments/studies/scale/{forest,street}_N.yaml).
 
-Each is experiments/{forest,street}.yaml with its scene inline, widened for N drones:
+Each is experiments/{forest,street}.yaml with its scene inline. N = 5 is the paper's scene itself
+(only its name changes), so those cells are Table 1's. Larger swarms fly a scene widened for them:
 - the formation: rows of up to 10 drones 2.5 m apart (d_ref), alternate drones 1 m ahead as in
-  the paper's zigzag, rows 4 m apart; N = 5 is the paper's start (forest) or a 5-drone row (street);
+  the paper's zigzag, rows 4 m apart;
 - the forest: the paper's 7 m x 10 m cylinder grid, extended by columns east and west so that it
   reaches at least as far beyond the formation as the paper's does beyond five drones (14.5 m);
 - the street: the buildings west and east of the main street moved apart by the formation's
@@ -42,36 +43,39 @@ def width(n):
 
 def forest(base, n):
     s = copy.deepcopy(base)
-    if n != 5:
-        half = width(n) / 2
-        s["starts"] = formation(n, 21.0, -2.0, 3.0)
-        xs = sorted({c["x"] for c in base["cylinders"]})
-        ys = sorted({c["y"] for c in base["cylinders"]})
-        margin = 14.5  # the paper's: x = 3.5 .. 38.5 around drones at 17 .. 25, 4 m wide
-        lo, hi = 21.0 - half - margin, 21.0 + half + margin
-        first, step = xs[0], xs[1] - xs[0]
-        k0 = math.floor((lo - first) / step)
-        k1 = math.ceil((hi - first) / step)
-        cols = [first + k * step for k in range(min(k0, 0), max(k1, len(xs) - 1) + 1)]
-        proto = base["cylinders"][0]
-        s["cylinders"] = [dict(proto, x=x, y=y) for y in ys for x in cols]
-    s["acceptance_radius"] = max(3.0, width(n) / 2)
-    s["name"] = f"forest_{n}"
+    half = width(n) / 2
+    s["starts"] = formation(n, 21.0, -2.0, 3.0)
+    xs = sorted({c["x"] for c in base["cylinders"]})
+    ys = sorted({c["y"] for c in base["cylinders"]})
+    margin = 14.5  # the paper's: x = 3.5 .. 38.5 around drones at 17 .. 25, 4 m wide
+    lo, hi = 21.0 - half - margin, 21.0 + half + margin
+    first, step = xs[0], xs[1] - xs[0]
+    k0 = math.floor((lo - first) / step)
+    k1 = math.ceil((hi - first) / step)
+    cols = [first + k * step for k in range(min(k0, 0), max(k1, len(xs) - 1) + 1)]
+    proto = base["cylinders"][0]
+    s["cylinders"] = [dict(proto, x=x, y=y) for y in ys for x in cols]
     return s
 
 
 def street(base, n):
     s = copy.deepcopy(base)
     extra = max(0.0, width(n) - 5.0)  # the paper's five span 5 m
-    if n != 5:
-        s["starts"] = formation(n, 0.0, 0.0, 5.0)
+    s["starts"] = formation(n, 0.0, 0.0, 5.0)
     for b in s["boxes"]:
         side = -1 if b["max"][0] <= 0 else 1
         b["min"][0] += side * extra / 2
         b["max"][0] += side * extra / 2
     s["waypoints"] = [[w[0] + (extra / 2 if w[0] > 8 else 0.0), w[1], w[2]] for w in base["waypoints"]]
-    s["acceptance_radius"] = max(3.0, width(n) / 2)
-    s["name"] = f"street_{n}"
+    return s
+
+
+def scaled(scene, base, n, widen):
+    """The paper's scene for five drones, else widened for n, with r_acc = half the formation width."""
+    s = copy.deepcopy(base) if n == 5 else widen(base, n)
+    if n != 5:
+        s["acceptance_radius"] = max(3.0, width(n) / 2)
+    s["name"] = f"{scene}_{n}"
     return s
 
 
@@ -81,7 +85,7 @@ def main():
         base = yaml.safe_load((ROOT / "scenes" / f"{scene}.yaml").read_text())
         for n in SIZES:
             e = dict(experiment)
-            e["scene"] = make(base, n)
+            e["scene"] = scaled(scene, base, n, make)
             e["parallel_episodes"] = max(1, min(8, 40 // n))
             header = (f"# Scale study, {n} drones ({scene}): written by experiments/studies/make_scale.py "
                       f"from experiments/{scene}.yaml and scenes/{scene}.yaml; do not edit by hand.\n")

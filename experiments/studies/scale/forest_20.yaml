@@ -75,6 +75,12 @@ scene:
   - {x: 38.5, y: 67.5, radius: 1.0, height: 12.0}
   - {x: 45.5, y: 67.5, radius: 1.0, height: 12.0}
   - {x: 52.5, y: 67.5, radius: 1.0, height: 12.0}
+  random_starts:
+    enabled: false
+    count: 5
+    region_min: [15.0, -8.0, 3.0]
+    region_max: [27.0, -1.0, 3.0]
+    min_separation: 2.0
   starts:
   - [9.75, -2.0, 3.0]
   - [12.25, -1.0, 3.0]

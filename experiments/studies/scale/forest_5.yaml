@@ -3,7 +3,7 @@ scene:
   name: forest_5
   ground: true
   obstacle_metric: true
-  acceptance_radius: 5.0
+  acceptance_radius: 3.0
   cylinders:
   - {x: 3.5, y: 7.5, radius: 1.0, height: 12.0}
   - {x: 10.5, y: 7.5, radius: 1.0, height: 12.0}
@@ -54,6 +54,12 @@ scene:
   - {x: 31.5, y: 67.5, radius: 1.0, height: 12.0}
   - {x: 38.5, y: 67.5, radius: 1.0, height: 12.0}
   - {x: 45.5, y: 67.5, radius: 1.0, height: 12.0}
+  random_starts:
+    enabled: false
+    count: 5
+    region_min: [15.0, -8.0, 3.0]
+    region_max: [27.0, -1.0, 3.0]
+    min_separation: 2.0
   starts:
   - [17.0, -4.0, 3.0]
   - [19.0, -2.0, 3.0]

@@ -23,6 +23,12 @@ scene:
   - min: [50.75, 60.0, 0.0]
     max: [88.75, 110.0, 16.0]
     material: 2
+  random_starts:
+    enabled: false
+    count: 5
+    region_min: [-5.5, -10.0, 5.0]
+    region_max: [5.5, 1.0, 5.0]
+    min_separation: 2.5
   starts:
   - [-11.25, 0.0, 5.0]
   - [-8.75, 1.0, 5.0]

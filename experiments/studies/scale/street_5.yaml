@@ -3,26 +3,32 @@ scene:
   name: street_5
   ground: true
   obstacle_metric: false
-  acceptance_radius: 5.0
+  acceptance_radius: 3.0
   boxes:
-  - min: [-32.5, -20.0, 0.0]
-    max: [-10.5, 44.0, 18.0]
+  - min: [-30.0, -20.0, 0.0]
+    max: [-8.0, 44.0, 18.0]
     material: 2
-  - min: [-32.5, 60.0, 0.0]
-    max: [-10.5, 110.0, 24.0]
+  - min: [-30.0, 60.0, 0.0]
+    max: [-8.0, 110.0, 24.0]
     material: 2
-  - min: [10.5, -20.0, 0.0]
-    max: [38.5, 44.0, 15.0]
+  - min: [8.0, -20.0, 0.0]
+    max: [36.0, 44.0, 15.0]
     material: 2
-  - min: [44.5, -20.0, 0.0]
-    max: [82.5, 44.0, 20.0]
+  - min: [42.0, -20.0, 0.0]
+    max: [80.0, 44.0, 20.0]
     material: 2
-  - min: [10.5, 60.0, 0.0]
-    max: [38.5, 110.0, 21.0]
+  - min: [8.0, 60.0, 0.0]
+    max: [36.0, 110.0, 21.0]
     material: 2
-  - min: [44.5, 60.0, 0.0]
-    max: [82.5, 110.0, 16.0]
+  - min: [42.0, 60.0, 0.0]
+    max: [80.0, 110.0, 16.0]
     material: 2
+  random_starts:
+    enabled: false
+    count: 5
+    region_min: [-5.5, -10.0, 5.0]
+    region_max: [5.5, 1.0, 5.0]
+    min_separation: 2.5
   starts:
   - [-2.5, 0.0, 5.0]
   - [0.0, 0.0, 5.0]
@@ -32,7 +38,7 @@ scene:
   waypoints:
   - [0.0, 30.0, 5.0]
   - [4.0, 52.0, 5.0]
-  - [42.5, 52.0, 5.0]
+  - [40.0, 52.0, 5.0]
 seed: 0
 episodes: 1
 policy: flocking

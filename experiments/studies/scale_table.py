@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""The scale study's table and figure (issue 29): per scene and policy, against the number of drones,
+success, the Table 1 means, collisions per drone-minute and the sweep's wall time per agent-step.
+
+usage: /usr/bin/python3 experiments/studies/scale_table.py runs/scale [--out experiments/results]
+
+Reads every cell's metrics.json and config.yaml under the folder (finished cells only). The swarm
+size is the scene's number of starts; the scene's family is its name before the size (forest_20 ->
+forest). Collisions per drone-minute = crashes / (drones * simulated minutes), over every episode
+of the cell (an episode ends at its first crash). The wall time per agent-step is the cell's own
+episode wall time over its agent-steps at the control rate, so it includes whatever else ran on
+the machine; `swarmsim bench` gives the per-stage CPU times.
+"""
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+
+MEANS = ["d_min_obs", "d_min_uav", "d_g", "phi_order", "speed"]
+PANELS = [("success", "success"), ("d_min_uav", "d_min_uav (m)"), ("d_min_obs", "d_min_obs (m)"),
+          ("phi_order", "phi_order"), ("collisions", "collisions per drone-minute")]
+
+
+def cell_row(cell):
+    """One finished cell as {family, policy, drones, episodes, success, means..., collisions, us}."""
+    config = yaml.safe_load((cell / "config.yaml").read_text())
+    episodes = json.loads((cell / "metrics.json").read_text())["episodes"]
+    drones = len(config["scene"]["starts"])
+    rate_hz = 1.0 / float(config["sim"]["dt_control"])
+    sim_s = sum(e["sim_time_s"] for e in episodes)
+    row = {"family": config["scene"]["name"].rsplit("_", 1)[0], "policy": config["policy"].split(":")[0],
+           "drones": drones, "episodes": len(episodes), "success": sum(bool(e["success"]) for e in episodes),
+           "collisions": sum(e["crashes"] for e in episodes) / (drones * sim_s / 60.0),
+           "us": 1e6 * sum(e["wall_time_s"] for e in episodes) / (drones * sim_s * rate_hz)}
+    for m in MEANS:
+        values = [e[m] for e in episodes if e[m] is not None]
+        row[m] = float(np.mean(values)) if values else None
+    return row
+
+
+def rows_of(root):
+    rows = [cell_row(m.parent) for m in sorted(Path(root).rglob("metrics.json"))
+            if (m.parent / "config.yaml").exists()]
+    return sorted(rows, key=lambda r: (r["family"], r["policy"], r["drones"]))
+
+
+def markdown(rows):
+    head = ["scene", "policy", "drones", "success", *MEANS, "collisions / drone-min", "wall us / agent-step"]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for r in rows:
+        means = ["—" if r[m] is None else f"{r[m]:.3f}" for m in MEANS]
+        lines.append(f"| {r['family']} | {r['policy']} | {r['drones']} | {r['success']}/{r['episodes']} | "
+                     + " | ".join(means) + f" | {r['collisions']:.4f} | {r['us']:.0f} |")
+    return "\n".join(lines)
+
+
+def plot(rows, out):
+    fig, axes = plt.subplots(1, len(PANELS), figsize=(3.2 * len(PANELS), 3.8))
+    for line in sorted({(r["family"], r["policy"]) for r in rows}):
+        mine = [r for r in rows if (r["family"], r["policy"]) == line]
+        n = [r["drones"] for r in mine]
+        for ax, (key, label) in zip(axes, PANELS):
+            y = [r[key] / r["episodes"] if key == "success" else r[key] for r in mine]
+            ax.plot(n, [np.nan if v is None else v for v in y], "o-" if line[1] == "expert" else "s--",
+                    label=" ".join(line))
+            ax.set_xscale("log")
+            ax.set_xticks(sorted({r["drones"] for r in rows}), [str(v) for v in sorted({r["drones"] for r in rows})])
+            ax.minorticks_off()
+            ax.set_xlabel("drones")
+            ax.set_title(label, fontsize=10)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=8)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("folder")
+    ap.add_argument("--out", help="folder for scale_study.png (default: the study folder)")
+    a = ap.parse_args()
+    rows = rows_of(a.folder)
+    if not rows:
+        sys.exit(f"scale_table.py: no finished cell (metrics.json and config.yaml) under {a.folder}")
+    print(markdown(rows))
+    out = Path(a.out or a.folder) / "scale_study.png"
+    plot(rows, out)
+    print(f"wrote {out}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
