@@ -1,10 +1,10 @@
 # Scale study (issue 29): 5, 10, 20, 50 and 100 drones in a forest and a street widened for the
-# formation (experiments/studies/make_scale.py writes scale/*.yaml and says how). Students trained
-# on five. Besides success and the Table 1 metrics, collect reports crashes; wall time per
-# agent-step is `swarmsim bench` (below), collisions per drone-minute = crashes / (N * sim_time_s / 60).
+# formation (experiments/studies/make_scale.py writes scale/*.yaml and says how; five drones fly
+# the paper's scenes). Students trained on five. scale_table.py gives success, the Table 1 means,
+# collisions per drone-minute and the figure; per-stage wall time per agent-step is `swarmsim bench`.
 #   /usr/bin/python3 experiments/studies/make_scale.py
 #   swarmsim sweep experiments/studies/scale.yaml --out runs/scale
-#   swarmsim collect runs/scale
+#   /usr/bin/python3 experiments/studies/scale_table.py runs/scale --out experiments/results
 #   for n in 5 10 20 50 100; do swarmsim bench experiments/studies/scale/forest_$n.yaml --episodes 2 --steps 50 \
 #     --policy student:policies/models/forest.weights; done
 name: scale

@@ -1,15 +1,14 @@
 #!/usr/bin/python3
 """The scale study's table and figure (issue 29): per scene and policy, against the number of drones,
-success, the Table 1 means, collisions per drone-minute and the sweep's wall time per agent-step.
+success, the Table 1 means and collisions per drone-minute.
 
 usage: /usr/bin/python3 experiments/studies/scale_table.py runs/scale [--out experiments/results]
 
 Reads every cell's metrics.json and config.yaml under the folder (finished cells only). The swarm
 size is the scene's number of starts; the scene's family is its name before the size (forest_20 ->
 forest). Collisions per drone-minute = crashes / (drones * simulated minutes), over every episode
-of the cell (an episode ends at its first crash). The wall time per agent-step is the cell's own
-episode wall time over its agent-steps at the control rate, so it includes whatever else ran on
-the machine; `swarmsim bench` gives the per-stage CPU times.
+of the cell (an episode ends at its first crash). Wall time per agent-step is `swarmsim bench`'s
+(the episodes of a cell fly in lockstep, so their own wall times overlap).
 """
 import argparse
 import json
@@ -29,16 +28,14 @@ PANELS = [("success", "success"), ("d_min_uav", "d_min_uav (m)"), ("d_min_obs", 
 
 
 def cell_row(cell):
-    """One finished cell as {family, policy, drones, episodes, success, means..., collisions, us}."""
+    """One finished cell as {family, policy, drones, episodes, success, means..., collisions}."""
     config = yaml.safe_load((cell / "config.yaml").read_text())
     episodes = json.loads((cell / "metrics.json").read_text())["episodes"]
     drones = len(config["scene"]["starts"])
-    rate_hz = 1.0 / float(config["sim"]["dt_control"])
     sim_s = sum(e["sim_time_s"] for e in episodes)
     row = {"family": config["scene"]["name"].rsplit("_", 1)[0], "policy": config["policy"].split(":")[0],
            "drones": drones, "episodes": len(episodes), "success": sum(bool(e["success"]) for e in episodes),
-           "collisions": sum(e["crashes"] for e in episodes) / (drones * sim_s / 60.0),
-           "us": 1e6 * sum(e["wall_time_s"] for e in episodes) / (drones * sim_s * rate_hz)}
+           "collisions": sum(e["crashes"] for e in episodes) / (drones * sim_s / 60.0)}
     for m in MEANS:
         values = [e[m] for e in episodes if e[m] is not None]
         row[m] = float(np.mean(values)) if values else None
@@ -52,12 +49,12 @@ def rows_of(root):
 
 
 def markdown(rows):
-    head = ["scene", "policy", "drones", "success", *MEANS, "collisions / drone-min", "wall us / agent-step"]
+    head = ["scene", "policy", "drones", "success", *MEANS, "collisions / drone-min"]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for r in rows:
         means = ["—" if r[m] is None else f"{r[m]:.3f}" for m in MEANS]
         lines.append(f"| {r['family']} | {r['policy']} | {r['drones']} | {r['success']}/{r['episodes']} | "
-                     + " | ".join(means) + f" | {r['collisions']:.4f} | {r['us']:.0f} |")
+                     + " | ".join(means) + f" | {r['collisions']:.4f} |")
     return "\n".join(lines)
 
 

@@ -1,5 +1,5 @@
 """experiments/studies/scale_table.py on hand-made cells: the swarm size comes from the scene's
-starts, collisions are per drone and simulated minute, wall time per agent-step at the control rate."""
+starts, collisions are per drone and simulated minute."""
 import json
 import os
 import sys
@@ -15,23 +15,23 @@ def make_cell(root, name, drones, policy, episodes):
     cell = root / name
     cell.mkdir()
     config = {"scene": {"name": f"forest_{drones}", "starts": [[float(i), 0.0, 3.0] for i in range(drones)]},
-              "policy": policy, "sim": {"dt_control": 0.1}}
+              "policy": policy}
     (cell / "config.yaml").write_text(yaml.safe_dump(config))
     (cell / "metrics.json").write_text(json.dumps({"episodes": episodes}))
 
 
-def episode(success, crashes, sim_s, wall_s, d_min_obs=1.5):
-    return {"success": success, "crashes": crashes, "sim_time_s": sim_s, "wall_time_s": wall_s,
+def episode(success, crashes, sim_s, d_min_obs=1.5):
+    return {"success": success, "crashes": crashes, "sim_time_s": sim_s,
             "d_min_obs": d_min_obs, "d_min_uav": 1.0, "d_g": 2.0, "phi_order": 0.9, "speed": 1.8}
 
 
 def test_rows_per_size_with_rates_per_drone_minute(tmp_path):
     # 10 drones: 2 crashes over 60 + 30 simulated seconds = 2 / (10 * 1.5 min).
     make_cell(tmp_path, "base-forest_10__policy-expert", 10, "expert",
-              [episode(True, 0, 60.0, 30.0, d_min_obs=1.0), episode(False, 2, 30.0, 15.0, d_min_obs=2.0)])
-    # 5 drones, a student: no crash; 45 s wall over 5 * 90 s * 10 Hz agent-steps = 10,000 us each.
+              [episode(True, 0, 60.0, d_min_obs=1.0), episode(False, 2, 30.0, d_min_obs=2.0)])
+    # 5 drones, a student: no crash.
     make_cell(tmp_path, "base-forest_5__policy-student-forest", 5, "student:policies/models/forest.weights",
-              [episode(True, 0, 90.0, 45.0)])
+              [episode(True, 0, 90.0)])
     (tmp_path / "unfinished").mkdir()  # a cell with neither file is skipped
     rows = scale_table.rows_of(tmp_path)
     assert [(r["policy"], r["drones"]) for r in rows] == [("expert", 10), ("student", 5)]
@@ -39,9 +39,8 @@ def test_rows_per_size_with_rates_per_drone_minute(tmp_path):
     assert expert["family"] == "forest" and expert["success"] == 1 and expert["episodes"] == 2
     assert abs(expert["collisions"] - 2 / 15) < 1e-12
     assert abs(expert["d_min_obs"] - 1.5) < 1e-12
-    assert abs(expert["us"] - 1e6 * 45.0 / (10 * 90.0 * 10)) < 1e-9
-    assert student["collisions"] == 0 and abs(student["us"] - 10000.0) < 1e-9
+    assert student["collisions"] == 0
     table = scale_table.markdown(rows)
-    assert "| forest | expert | 10 | 1/2 | 1.500 | 1.000 | 2.000 | 0.900 | 1.800 | 0.1333 | 5000 |" in table, table
+    assert "| forest | expert | 10 | 1/2 | 1.500 | 1.000 | 2.000 | 0.900 | 1.800 | 0.1333 |" in table, table
     scale_table.plot(rows, tmp_path / "scale_study.png")
     assert (tmp_path / "scale_study.png").stat().st_size > 10000
