@@ -72,8 +72,10 @@ def street(base, n):
 
 def scaled(scene, base, n, widen):
     """The paper's scene for five drones, else widened for n, with r_acc = half the formation width."""
-    s = copy.deepcopy(base) if n == 5 else widen(base, n)
-    if n != 5:
+    if n == 5:
+        s = copy.deepcopy(base)
+    else:
+        s = widen(base, n)
         s["acceptance_radius"] = max(3.0, width(n) / 2)
     s["name"] = f"{scene}_{n}"
     return s

@@ -15,9 +15,8 @@ import json
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from plot import policy_label, save_png  # noqa: E402  (experiments/plot.py; selects Agg)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
@@ -33,7 +32,7 @@ def cell_row(cell):
     episodes = json.loads((cell / "metrics.json").read_text())["episodes"]
     drones = len(config["scene"]["starts"])
     sim_s = sum(e["sim_time_s"] for e in episodes)
-    row = {"family": config["scene"]["name"].rsplit("_", 1)[0], "policy": config["policy"].split(":")[0],
+    row = {"family": config["scene"]["name"].rsplit("_", 1)[0], "policy": policy_label(config["policy"]),
            "drones": drones, "episodes": len(episodes), "success": sum(bool(e["success"]) for e in episodes),
            "collisions": sum(e["crashes"] for e in episodes) / (drones * sim_s / 60.0)}
     for m in MEANS:
@@ -63,20 +62,21 @@ def plot(rows, out):
     for line in sorted({(r["family"], r["policy"]) for r in rows}):
         mine = [r for r in rows if (r["family"], r["policy"]) == line]
         n = [r["drones"] for r in mine]
-        for ax, (key, label) in zip(axes, PANELS):
+        for ax, (key, _) in zip(axes, PANELS):
             y = [r[key] / r["episodes"] if key == "success" else r[key] for r in mine]
             ax.plot(n, [np.nan if v is None else v for v in y], "o-" if line[1] == "expert" else "s--",
                     label=" ".join(line))
-            ax.set_xscale("log")
-            ax.set_xticks(sorted({r["drones"] for r in rows}), [str(v) for v in sorted({r["drones"] for r in rows})])
-            ax.minorticks_off()
-            ax.set_xlabel("drones")
-            ax.set_title(label, fontsize=10)
+    sizes = sorted({r["drones"] for r in rows})
+    for ax, (_, label) in zip(axes, PANELS):
+        ax.set_xscale("log")
+        ax.set_xticks(sizes, [str(v) for v in sizes])
+        ax.minorticks_off()
+        ax.set_xlabel("drones")
+        ax.set_title(label, fontsize=10)
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=4, fontsize=8)
     fig.tight_layout(rect=(0, 0.1, 1, 1))
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    save_png(fig, out)
 
 
 def main():
