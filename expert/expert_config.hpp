@@ -117,6 +117,10 @@ struct ExpertConfig {
   // where a group turned back at a point, eq. (4)'s pull took a drone still short of it home with
   // them (forward cameras, forest). Drones flying the other way keep their safety rows.
   bool separation_same_way = false;
+  // "The other way" means v_j . (goal - p_i) / |goal - p_i| <= -separation_away_speed. At 0 a
+  // hovering or crossing drone left eq. (4) too, and with nothing but its safety rows left a
+  // neighbour sliding sideways through a tree gap was flown into (ten-drone forest).
+  double separation_away_speed = 0.0;  // m/s
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
@@ -153,6 +157,7 @@ struct ExpertConfig {
     v("safety_neighbours", safety_neighbours);
     v("separation_neighbours", separation_neighbours);
     v("separation_same_way", separation_same_way);
+    v("separation_away_speed", separation_away_speed, Range{0, 100});
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});

@@ -127,6 +127,32 @@ TEST(ExpertPolicy, SeparationSameWayDropsDronesFlyingTheOtherWay) {
   EXPECT_GT(dropped, 0);
 }
 
+// separation_away_speed: only a drone whose velocity along i's way is below -speed flies "the
+// other way"; a hovering one stays in eq. (4) then (at 0 it left it, which is still the default).
+TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
+  const engine::Model m = forest();
+  engine::Data d = engine::make_data(m, 3);
+  const engine::Vec3 way = (engine::to_vec(engine::current_waypoint(m, d, 0)) - d.pos[0]).normalized();
+  const double along[] = {-2.0, -0.3, 0.0, 0.5};  // m/s, drones 1..4
+  ASSERT_EQ(d.n, 5);
+  for (int j = 1; j < d.n; ++j) d.vel[j] = along[j - 1] * way;
+  engine::observe(m, d);
+  ExpertConfig strict, lenient;
+  strict.separation_same_way = lenient.separation_same_way = true;
+  lenient.separation_away_speed = 0.5;
+  const Problem a = make_problem(strict, m, d, 0, WarmStart{});
+  const Problem b = make_problem(lenient, m, d, 0, WarmStart{});
+  ASSERT_EQ(a.neighbours.size(), b.neighbours.size());
+  int kept_only_by_lenient = 0;
+  for (std::size_t k = 0; k < b.neighbours.size(); ++k) {
+    const double v = b.neighbours[k].v.dot(way);
+    EXPECT_EQ(a.neighbours[k].seen, v > 0) << "neighbour " << k;
+    EXPECT_EQ(b.neighbours[k].seen, v > -0.5) << "neighbour " << k;
+    kept_only_by_lenient += b.neighbours[k].seen && !a.neighbours[k].seen;
+  }
+  EXPECT_GT(kept_only_by_lenient, 0);
+}
+
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
   const engine::Model m = forest();
   ExpertConfig cfg;
