@@ -10,7 +10,9 @@ Each is experiments/{forest,street}.yaml with its scene inline. N = 5 is the pap
 - the street: the buildings west and east of the main street moved apart by the formation's
   extra width (the cross street keeps its place relative to the east side);
 - the waypoints: moved with the formation's centre; r_acc = max(3 m, half the formation width),
-  since every drone has to pass within r_acc of every point.
+  since every drone has to pass within r_acc of every point;
+- the widened forests' expert separates only from drones not flying back at it (FOREST_TEACHER):
+  with the default, a group turning back at the far point pulled a drone still short of it home.
   /usr/bin/python3 experiments/studies/make_scale.py     # rewrites the files, deterministic
 """
 import copy
@@ -23,6 +25,8 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 SIZES = [5, 10, 20, 50, 100]
 SPACING, ROW_GAP, PER_ROW = 2.5, 4.0, 10
+# Chosen on validation seeds 500-527 of forest_10 (experiments/results/robustness.md, session 23).
+FOREST_TEACHER = {"separation_same_way": True, "separation_away_speed": 0.5}
 
 
 def formation(n, centre_x, front_y, z):
@@ -89,6 +93,8 @@ def main():
             e = dict(experiment)
             e["scene"] = scaled(scene, base, n, make)
             e["parallel_episodes"] = max(1, min(8, 40 // n))
+            if scene == "forest" and n > 5:
+                e["expert"] = dict(e.get("expert", {}), **FOREST_TEACHER)
             header = (f"# Scale study, {n} drones ({scene}): written by experiments/studies/make_scale.py "
                       f"from experiments/{scene}.yaml and scenes/{scene}.yaml; do not edit by hand.\n")
             (HERE / "scale" / f"{scene}_{n}.yaml").write_text(header + yaml.safe_dump(e, sort_keys=False, default_flow_style=None, width=120))
