@@ -42,8 +42,10 @@ METRICS = [("d_min_obs", "d_min_obs (m)"), ("d_min_uav", "d_min_uav (m)"), ("d_g
 
 
 def save_png(fig, out):
-    """Writes the figure as swarmsim writes every file: to out.tmp, then renamed over out."""
+    """Writes the figure as swarmsim writes every file: to out.tmp, then renamed over out (its
+    folder made if missing)."""
     out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(out.name + ".tmp")
     fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)

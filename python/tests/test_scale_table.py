@@ -42,5 +42,6 @@ def test_rows_per_size_with_rates_per_drone_minute(tmp_path):
     assert student["collisions"] == 0
     table = scale_table.markdown(rows)
     assert "| forest | expert | 10 | 1/2 | 1.500 | 1.000 | 2.000 | 0.900 | 1.800 | 0.1333 |" in table, table
-    scale_table.plot(rows, tmp_path / "scale_study.png")
-    assert (tmp_path / "scale_study.png").stat().st_size > 10000
+    out = tmp_path / "not" / "made" / "scale_study.png"  # --out may name a folder yet to exist
+    scale_table.plot(rows, out)
+    assert out.stat().st_size > 10000
