@@ -90,10 +90,10 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   if (static_cast<int>(nb.size()) > cfg.max_neighbours) nb.resize(cfg.max_neighbours);
   const bool separate_all = cfg.separation_neighbours == NeighbourSet::kRange;
   const Vec3 to_goal = pr.goal - pr.p0;
+  const double away = -cfg.separation_away_speed * to_goal.norm();  // bound on v_j . to_goal
   auto separates = [&](int j) {
     if (engine::failed(d, j)) return false;  // a failed drone is only avoided, never flocked with
-    if (cfg.separation_same_way && d.vel[j].dot(to_goal) <= -cfg.separation_away_speed * to_goal.norm())
-      return false;
+    if (cfg.separation_same_way && d.vel[j].dot(to_goal) <= away) return false;
     return separate_all || std::binary_search(known.begin(), known.end(), j);
   };
   for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j)});
