@@ -1,5 +1,6 @@
 // swarmsim sweep: expand a sweep file and run this shard's cells, each into DIR/<cell>/, skipping
-// the cells already finished with the same config; or write the Slurm array script for it.
+// the cells already finished with the same config (or copying them from --reuse folders); or write
+// the Slurm array script for it.
 #include <omp.h>
 
 #include <chrono>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -15,6 +17,7 @@
 #include "experiments/collect.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/resources.hpp"
+#include "experiments/results.hpp"
 #include "experiments/runner.hpp"
 #include "experiments/shard.hpp"
 #include "experiments/slurm.hpp"
@@ -32,6 +35,7 @@ struct SweepCommand {
   std::vector<std::string> overrides;  // --set, applied to every cell
   std::string shard;                   // --shard K/N
   std::string cells;                   // --cells REGEX on cell names
+  std::vector<std::string> reuse;      // --reuse, folders searched for finished cells to copy
   int threads = 0;                     // --threads
   bool dry_run = false;                // --dry-run
   bool yes = false;                    // --yes
@@ -70,6 +74,38 @@ std::string cell_status(const fs::path& dir, const Experiment& e) {
   return "todo";
 }
 
+// A finished cell with this config one or two levels below one of the folders (a sweep's out
+// folder, or a folder of them). Episodes are deterministic, so its results are this cell's.
+std::optional<fs::path> find_finished(const std::vector<std::string>& roots, const Experiment& e, const fs::path& self) {
+  for (const auto& root : roots) {
+    if (!fs::is_directory(root)) continue;
+    const auto opts = fs::directory_options::skip_permission_denied;
+    for (auto it = fs::recursive_directory_iterator(root, opts); it != fs::recursive_directory_iterator(); ++it) {
+      if (it.depth() >= 1) it.disable_recursion_pending();
+      std::error_code missing;  // `self` may not exist yet
+      if (!it->is_directory() || fs::equivalent(it->path(), self, missing)) continue;
+      if (cell_status(it->path(), e) == "done") return it->path();
+    }
+  }
+  return std::nullopt;
+}
+
+// The copy is made the way a run writes its folder: config first, digest and metrics last, each
+// atomically, so an interrupted copy leaves a cell that reruns.
+void copy_cell(const fs::path& from, const fs::path& to, const Experiment& e) {
+  begin_result_folder(to.string(), resolved_yaml(e));
+  for (const auto& f : fs::directory_iterator(from)) {
+    const std::string name = f.path().filename().string();
+    if (!f.is_regular_file() || name.ends_with(".tmp")) continue;
+    if (name == "config.yaml" || name == "metrics.json" || name == "digest.txt" || name == "cell.json" ||
+        name == "error.txt")
+      continue;
+    engine::write_file_atomic((to / name).string(), read_text(f.path()));
+  }
+  engine::write_file_atomic((to / "digest.txt").string(), read_text(from / "digest.txt"));
+  engine::write_file_atomic((to / "metrics.json").string(), read_text(from / "metrics.json"));
+}
+
 void write_slurm(const SweepCommand& c, const Sweep& s, int selected) {
   SlurmOptions o;
   o.job_name = "swarmsim-" + name_piece(s.name);
@@ -82,6 +118,7 @@ void write_slurm(const SweepCommand& c, const Sweep& s, int selected) {
   o.command = {fs::read_symlink("/proc/self/exe").string(), "sweep", fs::absolute(c.file).lexically_normal().string(),
                "--out", o.log_dir};
   for (const auto& x : c.overrides) o.command.insert(o.command.end(), {"--set", x});
+  for (const auto& r : c.reuse) o.command.insert(o.command.end(), {"--reuse", fs::absolute(r).lexically_normal().string()});
   if (!c.cells.empty()) o.command.insert(o.command.end(), {"--cells", c.cells});
   fs::create_directories(o.log_dir);
   const std::string path = o.log_dir + "/sweep.sbatch";
@@ -129,14 +166,19 @@ void run_sweep(const SweepCommand& c) {
   if (!s.base.empty()) list << ", base " << s.base;
   list << ", out " << c.out << "\n";
   std::vector<std::string> status(cells.size());
+  std::vector<std::optional<fs::path>> source(cells.size());
   for (const int i : mine) {
-    status[i] = cell_status(fs::path(c.out) / cells[i]->name, experiments[i]);
-    list << "  [" << cells[i]->index << "] " << cells[i]->name << "  " << status[i] << "\n";
+    const fs::path dir = fs::path(c.out) / cells[i]->name;
+    status[i] = cell_status(dir, experiments[i]);
+    list << "  [" << cells[i]->index << "] " << cells[i]->name << "  " << status[i];
+    if (status[i] != "done" && (source[i] = find_finished(c.reuse, experiments[i], dir)))
+      list << ", copy of " << source[i]->string();
+    list << "\n";
   }
   std::cout << list.str() << std::flush;
   if (c.dry_run) return;
 
-  int ran = 0, skipped = 0;
+  int ran = 0, skipped = 0, copied = 0;
   std::vector<std::string> failed;
   for (std::size_t k = 0; k < mine.size(); ++k) {
     const int i = mine[k];
@@ -154,6 +196,12 @@ void run_sweep(const SweepCommand& c) {
       fs::create_directories(dir);
       fs::remove(dir / "error.txt");
       write_cell_json(dir.string(), s.file, cell.index, cell.name, cell.keys);
+      if (source[i]) {
+        copy_cell(*source[i], dir, experiments[i]);
+        std::fprintf(stderr, "%s %s: copied from %s (same config)\n", head, cell.name.c_str(), source[i]->c_str());
+        ++copied;
+        continue;
+      }
       const auto episodes = run_into(experiments[i], dir.string(), experiments[i].trajectories, cell.name);
       int successes = 0;
       for (const auto& e : episodes) successes += e.metrics.success;
@@ -167,8 +215,8 @@ void run_sweep(const SweepCommand& c) {
       failed.push_back(cell.name);
     }
   }
-  std::fprintf(stderr, "[sweep] shard %d/%d: %d ran, %d skipped, %zu failed\n", shard.index, shard.count, ran,
-               skipped, failed.size());
+  std::fprintf(stderr, "[sweep] shard %d/%d: %d ran, %d copied, %d skipped, %zu failed\n", shard.index, shard.count,
+               ran, copied, skipped, failed.size());
   mpi.barrier();
   if (!failed.empty()) {
     std::string names;
@@ -188,6 +236,10 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--shard", c->shard,
                   "run cells i with i mod N == K (default: Slurm array task and/or MPI rank, else 0/1)");
   cmd->add_option("--cells", c->cells, "only cells whose name matches this regular expression");
+  cmd->add_option("--reuse", c->reuse,
+                  "copy a cell instead of running it when a finished cell with the same config is one or two "
+                  "levels below this folder (repeatable)")
+      ->check(CLI::ExistingDirectory);
   cmd->add_option("--threads", c->threads, "OpenMP threads per cell (0 = all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--dry-run", c->dry_run, "list the cells and their state, run nothing");
   cmd->add_flag("--yes", c->yes, "start even when the time estimate of the cells exceeds a week");

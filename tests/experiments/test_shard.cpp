@@ -167,6 +167,31 @@ TEST(Shard, ConfigWithoutNewerKeysAtTheirDefaultsIsStillDone) {
   EXPECT_NE(status.find("seed-1  stale"), std::string::npos) << status;
 }
 
+// --reuse copies a finished cell of another sweep whose config is this cell's, byte for byte
+// (wall times included, so it did not run again), and runs the rest.
+TEST(Shard, ReuseCopiesFinishedCellsWithTheSameConfig) {
+  const auto dir = test_dir();
+  tiny_experiment(dir);
+  write(dir / "a.yaml", "base: tiny.yaml\ngrid:\n  seed: [0, 1]\n");
+  write(dir / "b.yaml", "base: tiny.yaml\ngrid:\n  sim.t_max: [3]\n  seed: [1, 2]\n");  // 3 s is tiny's own
+  swarmsim({"sweep", (dir / "a.yaml").string(), "--out", (dir / "studies/a").string()});
+  const std::string b = (dir / "b.yaml").string(), out = (dir / "b").string(), studies = (dir / "studies").string();
+  ::testing::internal::CaptureStdout();
+  swarmsim({"sweep", b, "--out", out, "--reuse", studies, "--dry-run"});
+  const std::string listing = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(listing.find("sim.t_max-3__seed-1  todo, copy of"), std::string::npos) << listing;
+  EXPECT_NE(listing.find("sim.t_max-3__seed-2  todo\n"), std::string::npos) << listing;
+  swarmsim({"sweep", b, "--out", out, "--reuse", studies});
+  const fs::path from = dir / "studies/a/seed-1", to = dir / "b/sim.t_max-3__seed-1";
+  for (const char* f : {"metrics.json", "digest.txt", "config.yaml"}) EXPECT_EQ(read(to / f), read(from / f)) << f;
+  EXPECT_NE(read(to / "cell.json").find("sim.t_max-3__seed-1"), std::string::npos);
+  const auto cells = collect_cells({out});
+  ASSERT_EQ(cells.size(), 2u);
+  EXPECT_EQ(cells[1].episodes.at(0).seed, 2u);
+  EXPECT_NE(read(dir / "b/sim.t_max-3__seed-2/digest.txt"), read(to / "digest.txt"));
+  EXPECT_THROW(swarmsim({"sweep", b, "--out", out, "--reuse", (dir / "nothere").string()}), CLI::ValidationError);
+}
+
 TEST(Shard, FailingCellDoesNotStopTheOthers) {
   const auto dir = test_dir();
   tiny_experiment(dir);

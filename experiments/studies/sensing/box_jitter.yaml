@@ -1,7 +1,7 @@
 # Sensing study (issue 29): success and d_min_uav against sensors.box_jitter, box jitter (sigma, in image widths).
 # The students (panorama forest and street, forward-camera street) at each level; the expert plans
 # from ground truth and never reads a frame, so it is not in this sweep.
-#   swarmsim sweep experiments/studies/sensing/box_jitter.yaml --out runs/sensing/box_jitter
+#   swarmsim sweep experiments/studies/sensing/box_jitter.yaml --out runs/sensing/box_jitter --reuse runs/sensing
 #   /usr/bin/python3 experiments/plot.py runs/sensing/box_jitter --against sensors.box_jitter
 name: sensing_box_jitter
 set:

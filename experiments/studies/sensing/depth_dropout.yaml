@@ -1,7 +1,7 @@
 # Sensing study (issue 29): success and d_min_uav against faults.depth_dropout, depth dropout (probability a pixel reads 0).
 # The students (panorama forest and street, forward-camera street) at each level; the expert plans
 # from ground truth and never reads a frame, so it is not in this sweep.
-#   swarmsim sweep experiments/studies/sensing/depth_dropout.yaml --out runs/sensing/depth_dropout
+#   swarmsim sweep experiments/studies/sensing/depth_dropout.yaml --out runs/sensing/depth_dropout --reuse runs/sensing
 #   /usr/bin/python3 experiments/plot.py runs/sensing/depth_dropout --against faults.depth_dropout
 name: sensing_depth_dropout
 set:

@@ -1,7 +1,7 @@
 # Sensing study (issue 29): success and d_min_uav against faults.frame_drop, frame drops (probability per agent and tick).
 # The students (panorama forest and street, forward-camera street) at each level; the expert plans
 # from ground truth and never reads a frame, so it is not in this sweep.
-#   swarmsim sweep experiments/studies/sensing/frame_drop.yaml --out runs/sensing/frame_drop
+#   swarmsim sweep experiments/studies/sensing/frame_drop.yaml --out runs/sensing/frame_drop --reuse runs/sensing
 #   /usr/bin/python3 experiments/plot.py runs/sensing/frame_drop --against faults.frame_drop
 name: sensing_frame_drop
 set:

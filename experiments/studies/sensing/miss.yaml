@@ -1,7 +1,7 @@
 # Sensing study (issue 29): success and d_min_uav against sensors.detection_dropout, the detector's miss rate (probability per box).
 # The students (panorama forest and street, forward-camera street) at each level; the expert plans
 # from ground truth and never reads a frame, so it is not in this sweep.
-#   swarmsim sweep experiments/studies/sensing/miss.yaml --out runs/sensing/miss
+#   swarmsim sweep experiments/studies/sensing/miss.yaml --out runs/sensing/miss --reuse runs/sensing
 #   /usr/bin/python3 experiments/plot.py runs/sensing/miss --against sensors.detection_dropout
 name: sensing_miss
 set:
