@@ -17,7 +17,8 @@ episode: distance_tails.png (the share of agent-steps closer than d to the neare
 nearest obstacle, log scale) and a table of their lower quantiles on stdout. d_min_uav and d_min_obs
 are each episode's minimum, the extreme of that distribution; the tails show how the rest compares.
 
---against KEY (a dotted config key a sweep varies, e.g. fov.omega_deg) draws every Table 1 metric
+--against KEY (a dotted config key a sweep varies, e.g. fov.omega_deg; a vector such as wind.mean by its
+length) draws every Table 1 metric
 against that key, one line per scene and policy, from each run folder's metrics.json and
 config.yaml: <key>_study.png, and prints the same means as a markdown table. --by KEY splits the
 lines by another sweep axis too (as the cell's folder name spells it, e.g. base or failure.mode) or
@@ -266,6 +267,15 @@ def cell_axes(folder):
     return {key: part[len(key) + 1:] for (key, _), part in zip(cell["keys"], cell["name"].split("__"))}
 
 
+def axis_value(value, key, path):
+    """A study axis as one number: a scalar as it is, a vector (wind.mean) as its length."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, list) and value and all(isinstance(v, (int, float)) for v in value):
+        return float(np.linalg.norm(value))
+    sys.exit(f"plot.py: {path}: '{key}' is {value!r}, not a number or a vector of numbers")
+
+
 def study_rows(roots, key, by=()):
     """(scene, policy, *by values, value) -> the episodes of every run folder with metrics.json under
     roots. A `by` key is a sweep axis of the cell (as its folder name spells it) or a config key."""
@@ -286,7 +296,8 @@ def study_rows(roots, key, by=()):
                 if v is None:
                     sys.exit(f"plot.py: {config_path} has no key '{k}' and its cell no axis '{k}'")
                 split.append(str(v))
-            group = (config["scene"]["name"], policy_label(config["policy"]), *split, float(value))
+            group = (config["scene"]["name"], policy_label(config["policy"]), *split,
+                     axis_value(value, key, config_path))
             rows.setdefault(group, []).extend(json.loads(metrics.read_text())["episodes"])
     return rows
 

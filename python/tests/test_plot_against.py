@@ -1,0 +1,36 @@
+"""experiments/plot.py --against on hand-made cells: a vector axis (wind.mean) is drawn by its
+length, and a value that is neither a number nor a vector is refused with the file and key."""
+import json
+import os
+import sys
+
+import pytest
+import yaml
+
+SRC = os.environ["SWARMSIM_SOURCE_DIR"]
+sys.path.insert(0, os.path.join(SRC, "experiments"))
+import plot  # noqa: E402
+
+
+def make_cell(root, name, wind, successes):
+    cell = root / name
+    cell.mkdir()
+    config = {"scene": {"name": "street"}, "policy": "expert", "wind": {"mean": wind}}
+    (cell / "config.yaml").write_text(yaml.safe_dump(config))
+    episodes = [{"success": s, "d_min_uav": 1.0} for s in successes]
+    (cell / "metrics.json").write_text(json.dumps({"episodes": episodes}))
+
+
+def test_vector_axis_is_its_length(tmp_path):
+    make_cell(tmp_path, "calm", [0, 0, 0], [True])
+    make_cell(tmp_path, "wind", [3, 4, 0], [True, False])
+    rows = plot.study_rows([tmp_path], "wind.mean")
+    assert sorted(rows) == [("street", "expert", 0.0), ("street", "expert", 5.0)]
+    assert [e["success"] for e in rows[("street", "expert", 5.0)]] == [True, False]
+
+
+def test_non_numeric_axis_names_file_and_key(tmp_path):
+    make_cell(tmp_path, "bad", "strong", [True])
+    with pytest.raises(SystemExit) as e:
+        plot.study_rows([tmp_path], "wind.mean")
+    assert "bad/config.yaml" in str(e.value) and "'wind.mean'" in str(e.value)
