@@ -81,7 +81,9 @@ def plot(studies, out):
         axes[n // cols][2 * (n % cols)].axis("off")
         axes[n // cols][2 * (n % cols) + 1].axis("off")
     fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=min(len(handles), 5), fontsize=8)
-    fig.suptitle("Sensing study: success and mean d_min_uav against each perturbation's strength (20 episodes a point)")
+    counts = sorted({len(e) for _, lines in studies for points in lines.values() for _, e in points})
+    each = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
+    fig.suptitle(f"Sensing study: success and mean d_min_uav against each perturbation's strength ({each} episodes a point)")
     fig.tight_layout(rect=(0, 0.06, 1, 0.97))
     save_png(fig, out)
 
