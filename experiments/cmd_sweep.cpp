@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -74,20 +75,24 @@ std::string cell_status(const fs::path& dir, const Experiment& e) {
   return "todo";
 }
 
-// A finished cell with this config one or two levels below one of the folders (a sweep's out
-// folder, or a folder of them). Episodes are deterministic, so its results are this cell's.
-std::optional<fs::path> find_finished(const std::vector<std::string>& roots, const Experiment& e, const fs::path& self) {
+// The finished cells one or two levels below the folders (a sweep's out folder, or a folder of
+// them), by their config as this build resolves it: each stored config is read once per sweep.
+std::map<std::string, fs::path> finished_cells(const std::vector<std::string>& roots) {
+  std::map<std::string, fs::path> found;
   for (const auto& root : roots) {
-    if (!fs::is_directory(root)) continue;
     const auto opts = fs::directory_options::skip_permission_denied;
     for (auto it = fs::recursive_directory_iterator(root, opts); it != fs::recursive_directory_iterator(); ++it) {
       if (it.depth() >= 1) it.disable_recursion_pending();
-      std::error_code missing;  // `self` may not exist yet
-      if (!it->is_directory() || fs::equivalent(it->path(), self, missing)) continue;
-      if (cell_status(it->path(), e) == "done") return it->path();
+      const fs::path config = it->path() / "config.yaml";
+      if (!it->is_directory() || !fs::exists(config)) continue;
+      try {
+        const Experiment stored = load_experiment(config.string());
+        if (cell_status(it->path(), stored) == "done") found.emplace(resolved_yaml(stored), it->path());
+      } catch (const engine::ConfigError&) {  // a config this build cannot read is not reusable
+      }
     }
   }
-  return std::nullopt;
+  return found;
 }
 
 // The copy is made the way a run writes its folder: config first, digest and metrics last, each
@@ -167,12 +172,14 @@ void run_sweep(const SweepCommand& c) {
   list << ", out " << c.out << "\n";
   std::vector<std::string> status(cells.size());
   std::vector<std::optional<fs::path>> source(cells.size());
+  const auto reusable = finished_cells(c.reuse);
   for (const int i : mine) {
     const fs::path dir = fs::path(c.out) / cells[i]->name;
     status[i] = cell_status(dir, experiments[i]);
     list << "  [" << cells[i]->index << "] " << cells[i]->name << "  " << status[i];
-    if (status[i] != "done" && (source[i] = find_finished(c.reuse, experiments[i], dir)))
-      list << ", copy of " << source[i]->string();
+    // Episodes are deterministic, so a finished cell with this config holds this cell's results.
+    const auto hit = status[i] == "done" ? reusable.end() : reusable.find(resolved_yaml(experiments[i]));
+    if (hit != reusable.end()) list << ", copy of " << (source[i] = hit->second)->string();
     list << "\n";
   }
   std::cout << list.str() << std::flush;

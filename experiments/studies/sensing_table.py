@@ -61,7 +61,7 @@ def markdown(key, lines):
 def plot(studies, out):
     cols = 3
     rows = (len(studies) + cols - 1) // cols
-    fig, axes = plt.subplots(rows, 2 * cols, figsize=(4.0 * cols * 2 * 0.75, 2.8 * rows), squeeze=False)
+    fig, axes = plt.subplots(rows, 2 * cols, figsize=(6.0 * cols, 2.8 * rows), squeeze=False)
     handles = {}
     for n, (key, lines) in enumerate(studies):
         ax_s, ax_d = axes[n // cols][2 * (n % cols)], axes[n // cols][2 * (n % cols) + 1]
