@@ -1,0 +1,47 @@
+"""experiments/studies/crash_view.py on a hand-made run: the camera test against known bearings,
+and a crash where one drone flew into another that sat ahead of it the whole time."""
+import json
+import math
+import os
+import sys
+
+import yaml
+
+SRC = os.environ["SWARMSIM_SOURCE_DIR"]
+sys.path.insert(0, os.path.join(SRC, "experiments", "studies"))
+import crash_view  # noqa: E402
+
+PINHOLE = {"projection": "pinhole", "hfov_deg": 120, "width": 720, "height": 540}
+
+
+def test_pinhole_and_panorama_bounds():
+    east = 0.0
+    assert crash_view.in_view(PINHOLE, east, [1, math.tan(math.radians(59)), 0])
+    assert not crash_view.in_view(PINHOLE, east, [1, math.tan(math.radians(61)), 0])
+    assert not crash_view.in_view(PINHOLE, east, [-1, 0, 0])  # behind
+    assert crash_view.in_view(PINHOLE, math.pi / 2, [0, 1, 0])  # heading north, drone north
+    # 540/720 of tan(60 deg): the vertical half-angle is 52.4 deg
+    assert crash_view.in_view(PINHOLE, east, [1, 0, math.tan(math.radians(52))])
+    assert not crash_view.in_view(PINHOLE, east, [1, 0, math.tan(math.radians(53))])
+    pano = {"projection": "equirectangular", "hfov_deg": 360, "width": 720, "height": 360}
+    assert crash_view.in_view(pano, east, [-1, 0.01, 0])
+    assert crash_view.in_view(pano, east, [0.01, 0, 1])
+
+
+def test_rear_end_crash_is_seen_by_the_follower_only(tmp_path):
+    # Agent 1 follows agent 0 eastwards, 3 m behind and closing; agent 2 is far off. Both face east.
+    lines = ["t,agent,x,y,z,heading"]
+    for k in range(31):
+        t = 0.1 * k
+        for agent, x in ((0, 10.0 + 0.1 * t), (1, 7.0 + 1.0 * t), (2, 50.0)):
+            lines.append(f"{t:.2f},{agent},{x},0,3,0")
+    (tmp_path / "traj_7.csv").write_text("\n".join(lines) + "\n")
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump({"sensors": {"gray": PINHOLE}}))
+    log = [{"agent": 1, "t": 3.0, "hit": "drone"}, {"agent": 2, "t": 1.0, "hit": "obstacle"}]
+    episodes = [{"seed": 7, "crash_log": log}, {"seed": 8, "crash_log": []}]
+    (tmp_path / "metrics.json").write_text(json.dumps({"episodes": episodes}))
+    rows = crash_view.pair_crashes(tmp_path, 2.0)
+    assert len(rows) == 1
+    seed, t, a, b, ab, ba = rows[0]
+    assert (seed, a, b) == (7, 1, 0)
+    assert ab == 1.0 and ba == 0.0
