@@ -4,7 +4,8 @@
 // Update a value only in a commit that says why it changed.
 //
 // Digests are compared on one machine (README, Determinism): the frame digests depend on the
-// Embree ISA, so they are pinned per ISA and skipped on an ISA without a pinned value.
+// Embree ISA, so they are pinned per ISA and skipped on an ISA without a pinned value. The avx2
+// values were pinned on an avx2 machine at the commit whose avx512 values passed CI.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -68,12 +69,12 @@ TEST(GoldenDigests, ExpertForest) {
 
 TEST(GoldenDigests, StreetStudent) {
   expect_golden(digest_of("street.yaml", "student:" + kSrc + "/policies/models/street.weights", kTwo),
-                {{"avx512", "e2c5e1762cf21960a203b9737b81bd64"}});
+                {{"avx512", "e2c5e1762cf21960a203b9737b81bd64"}, {"avx2", "8ebec68029067cb66d49d511b5f01790"}});
 }
 
 TEST(GoldenDigests, ForestStudent) {
   expect_golden(digest_of("forest.yaml", "student:" + kSrc + "/policies/models/forest.weights", kTwo),
-                {{"avx512", "9ba2a867a772b2bdabdf63f4d5591aa3"}});
+                {{"avx512", "9ba2a867a772b2bdabdf63f4d5591aa3"}, {"avx2", "72381e30dd586d25916f861b495b9ba2"}});
 }
 
 // The paper's forward cameras: yaw glances, fov.memory's known set in the expert, pinhole frames.
@@ -83,11 +84,12 @@ TEST(GoldenDigests, ExpertStreetForward) {
 
 TEST(GoldenDigests, StreetForwardStudent) {
   expect_golden(digest_of("street_forward.yaml", "student:" + kSrc + "/policies/models/street_forward.weights", kTwo),
-                {{"avx512", "6403e82a5b01cc9604895dcc4e8473f8"}});
+                {{"avx512", "6403e82a5b01cc9604895dcc4e8473f8"}, {"avx2", "0c34286c5beeaf685ef736883e1028da"}});
 }
 
 TEST(GoldenDigests, FrameDigest) {
-  expect_golden(digest_of("forest.yaml", "flocking", kOne, /*frames=*/true), {{"avx512", "02d65faf2383873ae7dcf9216c52b782"}});
+  expect_golden(digest_of("forest.yaml", "flocking", kOne, /*frames=*/true),
+                {{"avx512", "02d65faf2383873ae7dcf9216c52b782"}, {"avx2", "198c732ee21d74e3d2221d87e08a9861"}});
 }
 
 // The step benchmark's timed tick: the episode digests after a fixed number of ticks.
@@ -101,7 +103,8 @@ TEST(GoldenDigests, StepBench) {
   b.run();
   std::vector<std::string> digests;
   for (const auto& d : b.episodes()) digests.push_back(d.digest.hex());
-  expect_golden({engine::combine_digests(digests), engine::render_isa(*b.model().world->render)}, {{"avx512", "e60f50616fc739bf068363f5d9240b65"}});
+  expect_golden({engine::combine_digests(digests), engine::render_isa(*b.model().world->render)},
+                {{"avx512", "e60f50616fc739bf068363f5d9240b65"}, {"avx2", "06ad59bd51480cd36fe83c5de409aef8"}});
 }
 
 // The DAgger recorder at iteration 1 (student and expert mixed): every recorded sample, the
@@ -131,7 +134,8 @@ TEST(GoldenDigests, DaggerCollector) {
     h.update(demo.executed_expert);
   }
   EXPECT_EQ(c.stats.agent_steps, 2 * 5 * 20);
-  expect_golden({h.hex(), engine::render_isa(*m.world->render)}, {{"avx512", "d4e078d72bc5e73ae3f736489ad56175"}});
+  expect_golden({h.hex(), engine::render_isa(*m.world->render)},
+                {{"avx512", "d4e078d72bc5e73ae3f736489ad56175"}, {"avx2", "8d48912d1e2e73837627bf2ca9adeb50"}});
 }
 
 // The students read the gray camera through the detector only, so they run on drone footprints;
