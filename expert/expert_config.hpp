@@ -88,6 +88,9 @@ struct ExpertConfig {
   // Cost, eqs. (4)-(7).
   double d_ref = 2.5;             // m, preferred neighbour distance of eq. (4) (2.3 with "fov" separation)
   double w_sep = 0.02;            // 1/m^4 weight of eq. (4), divided by the separation set's size
+  // Eq. (4) over the horizontal offset only: in 3-D it parts a converging pair vertically as
+  // readily as sideways, and a pair stacked above each other is out of both forward cameras.
+  bool separation_planar = false;
   double w_mig = 1.0;             // s^2/m^2 weight of eq. (5)
   double w_u = 0.1;               // s^4/m^2 weight of eq. (7)
   double v_ref = 2.05;            // m/s, migration speed of eq. (6)
@@ -156,6 +159,7 @@ struct ExpertConfig {
     v("obstacle_penalty", obstacle_penalty, Range{0, 1e9});
     v("safety_neighbours", safety_neighbours);
     v("separation_neighbours", separation_neighbours);
+    v("separation_planar", separation_planar);
     v("separation_same_way", separation_same_way);
     v("separation_away_speed", separation_away_speed, Range{0, 100});
     v("obstacle_range", obstacle_range, Range{0, 1000});

@@ -120,7 +120,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       const Vec3 p = get3(x, ip(l)), v = get3(x, iv(l));
       sum += cfg_.w_mig * (v - cfg_.v_ref * goal_dir(p)).squaredNorm();
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
-        const double a = (p - predicted(j, l)).squaredNorm() - cfg_.d_ref * cfg_.d_ref;
+        const double a = separation(p, j, l).squaredNorm() - cfg_.d_ref * cfg_.d_ref;
         sum += w_sep_[j] * a * a;
       }
     }
@@ -136,7 +136,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       const Mig g = migration(p, v);
       Vec3 gp = g.grad_p;
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
-        const Vec3 d = p - predicted(j, l);
+        const Vec3 d = separation(p, j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
         gp += 4.0 * w_sep_[j] * a * d;
       }
@@ -222,10 +222,9 @@ class NmpcTnlp : public Ipopt::TNLP {
       H.topRightCorner<3, 3>() = g.h_vp.transpose();
       H.bottomRightCorner<3, 3>() = 2.0 * cfg_.w_mig * engine::Mat3::Identity();
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
-        const Vec3 d = p - predicted(j, l);
+        const Vec3 d = separation(p, j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
-        H.topLeftCorner<3, 3>() +=
-            4.0 * w_sep_[j] * (a * engine::Mat3::Identity() + 2.0 * d * d.transpose());
+        H.topLeftCorner<3, 3>() += 4.0 * w_sep_[j] * (a * separation_axes() + 2.0 * d * d.transpose());
       }
       H *= obj_factor;
     }
@@ -288,6 +287,13 @@ class NmpcTnlp : public Ipopt::TNLP {
 
   Vec3 predicted(std::size_t j, int l) const {
     return pr_.neighbours[j].p + (l * cfg_.dt) * pr_.neighbours[j].v;
+  }
+  // The offset eq. (4) measures, p - q_j(l), with its vertical part dropped when planar.
+  engine::Mat3 separation_axes() const {
+    return Vec3(1.0, 1.0, cfg_.separation_planar ? 0.0 : 1.0).asDiagonal();
+  }
+  Vec3 separation(const Vec3& p, std::size_t j, int l) const {
+    return separation_axes() * (p - predicted(j, l));
   }
 
   // v*(p) / v_ref of eq. (6), smoothed near the goal: r / sqrt(|r|^2 + s^2).
