@@ -3,7 +3,7 @@
 every episode of a run folder, the share of the preceding window during which each drone of the
 pair had the other inside its gray camera.
 
-usage: /usr/bin/python3 experiments/studies/crash_view.py RUN_DIR [--window 2.0]
+usage: /usr/bin/python3 experiments/studies/crash_view.py RUN_DIR [--window 2.0] [--stacking]
 
 RUN_DIR is a `swarmsim eval --out` folder (metrics.json with crash_log, config.yaml, traj_<seed>.csv).
 The partner is the nearest drone at the crash tick. A drone is in view when its centre projects
@@ -12,6 +12,9 @@ along the body x axis, at the trajectory's heading (the yaw set-point L_i of eq.
 the body follows it with the attitude loop's lag); roll and pitch are left out, so this is a level
 drone's view. A pair that neither saw is a crash the camera could not have prevented; a pair
 where one drone had the other in view for most of the window is one the student did not avoid.
+--stacking adds how often the swarm flies stacked, out of each other's cameras: the share of
+pair-ticks with two drones under 1 m apart horizontally and over 0.3 m apart vertically, and the
+median and 90th percentile of the height spread (highest minus lowest drone at a tick).
 """
 import argparse
 import csv
@@ -81,10 +84,29 @@ def pair_crashes(run, window):
     return rows
 
 
+def stacking(run, horizontal=1.0, vertical=0.3):
+    """(stacked share of pair-ticks, median height spread, 90th percentile) over every trajectory."""
+    stacked = pairs = 0
+    spreads = []
+    for path in sorted(run.glob("traj_*.csv")):
+        for agents in load_ticks(path).values():
+            pos = [p for p, _ in agents.values()]
+            spreads.append(max(p[2] for p in pos) - min(p[2] for p in pos))
+            for i, a in enumerate(pos):
+                for b in pos[i + 1:]:
+                    pairs += 1
+                    stacked += math.hypot(a[0] - b[0], a[1] - b[1]) < horizontal and abs(a[2] - b[2]) > vertical
+    if not spreads:
+        sys.exit(f"crash_view.py: {run}: no traj_*.csv")
+    spreads.sort()
+    return stacked / pairs if pairs else 0.0, spreads[len(spreads) // 2], spreads[int(0.9 * (len(spreads) - 1))]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run", type=Path)
     parser.add_argument("--window", type=float, default=2.0, help="s before the crash (default 2)")
+    parser.add_argument("--stacking", action="store_true", help="also how often drones fly stacked")
     args = parser.parse_args()
     rows = pair_crashes(args.run, args.window)
     print(f"| seed | t (s) | pair | first sees second | second sees first |\n| --- | --- | --- | --- | --- |")
@@ -94,6 +116,9 @@ def main():
     never = sum(max(ab, ba) == 0 for *_, ab, ba in rows)
     print(f"\n{len(rows)} drone-drone crashes; in {most} one drone had the other in view for half of the last "
           f"{args.window:g} s or more; in {never} neither saw the other.")
+    if args.stacking:
+        share, median, p90 = stacking(args.run)
+        print(f"stacked pair-ticks {100 * share:.1f} %; height spread median {median:.2f} m, p90 {p90:.2f} m")
 
 
 if __name__ == "__main__":

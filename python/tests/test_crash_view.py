@@ -45,3 +45,15 @@ def test_rear_end_crash_is_seen_by_the_follower_only(tmp_path):
     seed, t, a, b, ab, ba = rows[0]
     assert (seed, a, b) == (7, 1, 0)
     assert ab == 1.0 and ba == 0.0
+
+
+def test_stacking_counts_a_pair_above_another(tmp_path):
+    # Ticks 0-11: agent 1 sits 0.5 m above agent 0 (stacked); ticks 12-19: 2 m beside it, level.
+    lines = ["t,agent,x,y,z,heading"]
+    for k in range(20):
+        up, side = (0.5, 0.0) if k < 12 else (0.0, 2.0)
+        lines += [f"{0.1 * k:.2f},0,0,0,3,0", f"{0.1 * k:.2f},1,{side},0,{3 + up},0"]
+    (tmp_path / "traj_0.csv").write_text("\n".join(lines) + "\n")
+    share, median, p90 = crash_view.stacking(tmp_path)
+    assert share == 0.6
+    assert median == 0.5 and p90 == 0.5
