@@ -92,6 +92,10 @@ struct ExpertConfig {
   // readily as sideways, and a pair stacked above each other is out of both forward cameras.
   bool separation_planar = false;
   double w_mig = 1.0;             // s^2/m^2 weight of eq. (5)
+  // Weight of (z - z_goal)^2 at every step, beyond the paper: eq. (6) pulls a drone 1 m off the
+  // route's altitude back at v_ref / |r| (0.1 m/s 20 m out), so vertical dodges persist and the
+  // swarm flies stacked out of its forward cameras. 0 = the paper's cost.
+  double w_alt = 0.0;             // 1/m^2
   double w_u = 0.1;               // s^4/m^2 weight of eq. (7)
   double v_ref = 2.05;            // m/s, migration speed of eq. (6)
   double goal_smoothing = 1.0;    // m, v* = v_ref r / sqrt(|r|^2 + s^2): smooth near the goal
@@ -146,6 +150,7 @@ struct ExpertConfig {
     v("d_ref", d_ref, Range{0, 100});
     v("w_sep", w_sep, Range{0, 1e6});
     v("w_mig", w_mig, Range{0, 1e6});
+    v("w_alt", w_alt, Range{0, 1e3});
     v("w_u", w_u, Range{0, 1e6});
     v("v_ref", v_ref, Range{0, 100});
     v("goal_smoothing", goal_smoothing, Range{1e-3, 100});

@@ -119,6 +119,7 @@ class NmpcTnlp : public Ipopt::TNLP {
     for (int l = 1; l <= P_; ++l) {
       const Vec3 p = get3(x, ip(l)), v = get3(x, iv(l));
       sum += cfg_.w_mig * (v - cfg_.v_ref * goal_dir(p)).squaredNorm();
+      sum += cfg_.w_alt * (p.z() - pr_.goal.z()) * (p.z() - pr_.goal.z());
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
         const double a = separation(p, j, l).squaredNorm() - cfg_.d_ref * cfg_.d_ref;
         sum += w_sep_[j] * a * a;
@@ -135,6 +136,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       const Vec3 p = get3(x, ip(l)), v = get3(x, iv(l));
       const Mig g = migration(p, v);
       Vec3 gp = g.grad_p;
+      gp.z() += 2.0 * cfg_.w_alt * (p.z() - pr_.goal.z());
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
         const Vec3 d = separation(p, j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
@@ -221,6 +223,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       H.bottomLeftCorner<3, 3>() = g.h_vp;
       H.topRightCorner<3, 3>() = g.h_vp.transpose();
       H.bottomRightCorner<3, 3>() = 2.0 * cfg_.w_mig * engine::Mat3::Identity();
+      H(2, 2) += 2.0 * cfg_.w_alt;
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
         const Vec3 d = separation(p, j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;

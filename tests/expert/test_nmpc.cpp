@@ -48,16 +48,18 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-// Over eq. (4) in 3-D and in the horizontal plane (expert.separation_planar).
+// Over the paper's cost and the level teacher's (eq. 4 in the horizontal plane,
+// expert.separation_planar, and the altitude term expert.w_alt).
 class NmpcDerivatives : public ::testing::TestWithParam<bool> {};
 
 TEST_P(NmpcDerivatives, DerivativeCheckerFindsNoErrors) {
   ExpertConfig cfg;
   cfg.separation_planar = GetParam();
+  cfg.w_alt = GetParam() ? 0.3 : 0.0;
   cfg.prune_margin = 100;  // keep every safety row so that all of them are checked
   cfg.agent_penalty = cfg.obstacle_penalty = 10;  // slack terms are linear; a 1e5 cost swamps f's finite differences
   const std::string log = std::string(SWARMSIM_BINARY_DIR) + "/nmpc_derivative_test_" +
-                          (GetParam() ? "planar" : "3d") + ".log";
+                          (GetParam() ? "level" : "paper") + ".log";
   std::remove(log.c_str());
   NmpcSolver solver(cfg, {{"derivative_test", "second-order"},
                           {"derivative_test_tol", "1e-5"},
@@ -94,20 +96,38 @@ TEST(Nmpc, PlanarSeparationPartsAStackedPairSideways) {
   EXPECT_LT(std::abs(moved.z()), 0.05) << moved.transpose();
 }
 
-// Closed loop on the prediction model itself: execute u_0, shift, re-solve.
-TEST(Nmpc, FreeSpaceFliesToTheGoalAtVref) {
-  ExpertConfig cfg;
+// Closed loop on the prediction model itself: execute u_0, shift, re-solve; returns the state
+// after `ticks` control periods.
+Problem fly(const ExpertConfig& cfg, Problem p, int ticks) {
   NmpcSolver solver(cfg);
-  Problem p = flight({0, 0, 5}, {0, 0, 0}, {200, 30, 5});
-  for (int t = 0; t < 80; ++t) {
+  for (int t = 0; t < ticks; ++t) {
     const Solution s = solver.solve(p);
-    ASSERT_TRUE(s.ok()) << "status " << s.status << " at tick " << t;
+    EXPECT_TRUE(s.ok()) << "status " << s.status << " at tick " << t;
     p.p0 = s.p(1);
     p.v0 = s.v(1);
     p.warm_u.assign(s.x.size() / 3, 0.0);
     for (int l = 0; l + 1 < cfg.horizon; ++l)
       for (int c = 0; c < 3; ++c) p.warm_u[3 * l + c] = s.u(l + 1)[c];
   }
+  return p;
+}
+
+// A drone 1 m above the route's altitude, 60 m from its point: eq. (6) alone brings it down at
+// v_ref / |r| (3.4 cm/s, 0.14 m in 4 s); w_alt 0.3 takes it 0.8 m down in that time.
+TEST(Nmpc, AltitudeTermBringsADroneBackToTheRoutesHeight) {
+  ExpertConfig cfg;
+  const Problem high = flight({0, 0, 6}, {2, 0, 0}, {60, 0, 5});
+  const double paper = fly(cfg, high, 40).p0.z();
+  cfg.w_alt = 0.3;
+  const double level = fly(cfg, high, 40).p0.z();
+  EXPECT_GT(paper, 5.8);
+  EXPECT_LT(level, 5.3);
+  EXPECT_GT(level, 5.0);  // no overshoot below the route
+}
+
+TEST(Nmpc, FreeSpaceFliesToTheGoalAtVref) {
+  const ExpertConfig cfg;
+  const Problem p = fly(cfg, flight({0, 0, 5}, {0, 0, 0}, {200, 30, 5}), 80);
   const Vec3 dir = (p.goal - p.p0).normalized();
   EXPECT_NEAR(p.v0.norm(), cfg.v_ref, 0.03 * cfg.v_ref);
   EXPECT_GT(p.v0.normalized().dot(dir), 0.999);
