@@ -88,9 +88,6 @@ struct ExpertConfig {
   // Cost, eqs. (4)-(7).
   double d_ref = 2.5;             // m, preferred neighbour distance of eq. (4) (2.3 with "fov" separation)
   double w_sep = 0.02;            // 1/m^4 weight of eq. (4), divided by the separation set's size
-  // Eq. (4) over the horizontal offset only: in 3-D it parts a converging pair vertically as
-  // readily as sideways, and a pair stacked above each other is out of both forward cameras.
-  bool separation_planar = false;
   double w_mig = 1.0;             // s^2/m^2 weight of eq. (5)
   // Weight of (z - z_goal)^2 at every step, beyond the paper: eq. (6) pulls a drone 1 m off the
   // route's altitude back at v_ref / |r| (0.1 m/s 20 m out), so vertical dodges persist and the
@@ -164,7 +161,6 @@ struct ExpertConfig {
     v("obstacle_penalty", obstacle_penalty, Range{0, 1e9});
     v("safety_neighbours", safety_neighbours);
     v("separation_neighbours", separation_neighbours);
-    v("separation_planar", separation_planar);
     v("separation_same_way", separation_same_way);
     v("separation_away_speed", separation_away_speed, Range{0, 100});
     v("obstacle_range", obstacle_range, Range{0, 1000});

@@ -121,7 +121,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       sum += cfg_.w_mig * (v - cfg_.v_ref * goal_dir(p)).squaredNorm();
       sum += cfg_.w_alt * (p.z() - pr_.goal.z()) * (p.z() - pr_.goal.z());
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
-        const double a = separation(p, j, l).squaredNorm() - cfg_.d_ref * cfg_.d_ref;
+        const double a = (p - predicted(j, l)).squaredNorm() - cfg_.d_ref * cfg_.d_ref;
         sum += w_sep_[j] * a * a;
       }
     }
@@ -138,7 +138,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       Vec3 gp = g.grad_p;
       gp.z() += 2.0 * cfg_.w_alt * (p.z() - pr_.goal.z());
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
-        const Vec3 d = separation(p, j, l);
+        const Vec3 d = p - predicted(j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
         gp += 4.0 * w_sep_[j] * a * d;
       }
@@ -225,9 +225,10 @@ class NmpcTnlp : public Ipopt::TNLP {
       H.bottomRightCorner<3, 3>() = 2.0 * cfg_.w_mig * engine::Mat3::Identity();
       H(2, 2) += 2.0 * cfg_.w_alt;
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
-        const Vec3 d = separation(p, j, l);
+        const Vec3 d = p - predicted(j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
-        H.topLeftCorner<3, 3>() += 4.0 * w_sep_[j] * (a * separation_axes() + 2.0 * d * d.transpose());
+        H.topLeftCorner<3, 3>() +=
+            4.0 * w_sep_[j] * (a * engine::Mat3::Identity() + 2.0 * d * d.transpose());
       }
       H *= obj_factor;
     }
@@ -290,13 +291,6 @@ class NmpcTnlp : public Ipopt::TNLP {
 
   Vec3 predicted(std::size_t j, int l) const {
     return pr_.neighbours[j].p + (l * cfg_.dt) * pr_.neighbours[j].v;
-  }
-  // The offset eq. (4) measures, p - q_j(l), with its vertical part dropped when planar.
-  engine::Mat3 separation_axes() const {
-    return Vec3(1.0, 1.0, cfg_.separation_planar ? 0.0 : 1.0).asDiagonal();
-  }
-  Vec3 separation(const Vec3& p, std::size_t j, int l) const {
-    return separation_axes() * (p - predicted(j, l));
   }
 
   // v*(p) / v_ref of eq. (6), smoothed near the goal: r / sqrt(|r|^2 + s^2).

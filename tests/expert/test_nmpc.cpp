@@ -48,18 +48,16 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-// Over the paper's cost and the level teacher's (eq. 4 in the horizontal plane,
-// expert.separation_planar, and the altitude term expert.w_alt).
+// Over the paper's cost and with the altitude term (expert.w_alt).
 class NmpcDerivatives : public ::testing::TestWithParam<bool> {};
 
 TEST_P(NmpcDerivatives, DerivativeCheckerFindsNoErrors) {
   ExpertConfig cfg;
-  cfg.separation_planar = GetParam();
   cfg.w_alt = GetParam() ? 0.3 : 0.0;
   cfg.prune_margin = 100;  // keep every safety row so that all of them are checked
   cfg.agent_penalty = cfg.obstacle_penalty = 10;  // slack terms are linear; a 1e5 cost swamps f's finite differences
   const std::string log = std::string(SWARMSIM_BINARY_DIR) + "/nmpc_derivative_test_" +
-                          (GetParam() ? "level" : "paper") + ".log";
+                          (GetParam() ? "altitude" : "paper") + ".log";
   std::remove(log.c_str());
   NmpcSolver solver(cfg, {{"derivative_test", "second-order"},
                           {"derivative_test_tol", "1e-5"},
@@ -77,24 +75,6 @@ TEST_P(NmpcDerivatives, DerivativeCheckerFindsNoErrors) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Nmpc, NmpcDerivatives, ::testing::Bool());
-
-// A seen neighbour 0.8 m above and slightly to the left, flying along: in 3-D eq. (4) parts the
-// pair mostly vertically (out of each other's forward cameras); planar, only sideways.
-TEST(Nmpc, PlanarSeparationPartsAStackedPairSideways) {
-  ExpertConfig cfg;
-  cfg.d_agent_safety = 0.5;  // below the pair's distance: eq. (4) alone acts
-  Problem stacked = flight({0, 0, 5}, {2, 0, 0}, {50, 0, 5});
-  stacked.neighbours = {{{0.0, 0.2, 5.8}, {2.0, 0.0, 0.0}, true}};
-  const Vec3 moved_3d = NmpcSolver(cfg).solve(stacked).p(cfg.horizon) - Vec3(2 * cfg.horizon * cfg.dt, 0, 5);
-  cfg.separation_planar = true;
-  const Solution planar = NmpcSolver(cfg).solve(stacked);
-  ASSERT_TRUE(planar.ok());
-  const Vec3 moved = planar.p(cfg.horizon) - Vec3(2 * cfg.horizon * cfg.dt, 0, 5);
-  EXPECT_LT(moved_3d.z(), -0.2) << moved_3d.transpose();
-  EXPECT_GT(std::abs(moved_3d.z()), std::abs(moved_3d.y())) << moved_3d.transpose();
-  EXPECT_LT(moved.y(), -0.05) << moved.transpose();
-  EXPECT_LT(std::abs(moved.z()), 0.05) << moved.transpose();
-}
 
 // Closed loop on the prediction model itself: execute u_0, shift, re-solve; returns the state
 // after `ticks` control periods.
