@@ -1,6 +1,7 @@
 #include "policies/encoder.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 
 #include "engine/config_io.hpp"
@@ -48,13 +49,18 @@ void pool_depth(const float* raw, int height, int width, const StudentConfig& cf
     const int y0 = i * height / oh, y1 = (i + 1) * height / oh;
     for (int j = 0; j < ow; ++j) {
       const int x0 = j * width / ow, x1 = (j + 1) * width / ow;
-      float acc = use_min ? raw[std::size_t(y0) * width + x0] : 0.0f;
+      // A 0 is a pixel with no return (a render never gives one: its rays start past the body), so
+      // it is skipped: dropout thins a block's samples instead of putting a wall at 0 m.
+      float acc = use_min ? std::numeric_limits<float>::infinity() : 0.0f;
+      int valid = 0;
       for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
           const float v = raw[std::size_t(y) * width + x];
+          if (v <= 0.0f) continue;
           acc = use_min ? std::min(acc, v) : acc + v;
+          ++valid;
         }
-      out[i * ow + j] = use_min ? acc : acc / float((y1 - y0) * (x1 - x0));
+      out[i * ow + j] = valid == 0 ? 0.0f : use_min ? acc : acc / float(valid);  // no return at all: 0
     }
   }
 }

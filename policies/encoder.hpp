@@ -66,7 +66,8 @@ struct InputStats {
 };
 
 // Pools a raw h x w depth frame (row-major, metres) to cfg.depth_height x cfg.depth_width by
-// min or mean over equal-as-possible blocks. Throws engine::ConfigError if the frame is smaller.
+// min or mean over equal-as-possible blocks. A pixel of 0 has no return and is skipped; a block with
+// no return at all reads 0. Throws engine::ConfigError if the frame is smaller.
 void pool_depth(const float* raw, int height, int width, const StudentConfig& cfg, float* out);
 
 // Sizes `in` for `columns` columns with `boxes` valid boxes in total; then fill columns in order.

@@ -6,6 +6,7 @@
 
 #include "engine/data.hpp"
 #include "engine/model.hpp"
+#include "policies/encoder.hpp"
 #include "policies/features.hpp"
 
 namespace swarmsim::policies {
@@ -39,6 +40,24 @@ TEST(Features, LayOutImuBoxesLargestFirstAndPooledDepth) {
   for (int k = 0; k < 15; ++k) EXPECT_EQ(f[18 + k], slots[k]) << k;
   EXPECT_EQ(f[33], 3.0f);
   EXPECT_EQ(f[34], 1.0f);
+}
+
+// A 0 is a pixel with no return (faults.depth_dropout): the pool skips it, so a block keeps the
+// least (or mean) of its valid pixels, and only a block with no return at all reads 0.
+TEST(Features, DepthPoolSkipsPixelsWithNoReturn) {
+  const std::vector<float> raw{0, 4, 0, 0,   // 4x2, pooled to 2x1: the left block's pixels are
+                               6, 0, 0, 0};  // 0 4 6 0 (valid 4 and 6), the right block's all 0
+  StudentConfig cfg;
+  cfg.depth_height = 1;
+  cfg.depth_width = 2;
+  float out[2] = {-1, -1};
+  pool_depth(raw.data(), 2, 4, cfg, out);
+  EXPECT_EQ(out[0], 4.0f);
+  EXPECT_EQ(out[1], 0.0f);
+  cfg.depth_pool = DepthPool::kMean;
+  pool_depth(raw.data(), 2, 4, cfg, out);
+  EXPECT_EQ(out[0], 5.0f);
+  EXPECT_EQ(out[1], 0.0f);
 }
 
 TEST(Features, BearingBoxesTakeFiveFeatures) {
