@@ -584,7 +584,8 @@ std::uint64_t trace_gray(const Model& m, const RenderWorld& w, const RenderState
 
 // sensors.exposure: the mean of blur_samples frames at sub-frame instants spread over the
 // exposure, which ends at the tick; every drone (the camera's own too) is moved back along its
-// velocity to each instant, attitudes are held.
+// velocity to each instant, and the camera turned back by its body rates (a yaw glance smears
+// the whole frame). Other drones are spheres: their attitudes do not show.
 void trace_blurred_gray(const Model& m, Data& d, int i, std::uint8_t* gray) {
   const auto& s = m.cfg.sensors;
   const CameraRays now = gray_camera(m, d, i);
@@ -594,14 +595,26 @@ void trace_blurred_gray(const Model& m, Data& d, int i, std::uint8_t* gray) {
   sum.assign(px, 0);
   sample.resize(px);
   RenderState at{d.render->centres, {}};
+  const Vec3 spin = d.att[i] * d.rate[i];  // rad/s, world frame
+  const Vec3 mount = d.att[i] * to_vec(s.mount);
   for (int k = 0; k < s.blur_samples; ++k) {
     const double before = s.exposure * (k + 0.5) / s.blur_samples;  // s before the tick
     for (int j = 0; j < d.n; ++j)
       for (int a = 0; a < 3; ++a)
         if (d.render->centres[3 * j + 2] > -1e5f)  // parked drones stay parked
           at.centres[3 * j + a] = static_cast<float>(d.pos[j][a] - before * d.vel[j][a]);
+    const Mat3 back = spin.norm() > 0 ? Mat3(Eigen::AngleAxisd(-before * spin.norm(), spin.normalized()))
+                                      : Mat3::Identity();
+    const auto turned = [&](const float* v) { return Vec3(back * Vec3(v[0], v[1], v[2])); };
+    const Vec3 org = d.pos[i] - before * d.vel[i] + back * mount;
+    const Vec3 fwd = turned(now.fwd), right = turned(now.right), up = turned(now.up);
     CameraRays cam = now;
-    for (int a = 0; a < 3; ++a) cam.org[a] = static_cast<float>(cam.org[a] - before * d.vel[i][a]);
+    for (int a = 0; a < 3; ++a) {
+      cam.org[a] = static_cast<float>(org[a]);
+      cam.fwd[a] = static_cast<float>(fwd[a]);
+      cam.right[a] = static_cast<float>(right[a]);
+      cam.up[a] = static_cast<float>(up[a]);
+    }
     d.render->rays[i] += trace_gray(m, world(*d.world), at, cam, i, sample.data());
     for (std::size_t p = 0; p < px; ++p) sum[p] += sample[p];
   }

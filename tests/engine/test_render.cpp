@@ -406,6 +406,33 @@ TEST(Render, MotionBlurSmearsACrossingDroneOverTheDistanceItMovesDuringTheExposu
   }
 }
 
+// The camera's own turn smears too: a hovering camera yawing at w rad/s sees a still drone D m
+// ahead smeared over f tan(w T) pixels (the drone starts centred; earlier instants looked to
+// the right of it, so it smears to the left of the centre).
+TEST(Render, MotionBlurSmearsTheViewOfACameraThatTurns) {
+  EngineConfig cfg = small_config();
+  cfg.sensors.exposure = 0.05;
+  cfg.sensors.blur_samples = 64;
+  for (const double yaw_rate : {0.0, 1.0, 2.0}) {
+    const Model m = compile(cfg, row_scene(2), true);
+    Data d = make_data(m, 1);
+    d.pos[1] = {8.0, 0.0, 5.0};
+    d.rate[0] = {0.0, 0.0, yaw_rate};  // body rates: turning left
+    place(m, d, 0, {0.0, 0.0, 5.0});
+    render_agent(m, d, 0);
+    const CameraRays c = gray_camera(m, d, 0);
+    const double depth = in_camera(c, d.pos[1]).z(), f = 1.0 / c.du;
+    const double diameter = 2 * m.cfg.quad.r_body * f / depth, smear = f * std::tan(yaw_rate * cfg.sensors.exposure);
+    const std::uint8_t sky = static_cast<std::uint8_t>(std::lround(cfg.sensors.sky * 255));
+    const std::uint8_t* row = d.gray.data() + static_cast<std::size_t>(c.height / 2 - 1) * c.width;
+    const auto touched = std::count_if(row, row + c.width, [&](std::uint8_t g) { return g != sky; });
+    EXPECT_NEAR(touched, diameter + smear, 1.5) << "yaw rate " << yaw_rate;
+    const auto last = c.width - (std::find_if(std::make_reverse_iterator(row + c.width), std::make_reverse_iterator(row),
+                                              [&](std::uint8_t g) { return g != sky; }) - std::make_reverse_iterator(row + c.width));
+    EXPECT_NEAR(last, c.width / 2.0 + diameter / 2, 1.5) << "yaw rate " << yaw_rate;  // the right edge stays
+  }
+}
+
 TEST(Render, IsaIsPinnedAndNamed) {
   const Model m = compile(small_config(), row_scene(1), true);
   const std::string isa = render_isa(*m.world->render);
