@@ -97,7 +97,7 @@ void reset(const Model& m, Data& d, std::uint64_t seed) {
     s.p.x() += jitter * (2 * uniform(key, 0) - 1);
     s.p.y() += jitter * (2 * uniform(key, 1) - 1);
     s.thrust = m.cfg.quad.mass * kGravity;
-    const Vec3 to_goal = waypoint_of(d, i, 0) - s.p;
+    const Vec3 to_goal = to_vec(scene.waypoints.front()) - s.p;
     const double yaw = std::atan2(to_goal.y(), to_goal.x());
     s.q = Quat(Eigen::AngleAxisd(yaw, Vec3::UnitZ())).normalized();
     d.pos[i] = s.p, d.vel[i] = s.v, d.att[i] = s.q, d.rate[i] = s.w, d.thrust[i] = s.thrust;

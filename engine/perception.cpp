@@ -7,15 +7,9 @@
 
 namespace swarmsim::engine {
 
-Vec3 waypoint_of(const Data& d, int i, int k) {
-  const World& w = *d.world;
-  const Vec3 p = to_vec(w.scene.waypoints[k]);
-  return w.route_offset.empty() ? p : Vec3(p + w.route_offset[i]);
-}
-
-Vec3 current_waypoint(const Model& m, const Data& d, int i) {
-  const int last = static_cast<int>(d.world->scene.waypoints.size()) - 1;
-  return waypoint_of(d, i, std::min(d.waypoint[i], last));
+const Triple& current_waypoint(const Model& m, const Data& d, int i) {
+  const auto& points = d.world->scene.waypoints;
+  return points[std::min(d.waypoint[i], static_cast<int>(points.size()) - 1)];
 }
 
 bool in_fov(const Model& m, const Data& d, int i, int j) {
@@ -94,7 +88,7 @@ std::span<const int> known_neighbours(const Model& m, const Data& d, int i) {
 }
 
 Vec3 reference_direction(const Model& m, const Data& d, int i) {
-  const Vec3 to_goal = current_waypoint(m, d, i) - d.pos[i];
+  const Vec3 to_goal = to_vec(current_waypoint(m, d, i)) - d.pos[i];
   const double len = to_goal.norm();
   return len > 1e-9 ? Vec3(to_goal / len) : Vec3::Zero();
 }

@@ -25,10 +25,7 @@ Vec3 reference_direction(const Model& m, const Data& d, int i);
 // Fills d.imu for agent i: v, a, R (row-major), reference direction.
 void imu_sample(const Model& m, Data& d, int i);
 
-// Migration point k of agent i: the scene's, shifted by the agent's place in the formation when
-// scene.formation_route is on.
-Vec3 waypoint_of(const Data& d, int i, int k);
 // The migration point agent i flies to (the last one once every point is passed).
-Vec3 current_waypoint(const Model& m, const Data& d, int i);
+const Triple& current_waypoint(const Model& m, const Data& d, int i);
 
 }  // namespace swarmsim::engine

@@ -51,7 +51,7 @@ std::array<double, kRewardTerms> reward_terms(const Model& m, const Data& d, int
     }
     r[kSeparation] = -c.w_sep * sep / static_cast<double>(nb.size());
   }
-  const Vec3 to_goal = current_waypoint(m, d, i) - d.pos[i];
+  const Vec3 to_goal = to_vec(current_waypoint(m, d, i)) - d.pos[i];
   const Vec3 v_star = c.v_ref * to_goal / std::sqrt(to_goal.squaredNorm() + c.goal_smoothing * c.goal_smoothing);
   r[kMigration] = -c.w_mig * (d.vel[i] - v_star).squaredNorm();
   r[kControl] = -c.w_u * ((d.cmd[i] - before.vel) / m.cfg.sim.dt_control).squaredNorm();

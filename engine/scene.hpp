@@ -146,8 +146,6 @@ struct Scene {
   bool per_episode = false;            // the generators run for every episode, keyed by its seed
   std::vector<Triple> starts;          // m, one per drone; the swarm size (random_starts: its draw)
   std::vector<Triple> waypoints;       // m, migration points in order, shared by all drones
-  bool formation_route = false;        // each drone flies the waypoints shifted by its start's
-                                       // horizontal offset from the starts' centroid
   double acceptance_radius = 3.0;      // m, r_acc
   bool obstacle_metric = true;         // false: d_min_obs is reported as null (open street)
   std::vector<double> albedo{0.55, 0.35, 0.6, 0.9};  // gray per material: ground, tree, wall, drone
@@ -164,7 +162,6 @@ struct Scene {
     v("per_episode", per_episode);
     v("starts", starts);
     v("waypoints", waypoints);
-    v("formation_route", formation_route);
     v("acceptance_radius", acceptance_radius, Range{0.1, 100});
     v("obstacle_metric", obstacle_metric);
     v("albedo", albedo, Range{0, 1});

@@ -198,7 +198,7 @@ void end_advance(const Model& m, Data& d) {
   for (int i = 0; i < d.n; ++i) {
     if (failed(d, i)) continue;  // only the survivors have to arrive
     if (!d.crashed[i] && d.waypoint[i] < points &&
-        (waypoint_of(d, i, d.waypoint[i]) - d.pos[i]).norm() < r_acc)
+        (to_vec(scene.waypoints[d.waypoint[i]]) - d.pos[i]).norm() < r_acc)
       ++d.waypoint[i];
     all_arrived = all_arrived && !d.crashed[i] && d.waypoint[i] == points;
   }

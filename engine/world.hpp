@@ -4,7 +4,6 @@
 #pragma once
 
 #include <memory>
-#include <vector>
 
 #include "engine/config.hpp"
 #include "engine/obstacles.hpp"
@@ -18,8 +17,6 @@ struct World {
   Scene scene;              // concrete: random forest and street already expanded
   ObstacleIndex obstacles;  // grid over scene.cylinders and scene.boxes
   std::shared_ptr<const RenderWorld> render;  // null when frames are never rendered
-  std::vector<Vec3> route_offset;  // (starts) m, added to every waypoint of drone i; empty unless
-                                   // scene.formation_route
 };
 
 // Builds the obstacle grid and, with `render_frames`, the Embree world of `scene`.

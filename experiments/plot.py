@@ -80,16 +80,6 @@ def load_run(folder, seed):
     return config, chosen, pd.read_csv(path)
 
 
-def own_waypoints(scene):
-    """With scene.formation_route, (drones, points, 2): each drone's own copy of the route, the
-    waypoints shifted by its start's horizontal offset from the starts' centroid; else None."""
-    if not scene.get("formation_route") or not scene.get("starts"):
-        return None
-    starts = np.array(scene["starts"], dtype=float)[:, :2]
-    points = np.array(scene.get("waypoints") or [], dtype=float).reshape(-1, 3)[:, :2]
-    return points[None, :, :] + (starts - starts.mean(axis=0))[:, None, :]
-
-
 def plot_trajectories(config, traj, title, out):
     scene = config["scene"]
     fig, ax = plt.subplots(figsize=(7, 7))
@@ -98,11 +88,8 @@ def plot_trajectories(config, traj, title, out):
     for b in scene.get("boxes") or []:
         (x0, y0, _), (x1, y1, _) = b["min"], b["max"]
         ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, color="0.75", zorder=1))
-    own = own_waypoints(scene)
     for agent, a in traj.groupby("agent"):
         line, = ax.plot(a["x"], a["y"], lw=1.2, zorder=3, label=f"drone {agent}")
-        if own is not None and agent < len(own):
-            ax.plot(own[agent][:, 0], own[agent][:, 1], "*", color=line.get_color(), ms=6, zorder=4)
         ax.plot(a["x"].iloc[0], a["y"].iloc[0], "o", color=line.get_color(), ms=4, zorder=4)
         crashed = a[a["crashed"] == 1]
         if len(crashed):

@@ -19,7 +19,6 @@
 #include "engine/atomic_file.hpp"
 #include "engine/config_io.hpp"
 #include "engine/failure.hpp"
-#include "engine/perception.hpp"
 #include "engine/world.hpp"
 
 extern char** environ;
@@ -150,9 +149,6 @@ EpisodeFilm::EpisodeFilm(const engine::Data& d, int agent, int size, double spee
   for (const auto& b : scene.boxes) grow(b.min[0], b.min[1], 0), grow(b.max[0], b.max[1], 0);
   for (const auto& p : scene.starts) grow(p[0], p[1], 0);
   for (const auto& p : scene.waypoints) grow(p[0], p[1], scene.acceptance_radius);
-  for (int i = 0; i < static_cast<int>(d.world->route_offset.size()); ++i)  // scene.formation_route
-    for (int k = 0; k < static_cast<int>(scene.waypoints.size()); ++k)
-      grow(engine::waypoint_of(d, i, k).x(), engine::waypoint_of(d, i, k).y(), 0);
   const double margin = 3.0, side = std::max(hi[0] - lo[0], hi[1] - lo[1]) + 2 * margin;
   scale_ = size_ / side;
   x0_ = 0.5 * (lo[0] + hi[0]) - 0.5 * side;
@@ -171,11 +167,6 @@ Canvas EpisodeFilm::top_view(const engine::Model& m, const engine::Data& d) cons
     c.circle(px_x(w[0]), px_y(w[1]), scene.acceptance_radius * scale_, kWaypoint);
     c.text(static_cast<int>(px_x(w[0])) - 2, static_cast<int>(px_y(w[1])) - 3, std::to_string(k + 1), kWaypoint);
   }
-  for (int i = 0; i < static_cast<int>(d.world->route_offset.size()); ++i)  // each drone's own points
-    for (int k = 0; k < static_cast<int>(scene.waypoints.size()); ++k) {
-      const engine::Vec3 p = engine::waypoint_of(d, i, k);
-      c.fill_disc(px_x(p.x()), px_y(p.y()), 2.0, agent_colour(i));
-    }
   for (int i = 0; i < d.n; ++i)
     for (std::size_t k = 1; k < trails_[i].size(); ++k)
       c.line(px_x(trails_[i][k - 1].x()), px_y(trails_[i][k - 1].y()), px_x(trails_[i][k].x()),

@@ -72,7 +72,7 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   Problem pr;
   pr.p0 = d.pos[i];
   pr.v0 = d.vel[i];
-  pr.goal = engine::current_waypoint(m, d, i);
+  pr.goal = engine::to_vec(engine::current_waypoint(m, d, i));
   // N_i(t) (with the drones fov.memory holds), or every flying drone within R; the nearest
   // first (ties by id: both lists ascend).
   const std::span<const int> known = engine::known_neighbours(m, d, i);

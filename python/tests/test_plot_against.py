@@ -1,6 +1,5 @@
-"""experiments/plot.py on hand-made cells: --against draws a vector axis (wind.mean) by its
-length, a value that is neither a number nor a vector is refused with the file and key, and a
-formation route gives each drone its own points."""
+"""experiments/plot.py --against on hand-made cells: a vector axis (wind.mean) is drawn by its
+length, and a value that is neither a number nor a vector is refused with the file and key."""
 import json
 import os
 import sys
@@ -35,10 +34,3 @@ def test_non_numeric_axis_names_file_and_key(tmp_path):
     with pytest.raises(SystemExit) as e:
         plot.study_rows([tmp_path], "wind.mean")
     assert "bad/config.yaml" in str(e.value) and "'wind.mean'" in str(e.value)
-
-
-def test_formation_route_gives_each_drone_its_shifted_points():
-    scene = {"starts": [[0, 0, 3], [8, 2, 3]], "waypoints": [[0, 20, 3], [10, 40, 3]], "formation_route": True}
-    own = plot.own_waypoints(scene)
-    assert own.tolist() == [[[-4, 19], [6, 39]], [[4, 21], [14, 41]]]
-    assert plot.own_waypoints(dict(scene, formation_route=False)) is None

@@ -54,27 +54,6 @@ TEST(Step, GoalSeekingReachesTheWaypointAndSucceeds) {
   EXPECT_NEAR(d.heading[0], M_PI / 2, 0.05);  // line of sight along the motion (+y)
 }
 
-// scene.formation_route: two drones 8 m apart each fly the shared point shifted by their own
-// offset from the starts' centroid, so they arrive 8 m apart, each within r_acc of its own point
-// and not of the shared one.
-TEST(Step, FormationRouteShiftsEachDronesWaypointsByItsPlaceInTheFormation) {
-  Scene s = open_field(2, 8.0);  // starts x = 0 and 8; the shared point (0, 20)
-  s.formation_route = true;
-  const Model m = compile(quiet(), s, false);
-  Batch eps(m, 1, 1);
-  const Data& d = eps[0];
-  EXPECT_EQ(waypoint_of(d, 0, 0), Vec3(-4, 20, 3));
-  EXPECT_EQ(waypoint_of(d, 1, 0), Vec3(4, 20, 3));
-  rollout(m, eps, go_to_goal(m, 2.0));
-  EXPECT_TRUE(d.success);
-  for (int i = 0; i < 2; ++i) {
-    const Vec3 own(8.0 * i - 4.0, 20, 3);
-    EXPECT_LT((d.pos[i] - own).norm(), m.scene.acceptance_radius) << i;
-    EXPECT_GT((d.pos[i] - Vec3(0, 20, 3)).norm(), m.scene.acceptance_radius) << i;
-  }
-  EXPECT_NEAR(d.pos[1].x() - d.pos[0].x(), 8.0, 0.5);
-}
-
 TEST(Step, YawGlancesSweepTheHeadingAndTheBodyFollows) {
   EngineConfig cfg = quiet();
   cfg.los.glance_deg = 60;
@@ -189,9 +168,7 @@ TEST(Step, HeadOnDronesCrashAndEndTheEpisode) {
   const int steps = m.cfg.sim.inner_steps;
   const auto gap = [&](int tick) { return (d.inner_pos[tick] - d.inner_pos[steps + tick]).norm(); };
   EXPECT_LT(gap(k), 2 * m.cfg.quad.r_body);
-  if (k > 0) {
-    EXPECT_GE(gap(k - 1), 2 * m.cfg.quad.r_body);
-  }
+  if (k > 0) EXPECT_GE(gap(k - 1), 2 * m.cfg.quad.r_body);
   const EpisodeMetrics e = episode_metrics(m, d);
   ASSERT_EQ(e.crash_log.size(), 2u);
   EXPECT_EQ(e.crash_log[0].agent, 0);

@@ -44,7 +44,7 @@ TEST(ExpertPolicy, HeadsForTheFirstMigrationPoint) {
     const Plan& p = plans[0][i];
     EXPECT_TRUE(p.solved);
     ASSERT_EQ(static_cast<int>(p.positions.size()), cfg.horizon);
-    const Vec3 to_goal = (engine::current_waypoint(m, d, i) - d.pos[i]).normalized();
+    const Vec3 to_goal = (engine::to_vec(engine::current_waypoint(m, d, i)) - d.pos[i]).normalized();
     EXPECT_GT(p.command.normalized().dot(to_goal), 0.7) << "agent " << i;
     EXPECT_GT(p.command.norm(), 0.5 * cfg.v_ref) << "agent " << i;
     EXPECT_LT(p.command.norm(), cfg.v_max * std::sqrt(3.0));
@@ -109,7 +109,7 @@ TEST(ExpertPolicy, SeparationOverRangeSeparatesFromEverySafetyNeighbour) {
 TEST(ExpertPolicy, SeparationSameWayDropsDronesFlyingTheOtherWay) {
   const engine::Model m = forest();
   engine::Data d = engine::make_data(m, 3);
-  const engine::Vec3 to_goal = engine::current_waypoint(m, d, 0) - d.pos[0];
+  const engine::Vec3 to_goal = engine::to_vec(engine::current_waypoint(m, d, 0)) - d.pos[0];
   for (int j = 0; j < d.n; ++j) d.vel[j] = (j % 2 ? -0.5 : 0.5) * to_goal.normalized();
   engine::observe(m, d);
   ExpertConfig all, same_way;
@@ -132,7 +132,7 @@ TEST(ExpertPolicy, SeparationSameWayDropsDronesFlyingTheOtherWay) {
 TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
   const engine::Model m = forest();
   engine::Data d = engine::make_data(m, 3);
-  const engine::Vec3 way = (engine::current_waypoint(m, d, 0) - d.pos[0]).normalized();
+  const engine::Vec3 way = (engine::to_vec(engine::current_waypoint(m, d, 0)) - d.pos[0]).normalized();
   const double along[] = {-2.0, -0.3, 0.0, 0.5};  // m/s, drones 1..4
   ASSERT_EQ(d.n, 5);
   for (int j = 1; j < d.n; ++j) d.vel[j] = along[j - 1] * way;
