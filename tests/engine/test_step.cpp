@@ -168,7 +168,9 @@ TEST(Step, HeadOnDronesCrashAndEndTheEpisode) {
   const int steps = m.cfg.sim.inner_steps;
   const auto gap = [&](int tick) { return (d.inner_pos[tick] - d.inner_pos[steps + tick]).norm(); };
   EXPECT_LT(gap(k), 2 * m.cfg.quad.r_body);
-  if (k > 0) EXPECT_GE(gap(k - 1), 2 * m.cfg.quad.r_body);
+  if (k > 0) {
+    EXPECT_GE(gap(k - 1), 2 * m.cfg.quad.r_body);
+  }
   const EpisodeMetrics e = episode_metrics(m, d);
   ASSERT_EQ(e.crash_log.size(), 2u);
   EXPECT_EQ(e.crash_log[0].agent, 0);
