@@ -58,18 +58,26 @@ def markdown(key, lines):
     return "\n".join(out)
 
 
+def line_colours(studies):
+    """(base, policy) -> one colour for every panel, so that a line keeps its legend's colour in
+    a panel where other lines are missing (the expert flies only some perturbations)."""
+    lines = sorted({line for _, lines in studies for line in lines})
+    return {line: f"C{k % 10}" for k, line in enumerate(lines)}
+
+
 def plot(studies, out):
     cols = 3
     rows = (len(studies) + cols - 1) // cols
     fig, axes = plt.subplots(rows, 2 * cols, figsize=(6.0 * cols, 2.8 * rows), squeeze=False)
     handles = {}
+    colours = line_colours(studies)
     for n, (key, lines) in enumerate(studies):
         ax_s, ax_d = axes[n // cols][2 * (n % cols)], axes[n // cols][2 * (n % cols) + 1]
-        for (base, policy), points in lines.items():
+        for line, points in lines.items():
             levels = [v for v, _ in points]
-            label = f"{base} / {policy}"
-            h, = ax_s.plot(levels, [success(e) / len(e) for _, e in points], marker="o", label=label)
-            ax_d.plot(levels, [mean_uav(e) for _, e in points], marker="o", color=h.get_color())
+            label = f"{line[0]} / {line[1]}"
+            h, = ax_s.plot(levels, [success(e) / len(e) for _, e in points], marker="o", color=colours[line], label=label)
+            ax_d.plot(levels, [mean_uav(e) for _, e in points], marker="o", color=colours[line])
             handles.setdefault(label, h)
         ax_s.set_title(f"{key}: success", fontsize=9)
         ax_d.set_title(f"{key}: d_min_uav (m)", fontsize=9)

@@ -1,5 +1,6 @@
 """experiments/studies/sensing_table.py on hand-made cells: a study folder's perturbation is its
-one axis besides base and policy, and the street's two students stay apart by their base."""
+one axis besides base and policy, the street's two students stay apart by their base, and each
+line has one colour in every panel."""
 import json
 import os
 import sys
@@ -47,3 +48,11 @@ def test_two_axes_are_refused(tmp_path):
     with pytest.raises(SystemExit) as e:
         sensing_table.perturbation(tmp_path / "odd")
     assert "expected one axis" in str(e.value)
+
+
+def test_a_line_keeps_its_colour_in_panels_where_others_are_missing():
+    students = {("forest", "student"): [], ("street", "student"): []}
+    with_expert = {("forest", "expert"): [], **students}
+    colours = sensing_table.line_colours([("a", students), ("b", with_expert)])
+    assert len(set(colours.values())) == 3
+    assert colours == sensing_table.line_colours([("b", with_expert), ("a", students)])
