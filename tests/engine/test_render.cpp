@@ -372,6 +372,33 @@ TEST(Render, NoiseIsSeededAndDropoutRemovesBoxes) {
   EXPECT_EQ(frame(compile(cfg, row_scene(2), true), 7).detection_count[0], 0);
 }
 
+// Agent 0 hovering at (0, 0, 5) and looking along +x with body rates `rate`, agent 1 8 m ahead
+// moving at `vel`: agent 0's frame, rendered with the model's exposure, and its boxes.
+Data blurred_frame(const Model& m, const Vec3& vel, const Vec3& rate) {
+  Data d = make_data(m, 1);
+  d.pos[1] = {8.0, 0.0, 5.0};
+  d.vel[1] = vel;
+  d.rate[0] = rate;
+  place(m, d, 0, {0.0, 0.0, 5.0});
+  render_agent(m, d, 0);
+  detect_agent(m, d, 0);
+  return d;
+}
+
+// The gray row just above the image centre: how many pixels are not sky, the first of them and
+// one past the last.
+struct RowSpan {
+  long touched = 0, first = 0, end = 0;
+};
+RowSpan touched_span(const EngineConfig& cfg, const Data& d, const CameraRays& c) {
+  const std::uint8_t sky = static_cast<std::uint8_t>(std::lround(cfg.sensors.sky * 255));
+  const std::uint8_t* row = d.gray.data() + static_cast<std::size_t>(c.height / 2 - 1) * c.width;
+  RowSpan s{0, c.width, 0};
+  for (int x = 0; x < c.width; ++x)
+    if (row[x] != sky) ++s.touched, s.first = std::min<long>(s.first, x), s.end = x + 1;
+  return s;
+}
+
 // sensors.exposure: a drone D m ahead crossing the view at v m/s smears over v T f / D pixels
 // (f in px per unit of the tangent plane): the row through it is touched over diameter + smear
 // pixels and wholly drone-gray, what the detector boxes, over diameter - smear.
@@ -379,30 +406,22 @@ TEST(Render, MotionBlurSmearsACrossingDroneOverTheDistanceItMovesDuringTheExposu
   EngineConfig cfg = small_config();
   cfg.sensors.exposure = 0.05;
   cfg.sensors.blur_samples = 64;
+  const Model m = compile(cfg, row_scene(2), true);
   for (const double speed : {0.0, 5.0, 8.0}) {
-    const Model m = compile(cfg, row_scene(2), true);
-    Data d = make_data(m, 1);
-    d.pos[1] = {8.0, 0.0, 5.0};
-    d.vel[1] = {0.0, speed, 0.0};  // to the camera's left
-    place(m, d, 0, {0.0, 0.0, 5.0});
-    render_agent(m, d, 0);
-    detect_agent(m, d, 0);
+    const Data d = blurred_frame(m, {0.0, speed, 0.0}, Vec3::Zero());  // drone 1 to the camera's left
     const CameraRays c = gray_camera(m, d, 0);
     const double depth = in_camera(c, d.pos[1]).z(), f = 1.0 / c.du;
     const double diameter = 2 * m.cfg.quad.r_body * f / depth, smear = speed * cfg.sensors.exposure * f / depth;
-    const std::uint8_t sky = static_cast<std::uint8_t>(std::lround(cfg.sensors.sky * 255));
     const std::uint8_t drone = static_cast<std::uint8_t>(std::lround(m.scene.albedo[kDroneMaterial] * 255));
-    const std::uint8_t* row = d.gray.data() + static_cast<std::size_t>(c.height / 2 - 1) * c.width;  // just above the centre
-    const auto touched = std::count_if(row, row + c.width, [&](std::uint8_t g) { return g != sky; });
-    const auto whole = std::count(row, row + c.width, drone);
-    EXPECT_NEAR(touched, diameter + smear, 1.5) << "speed " << speed;
-    EXPECT_NEAR(whole, diameter - smear, 1.5) << "speed " << speed;
+    const std::uint8_t* row = d.gray.data() + static_cast<std::size_t>(c.height / 2 - 1) * c.width;
+    const RowSpan span = touched_span(cfg, d, c);
+    EXPECT_NEAR(span.touched, diameter + smear, 1.5) << "speed " << speed;
+    EXPECT_NEAR(std::count(row, row + c.width, drone), diameter - smear, 1.5) << "speed " << speed;
     ASSERT_EQ(d.detection_count[0], 1) << "speed " << speed;
     EXPECT_NEAR(d.detections[2] * c.width, diameter - smear, 1.5) << "speed " << speed;
     // The smear trails the drone: its earlier positions are to the right (-y).
-    const auto first = std::find_if(row, row + c.width, [&](std::uint8_t g) { return g != sky; }) - row;
     const double centre_px = c.width / 2.0 - d.pos[1].y() * f / depth;
-    EXPECT_NEAR(first, centre_px - diameter / 2, 1.5) << "speed " << speed;
+    EXPECT_NEAR(span.first, centre_px - diameter / 2, 1.5) << "speed " << speed;
   }
 }
 
@@ -413,23 +432,15 @@ TEST(Render, MotionBlurSmearsTheViewOfACameraThatTurns) {
   EngineConfig cfg = small_config();
   cfg.sensors.exposure = 0.05;
   cfg.sensors.blur_samples = 64;
+  const Model m = compile(cfg, row_scene(2), true);
   for (const double yaw_rate : {0.0, 1.0, 2.0}) {
-    const Model m = compile(cfg, row_scene(2), true);
-    Data d = make_data(m, 1);
-    d.pos[1] = {8.0, 0.0, 5.0};
-    d.rate[0] = {0.0, 0.0, yaw_rate};  // body rates: turning left
-    place(m, d, 0, {0.0, 0.0, 5.0});
-    render_agent(m, d, 0);
+    const Data d = blurred_frame(m, Vec3::Zero(), {0.0, 0.0, yaw_rate});  // body rates: turning left
     const CameraRays c = gray_camera(m, d, 0);
     const double depth = in_camera(c, d.pos[1]).z(), f = 1.0 / c.du;
     const double diameter = 2 * m.cfg.quad.r_body * f / depth, smear = f * std::tan(yaw_rate * cfg.sensors.exposure);
-    const std::uint8_t sky = static_cast<std::uint8_t>(std::lround(cfg.sensors.sky * 255));
-    const std::uint8_t* row = d.gray.data() + static_cast<std::size_t>(c.height / 2 - 1) * c.width;
-    const auto touched = std::count_if(row, row + c.width, [&](std::uint8_t g) { return g != sky; });
-    EXPECT_NEAR(touched, diameter + smear, 1.5) << "yaw rate " << yaw_rate;
-    const auto last = c.width - (std::find_if(std::make_reverse_iterator(row + c.width), std::make_reverse_iterator(row),
-                                              [&](std::uint8_t g) { return g != sky; }) - std::make_reverse_iterator(row + c.width));
-    EXPECT_NEAR(last, c.width / 2.0 + diameter / 2, 1.5) << "yaw rate " << yaw_rate;  // the right edge stays
+    const RowSpan span = touched_span(cfg, d, c);
+    EXPECT_NEAR(span.touched, diameter + smear, 1.5) << "yaw rate " << yaw_rate;
+    EXPECT_NEAR(span.end, c.width / 2.0 + diameter / 2, 1.5) << "yaw rate " << yaw_rate;  // the right edge stays
   }
 }
 
