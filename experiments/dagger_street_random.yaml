@@ -1,14 +1,16 @@
 # DAgger for the random-street student (issue 28): dagger_street.yaml's recipe over street
 # layouts drawn per episode (scenes/street_random.yaml, every collection episode its own layout).
-#   swarmsim train experiments/dagger_street_random.yaml --out runs/street_random
+#   swarmsim train experiments/dagger_street_random.yaml --out runs/street_either        # 47 min on 2 cores
+#   swarmsim train experiments/dagger_street_random.yaml --refit runs/street_either --out runs/street_either_refit \
+#       --param takeover_weight=10 --param epochs=30                                     # 28 min
+# policies/models/street_random.weights is the refit's student.weights (as street.weights is a refit
+# of its run), chosen over rounds 5-7 of the run on validation layouts (family 3, seeds 500-519).
 # then: swarmsim sweep experiments/studies/generalisation_street.yaml --out runs/generalisation_street
 #       (and generalisation_swarm.yaml)
-# policies/models/street_random.weights is this run's student.weights (round 7), chosen over rounds
-# 5 and 6 on validation layouts (family 3, seeds 500-519): 1h07 on 2 cores at f8634b3, beside a sweep.
-# The training distribution, stated in scenes/street_random.yaml: right turns only, main street
+# The training distribution, stated in scenes/street_random.yaml: right and left turns, main street
 # 14-20 m wide (the paper's 16 m inside), cross street 14-18 m wide meeting it at y = 38-50 m,
-# blocks 12-26 m high, layout family random_street.seed 1. The generalisation table evaluates the
-# left turn and 11 m / 26 m streets in family 2 on seeds 20-39 (collection seeds are 1000+).
+# blocks 12-26 m high, layout family random_street.seed 1. The generalisation table evaluates
+# family 2 and 11 m / 26 m streets on seeds 20-39 (collection seeds are 1000+).
 # Twice the street student's rounds: each episode is one layout.
 experiment: street.yaml
 # Frames as in the experiment (gray 720x360 panorama; depth 224x224, pooled to 32x32).

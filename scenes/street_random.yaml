@@ -2,14 +2,15 @@
 # starts, three migration points, a main street north and a cross street) over layouts drawn
 # from (random_street.seed, episode seed) by the counter RNG, a new one every episode. This is
 # the training distribution of experiments/dagger_street_random.yaml:
-# - turn right only, so the left turn stays unseen for the generalisation table;
+# - turn right or left, each with probability 1/2 (a student trained on right turns alone flew no
+#   left turn: experiments/results/generalisation.md);
 # - main street 14-20 m wide (the paper's 16 m inside; starts reach |x| = 2.5 m);
 # - cross street 14-18 m wide, its near kerb at y = 38-50 m (the paper's 44 m inside);
 # - block heights 12-26 m, each block its own (the paper's are 15-24 m).
 # The migration points follow the layout: 14 m short of the junction, a quarter of the width
 # into the turn at the cross street's centre line, then 32 m past the main street's far kerb.
-# Held-out layouts (experiments/studies/generalisation_street.yaml): the left turn, and streets 11 m
-# and 26 m wide, with random_street.seed 2 (seed 1 trains).
+# Held-out layouts (experiments/studies/generalisation_street.yaml): right and left turns of
+# random_street.seed 2 (seed 1 trains, seed 3 validates), and streets 11 m and 26 m wide.
 name: street_random
 ground: true
 obstacle_metric: false
@@ -17,7 +18,7 @@ acceptance_radius: 3.0
 per_episode: true
 random_street:
   enabled: true
-  turn: right
+  turn: either
   width: [14.0, 20.0]
   cross_width: [14.0, 18.0]
   cross_at: [38.0, 50.0]
