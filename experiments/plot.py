@@ -279,7 +279,7 @@ def axis_value(value, key, path):
 def study_rows(roots, key, by=()):
     """(scene, policy, *by values, value) -> the episodes of every run folder with metrics.json under
     roots. A `by` key is a sweep axis of the cell (as its folder name spells it) or a config key."""
-    rows = {}
+    rows, policies = {}, {}
     for root in roots:
         for metrics in sorted(root.rglob("metrics.json")):
             config_path = metrics.parent / "config.yaml"
@@ -298,6 +298,11 @@ def study_rows(roots, key, by=()):
                 split.append(str(v))
             group = (config["scene"]["name"], policy_label(config["policy"]), *split,
                      axis_value(value, key, config_path))
+            # One point pools the cells of one policy; two students' episodes must not be averaged.
+            first = policies.setdefault(group, (config["policy"], config_path))
+            if first[0] != config["policy"]:
+                sys.exit(f"plot.py: {first[1]} ({first[0]}) and {config_path} ({config['policy']}) would be "
+                         f"one point of '{key}'; split them with --by policy")
             rows.setdefault(group, []).extend(json.loads(metrics.read_text())["episodes"])
     return rows
 

@@ -1,5 +1,6 @@
 """experiments/plot.py --against on hand-made cells: a vector axis (wind.mean) is drawn by its
-length, and a value that is neither a number nor a vector is refused with the file and key."""
+length, a value that is neither a number nor a vector is refused with the file and key, and two
+students are never pooled into one point."""
 import json
 import os
 import sys
@@ -12,10 +13,10 @@ sys.path.insert(0, os.path.join(SRC, "experiments"))
 import plot  # noqa: E402
 
 
-def make_cell(root, name, wind, successes):
+def make_cell(root, name, wind, successes, policy="expert"):
     cell = root / name
     cell.mkdir()
-    config = {"scene": {"name": "street"}, "policy": "expert", "wind": {"mean": wind}}
+    config = {"scene": {"name": "street"}, "policy": policy, "wind": {"mean": wind}}
     (cell / "config.yaml").write_text(yaml.safe_dump(config))
     episodes = [{"success": s, "d_min_uav": 1.0} for s in successes]
     (cell / "metrics.json").write_text(json.dumps({"episodes": episodes}))
@@ -34,3 +35,13 @@ def test_non_numeric_axis_names_file_and_key(tmp_path):
     with pytest.raises(SystemExit) as e:
         plot.study_rows([tmp_path], "wind.mean")
     assert "bad/config.yaml" in str(e.value) and "'wind.mean'" in str(e.value)
+
+
+def test_two_students_at_one_point_are_refused_unless_split(tmp_path):
+    make_cell(tmp_path, "policy-student-a", 2.0, [True], "student:a.weights")
+    make_cell(tmp_path, "policy-student-b", 2.0, [False], "student:b.weights")
+    with pytest.raises(SystemExit) as e:
+        plot.study_rows([tmp_path], "wind.mean")
+    assert "a.weights" in str(e.value) and "b.weights" in str(e.value) and "--by policy" in str(e.value)
+    rows = plot.study_rows([tmp_path], "wind.mean", by=["policy"])
+    assert sorted(rows) == [("street", "student", "student:a.weights", 2.0), ("street", "student", "student:b.weights", 2.0)]
