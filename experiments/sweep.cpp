@@ -98,7 +98,9 @@ std::vector<std::int64_t> parse_range(const std::string& text, const std::string
   if (b <= a) throw ConfigError(where + ": '" + text + "' is empty (needs a < b)");
   // Unsigned: b - a can exceed the int64 range, never the uint64 one.
   const std::uint64_t span = std::uint64_t(b) - std::uint64_t(a), count = (span - 1) / std::uint64_t(step) + 1;
-  if (count > 1000000) throw ConfigError(where + ": '" + text + "' has over a million values");
+  if (count > kMaxSweepCells)
+    throw ConfigError(where + ": '" + text + "' has " + std::to_string(count) + " values; a sweep holds at most " +
+                      std::to_string(kMaxSweepCells) + " cells");
   std::vector<std::int64_t> out;
   for (std::uint64_t k = 0; k < count; ++k) out.push_back(std::int64_t(std::uint64_t(a) + k * std::uint64_t(step)));
   return out;
@@ -218,9 +220,16 @@ Sweep load_sweep(const std::string& file, const std::vector<std::string>& overri
   if (s.base.empty() && !axis_nodes.count("base"))
     throw ConfigError(file + ": key 'base': missing (the experiment file the cells start from)");
 
-  // Cartesian product, last axis fastest.
+  // Cartesian product, last axis fastest; its size is checked axis by axis so it cannot overflow.
   std::size_t total = 1;
-  for (const auto& a : axes) total *= a.size();
+  std::string sizes;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    sizes += (a ? " x " : "") + std::to_string(axes[a].size());
+    if (total > kMaxSweepCells / axes[a].size())
+      throw ConfigError(file + ": the axes make more than " + std::to_string(kMaxSweepCells) + " cells (" + sizes +
+                        (a + 1 < axes.size() ? " x ..." : "") + "); split the study into several sweeps");
+    total *= axes[a].size();
+  }
   std::map<std::string, int> names;
   for (std::size_t i = 0; i < total; ++i) {
     SweepCell c;

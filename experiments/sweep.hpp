@@ -7,6 +7,7 @@
 // Each cell is one experiment run into DIR/<cell name>/.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -15,6 +16,10 @@
 #include "experiments/experiment.hpp"
 
 namespace swarmsim::experiments {
+
+// The most cells one sweep expands to; past it the file is refused before any cell is checked
+// (a million cells would take gigabytes and an hour to check). Split a bigger study into sweeps.
+inline constexpr std::size_t kMaxSweepCells = 10000;
 
 struct SweepCell {
   int index = 0;                                          // position in expansion order

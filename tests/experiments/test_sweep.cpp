@@ -52,6 +52,8 @@ TEST(Sweep, RangeIsHalfOpenWithOptionalStep) {
   EXPECT_EQ(parse_range("range(-2,0)", "k"), (std::vector<std::int64_t>{-2, -1}));
   for (const char* bad : {"range(5,2)", "range(3,3)", "range(a,b)", "range(0,3,0)", "range(0.5,3)", "range(0)"})
     EXPECT_THROW(parse_range(bad, "k"), ConfigError) << bad;
+  EXPECT_EQ(parse_range("range(0,10000)", "k").size(), kMaxSweepCells);
+  EXPECT_THROW(parse_range("range(0,10001)", "k"), ConfigError);
   // Found by tests/fuzz/fuzz_sweep (corpus/sweep/range_past_int64): std::stoll's out_of_range escaped.
   EXPECT_THROW(parse_range("range(2,88888888888888888888,2)", "k"), ConfigError);
   EXPECT_EQ(parse_range("range(-9000000000000000000,9000000000000000000,9000000000000000000)", "k"),
@@ -208,6 +210,10 @@ TEST(Sweep, BadFilesGiveClearErrors) {
   expect_error("base: tiny.yaml\ngrid:\n  seed: range(5,1)\n", {"bad.yaml:3", "grid.seed", "range(5,1)"});
   expect_error("base: tiny.yaml\nzip: {seed: range(0,3)}\n", {"zip[0].seed", "quote it"});
   expect_error("base: tiny.yaml\ngrid:\n  seed: 3\n", {"grid.seed", "expected a list"});
+  // Found by fuzz_sweep in CI: a million cells ran the checker out of memory before any error.
+  expect_error("base: tiny.yaml\ngrid:\n  seed: range(0,10001)\n", {"grid.seed", "10001 values", "at most 10000"});
+  expect_error("base: tiny.yaml\ngrid:\n  seed: range(0,200)\n  sim.t_max: range(1,100)\n  episodes: range(1,9)\n",
+               {"bad.yaml", "more than 10000 cells", "(200 x 99 x ...)", "split"});
   expect_error("base: tiny.yaml\ngrid:\n  seed: []\n", {"grid.seed", "no values"});
   expect_error("base: tiny.yaml\nzip:\n  - {seed: [1, 2, 3], policy: [goal, flocking]}\n",
                {"bad.yaml:3", "policy", "has 2 values", "'seed' has 3", "equally long"});

@@ -1,5 +1,7 @@
-// A sweep file (NUL-separated --set overrides after it): expansion, then every cell's experiment,
-// as `swarmsim sweep` checks them all before running any.
+// A sweep file (NUL-separated --set overrides after it): expansion, then the first cells' experiments,
+// as `swarmsim sweep` checks every cell before running any.
+#include <algorithm>
+
 #include "engine/config_io.hpp"
 #include "experiments/resources.hpp"
 #include "experiments/sweep.hpp"
@@ -12,8 +14,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const experiments::Sweep s =
         experiments::load_sweep(file, std::vector<std::string>(parts.begin() + 1, parts.end()));
+    // A cell costs ~20 ms in this build and a sweep may hold 10,000; cells past the first few only
+    // repeat the same checks on other values, so they are skipped to stay far under -timeout.
+    constexpr std::size_t kCellsChecked = 16;
     experiments::RunEstimate total;
-    for (const auto& cell : s.cells) total += experiments::estimate_run(experiments::load_cell(s, cell));
+    for (std::size_t c = 0; c < std::min(s.cells.size(), kCellsChecked); ++c)
+      total += experiments::estimate_run(experiments::load_cell(s, s.cells[c]));
     experiments::check_resources(total, /*confirmed=*/false);
   } catch (const engine::ConfigError&) {
   }
