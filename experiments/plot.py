@@ -18,7 +18,8 @@ nearest obstacle, log scale) and a table of their lower quantiles on stdout. d_m
 are each episode's minimum, the extreme of that distribution; the tails show how the rest compares.
 
 --against KEY (a dotted config key a sweep varies, e.g. fov.omega_deg; a vector such as wind.mean by its
-length) draws every Table 1 metric
+length, a scene range such as random_street.width: [14, 20] at its middle, labelled 14-20) draws every
+Table 1 metric
 against that key, one line per scene and policy, from each run folder's metrics.json and
 config.yaml: <key>_study.png, and prints the same means as a markdown table. --by KEY splits the
 lines by another sweep axis too (as the cell's folder name spells it, e.g. base or failure.mode) or
@@ -267,13 +268,33 @@ def cell_axes(folder):
     return {key: part[len(key) + 1:] for (key, _), part in zip(cell["keys"], cell["name"].split("__"))}
 
 
+class Span(float):
+    """A range [lo, hi] of a scene distribution as an axis point: its middle, spelled lo-hi."""
+
+    def __new__(cls, lo, hi):
+        span = super().__new__(cls, (lo + hi) / 2)
+        span.text = f"{lo:g}-{hi:g}"
+        return span
+
+    def __format__(self, spec):
+        return self.text
+
+    # Equal only to the same range: a fixed 17 and the range 14-20 are two points, not one.
+    def __eq__(self, other):
+        return isinstance(other, Span) and self.text == other.text
+
+    def __hash__(self):
+        return hash(self.text)
+
+
 def axis_value(value, key, path):
-    """A study axis as one number: a scalar as it is, a vector (wind.mean) as its length."""
+    """A study axis as one number: a scalar as it is, a range [lo, hi] (two numbers; swarmsim's
+    vectors have three) at its middle, a vector (wind.mean) as its length."""
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
-    if isinstance(value, list) and value and all(isinstance(v, (int, float)) for v in value):
-        return float(np.linalg.norm(value))
-    sys.exit(f"plot.py: {path}: '{key}' is {value!r}, not a number or a vector of numbers")
+    if isinstance(value, list) and value and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+        return Span(*value) if len(value) == 2 else float(np.linalg.norm(value))
+    sys.exit(f"plot.py: {path}: '{key}' is {value!r}, not a number, a range or a vector of numbers")
 
 
 def study_rows(roots, key, by=()):
@@ -342,7 +363,7 @@ def plot_against(roots, key, out, by=()):
         ax.set_xlabel(key)
         ax.grid(alpha=0.3)
         if len(xs) <= 8:
-            ax.set_xticks(xs)
+            ax.set_xticks(xs, [f"{x:g}" for x in xs])
     # One legend for the figure: a panel may lack some lines (d_min_obs has none in the street).
     handles = {}
     for ax in axes:

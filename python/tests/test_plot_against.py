@@ -1,5 +1,5 @@
 """experiments/plot.py --against on hand-made cells: a vector axis (wind.mean) is drawn by its
-length, a value that is neither a number nor a vector is refused with the file and key, and two
+length, a range at its middle, a value that is neither a number nor a vector is refused with the file and key, and two
 students are never pooled into one point."""
 import json
 import os
@@ -28,6 +28,18 @@ def test_vector_axis_is_its_length(tmp_path):
     rows = plot.study_rows([tmp_path], "wind.mean")
     assert sorted(rows) == [("street", "expert", 0.0), ("street", "expert", 5.0)]
     assert [e["success"] for e in rows[("street", "expert", 5.0)]] == [True, False]
+
+
+def test_range_axis_is_its_middle_and_keeps_its_spelling(tmp_path):
+    make_cell(tmp_path, "narrow", 11, [True])
+    make_cell(tmp_path, "drawn", [14, 20], [True, False])
+    make_cell(tmp_path, "middle", 17, [False])
+    rows = plot.study_rows([tmp_path], "wind.mean")
+    points = sorted(group[-1] for group in rows)
+    assert [float(p) for p in points] == [11.0, 17.0, 17.0] and len(rows) == 3  # the range is not pooled with the fixed 17
+    drawn = [p for p in points if f"{p:g}" == "14-20"]
+    assert len(drawn) == 1 and float(drawn[0]) == 17.0
+    assert [e["success"] for e in rows[("street", "expert", drawn[0])]] == [True, False]
 
 
 def test_non_numeric_axis_names_file_and_key(tmp_path):
