@@ -125,9 +125,11 @@ struct ExpertConfig {
   // hovering or crossing drone left eq. (4) too, and with nothing but its safety rows left a
   // neighbour sliding sideways through a tree gap was flown into (ten-drone forest).
   double separation_away_speed = 0.0;  // m/s
-  // Separate only from drones bound for the same migration point (a drone past the last point
-  // counts as bound for it). By speed, a clump coming back slowly from the far point still pulled
-  // a drone short of it home (twenty-drone forest); by waypoint, it never does.
+  // Drones bound for another migration point (a drone past the last point counts as bound for
+  // it) only push apart in eq. (4), inside d_ref, and never pull. By speed (separation_same_way),
+  // a clump coming back slowly from the far point still pulled a drone short of it home (twenty-
+  // drone forest); dropping them from eq. (4) outright left drones that had just switched points
+  // side by side with nothing but their safety rows between them, and they collided.
   bool separation_same_leg = false;
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem

@@ -96,10 +96,10 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   auto separates = [&](int j) {
     if (engine::failed(d, j)) return false;  // a failed drone is only avoided, never flocked with
     if (cfg.separation_same_way && d.vel[j].dot(to_goal) <= away) return false;
-    if (cfg.separation_same_leg && leg(j) != leg(i)) return false;
     return separate_all || std::binary_search(known.begin(), known.end(), j);
   };
-  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j)});
+  for (int j : nb)
+    pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j), cfg.separation_same_leg && leg(j) != leg(i)});
   const engine::World& w = *d.world;
   if (!w.obstacles.empty() && cfg.max_obstacles > 0) {
     std::vector<engine::ObstacleRef> refs;

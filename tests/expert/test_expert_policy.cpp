@@ -153,7 +153,7 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
   EXPECT_GT(kept_only_by_lenient, 0);
 }
 
-TEST(ExpertPolicy, SeparationSameLegDropsOnlyDronesBoundForAnotherPoint) {
+TEST(ExpertPolicy, SeparationSameLegOnlyRepelsDronesBoundForAnotherPoint) {
   const engine::Model m = forest();
   engine::Data d = engine::make_data(m, 3);
   const int count = static_cast<int>(d.world->scene.waypoints.size());
@@ -172,8 +172,9 @@ TEST(ExpertPolicy, SeparationSameLegDropsOnlyDronesBoundForAnotherPoint) {
   for (std::size_t k = 0; k < same.neighbours.size(); ++k) {
     int j = 1;  // the neighbour's id, by position
     while ((d.pos[j] - same.neighbours[k].p).norm() > 0) ++j;
-    EXPECT_TRUE(all.neighbours[k].seen) << "drone " << j;
-    EXPECT_EQ(same.neighbours[k].seen, j != 2) << "drone " << j;
+    EXPECT_TRUE(all.neighbours[k].seen && same.neighbours[k].seen) << "drone " << j;
+    EXPECT_FALSE(all.neighbours[k].repel_only) << "drone " << j;
+    EXPECT_EQ(same.neighbours[k].repel_only, j == 2) << "drone " << j;
   }
 }
 
