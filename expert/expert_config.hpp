@@ -125,12 +125,6 @@ struct ExpertConfig {
   // hovering or crossing drone left eq. (4) too, and with nothing but its safety rows left a
   // neighbour sliding sideways through a tree gap was flown into (ten-drone forest).
   double separation_away_speed = 0.0;  // m/s
-  // Drones bound for another migration point (a drone past the last point counts as bound for
-  // it) only push apart in eq. (4), inside d_ref, and never pull. By speed (separation_same_way),
-  // a clump coming back slowly from the far point still pulled a drone short of it home (twenty-
-  // drone forest); dropping them from eq. (4) outright left drones that had just switched points
-  // side by side with nothing but their safety rows between them, and they collided.
-  bool separation_same_leg = false;
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
@@ -169,7 +163,6 @@ struct ExpertConfig {
     v("separation_neighbours", separation_neighbours);
     v("separation_same_way", separation_same_way);
     v("separation_away_speed", separation_away_speed, Range{0, 100});
-    v("separation_same_leg", separation_same_leg);
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});

@@ -91,15 +91,12 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   const bool separate_all = cfg.separation_neighbours == NeighbourSet::kRange;
   const Vec3 to_goal = pr.goal - pr.p0;
   const double away = -cfg.separation_away_speed * to_goal.norm();  // bound on v_j . to_goal
-  const int last = static_cast<int>(d.world->scene.waypoints.size()) - 1;  // this episode's points
-  auto leg = [&](int j) { return std::min(d.waypoint[j], last); };
   auto separates = [&](int j) {
     if (engine::failed(d, j)) return false;  // a failed drone is only avoided, never flocked with
     if (cfg.separation_same_way && d.vel[j].dot(to_goal) <= away) return false;
     return separate_all || std::binary_search(known.begin(), known.end(), j);
   };
-  for (int j : nb)
-    pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j), cfg.separation_same_leg && leg(j) != leg(i)});
+  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j)});
   const engine::World& w = *d.world;
   if (!w.obstacles.empty() && cfg.max_obstacles > 0) {
     std::vector<engine::ObstacleRef> refs;

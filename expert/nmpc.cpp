@@ -50,10 +50,8 @@ class NmpcTnlp : public Ipopt::TNLP {
     build_rows();
     const auto seen = std::count_if(pr.neighbours.begin(), pr.neighbours.end(),
                                     [](const NeighbourState& s) { return s.seen; });
-    for (const NeighbourState& s : pr.neighbours) {
+    for (const NeighbourState& s : pr.neighbours)
       w_sep_.push_back(s.seen ? cfg.w_sep / static_cast<double>(seen) : 0.0);
-      repel_only_.push_back(s.repel_only);
-    }
     n_ = 9 * P_ + static_cast<int>(rows_.size());
   }
 
@@ -124,7 +122,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       sum += cfg_.w_alt * (p.z() - pr_.goal.z()) * (p.z() - pr_.goal.z());
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
         const double a = (p - predicted(j, l)).squaredNorm() - cfg_.d_ref * cfg_.d_ref;
-        sum += w_sep(j, a) * a * a;
+        sum += w_sep_[j] * a * a;
       }
     }
     f = sum;
@@ -142,7 +140,7 @@ class NmpcTnlp : public Ipopt::TNLP {
       for (std::size_t j = 0; j < pr_.neighbours.size(); ++j) {
         const Vec3 d = p - predicted(j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
-        gp += 4.0 * w_sep(j, a) * a * d;
+        gp += 4.0 * w_sep_[j] * a * d;
       }
       for (int c = 0; c < 3; ++c) {
         grad[ip(l) + c] = gp[c];
@@ -230,7 +228,7 @@ class NmpcTnlp : public Ipopt::TNLP {
         const Vec3 d = p - predicted(j, l);
         const double a = d.squaredNorm() - cfg_.d_ref * cfg_.d_ref;
         H.topLeftCorner<3, 3>() +=
-            4.0 * w_sep(j, a) * (a * engine::Mat3::Identity() + 2.0 * d * d.transpose());
+            4.0 * w_sep_[j] * (a * engine::Mat3::Identity() + 2.0 * d * d.transpose());
       }
       H *= obj_factor;
     }
@@ -410,10 +408,6 @@ class NmpcTnlp : public Ipopt::TNLP {
   int n_ = 0;
   std::vector<SafetyRow> rows_;
   std::vector<double> w_sep_;      // (neighbours) 1/m^4, w_sep / |N_i| for those in N_i, else 0
-  std::vector<bool> repel_only_;   // (neighbours) eq. (4) only inside d_ref
-  // Neighbour j's eq. (4) weight at a = d^2 - d_ref^2: a repel-only term is a^2 for a < 0 and 0
-  // beyond, which is C1 at d_ref (value and gradient vanish there).
-  double w_sep(std::size_t j, double a) const { return repel_only_[j] && a >= 0 ? 0.0 : w_sep_[j]; }
   std::vector<Vec3> v_lo_, v_hi_;  // (P) m/s, bounds of v_1 .. v_P
   std::vector<double> z_lo_;       // (P) m, lower bound of p_1.z .. p_P.z
 };
@@ -592,7 +586,7 @@ void serialize(const Problem& p, std::vector<char>& out) {
   put_vec3(out, p.goal);
   put(out, static_cast<std::uint32_t>(p.neighbours.size()));
   for (const NeighbourState& n : p.neighbours)
-    put_vec3(out, n.p), put_vec3(out, n.v), put(out, static_cast<std::uint8_t>(n.seen | n.repel_only << 1));
+    put_vec3(out, n.p), put_vec3(out, n.v), put(out, static_cast<std::uint8_t>(n.seen));
   put(out, static_cast<std::uint32_t>(p.obstacles.size()));
   for (const ObstacleShape& o : p.obstacles)
     put(out, static_cast<std::int32_t>(o.kind)), put_vec3(out, o.a), put_vec3(out, o.b);
@@ -607,10 +601,9 @@ bool deserialize(const char* data, std::size_t size, Problem& p) {
   if (!c.get_count(n, 6 * sizeof(double) + 1)) return false;
   p.neighbours.resize(n);
   for (NeighbourState& s : p.neighbours) {
-    std::uint8_t flags = 0;
-    if (!c.get_vec3(s.p) || !c.get_vec3(s.v) || !c.get(flags) || flags > 3) return false;
-    s.seen = flags & 1;
-    s.repel_only = flags & 2;
+    std::uint8_t seen = 0;
+    if (!c.get_vec3(s.p) || !c.get_vec3(s.v) || !c.get(seen) || seen > 1) return false;
+    s.seen = seen != 0;
   }
   if (!c.get_count(n, 4 + 6 * sizeof(double))) return false;
   p.obstacles.resize(n);

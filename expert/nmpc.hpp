@@ -35,7 +35,6 @@ struct NeighbourState {
   Vec3 p;            // m, privileged current position
   Vec3 v;            // m/s, privileged current velocity (predicted constant)
   bool seen = true;  // enters the separation cost of eq. (4); every neighbour gets eq. (8) rows
-  bool repel_only = false;  // in eq. (4) only closer than d_ref: it pushes apart, never pulls
 };
 
 struct ObstacleShape {

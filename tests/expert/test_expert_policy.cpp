@@ -153,31 +153,6 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
   EXPECT_GT(kept_only_by_lenient, 0);
 }
 
-TEST(ExpertPolicy, SeparationSameLegOnlyRepelsDronesBoundForAnotherPoint) {
-  const engine::Model m = forest();
-  engine::Data d = engine::make_data(m, 3);
-  const int count = static_cast<int>(d.world->scene.waypoints.size());
-  ASSERT_EQ(d.n, 5);
-  ASSERT_GE(count, 2);
-  // Drone 0 on the last leg; 1 done (still bound for the last point), 2 a leg behind, 3 and 4 with 0.
-  const int legs[] = {count - 1, count, count - 2, count - 1, count - 1};
-  for (int j = 0; j < d.n; ++j) d.waypoint[j] = legs[j];
-  engine::observe(m, d);
-  ExpertConfig by_leg;
-  by_leg.separation_same_leg = true;
-  const Problem all = make_problem(ExpertConfig{}, m, d, 0, WarmStart{});
-  const Problem same = make_problem(by_leg, m, d, 0, WarmStart{});
-  ASSERT_EQ(all.neighbours.size(), 4u);
-  ASSERT_EQ(same.neighbours.size(), 4u);
-  for (std::size_t k = 0; k < same.neighbours.size(); ++k) {
-    int j = 1;  // the neighbour's id, by position
-    while ((d.pos[j] - same.neighbours[k].p).norm() > 0) ++j;
-    EXPECT_TRUE(all.neighbours[k].seen && same.neighbours[k].seen) << "drone " << j;
-    EXPECT_FALSE(all.neighbours[k].repel_only) << "drone " << j;
-    EXPECT_EQ(same.neighbours[k].repel_only, j == 2) << "drone " << j;
-  }
-}
-
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
   const engine::Model m = forest();
   ExpertConfig cfg;

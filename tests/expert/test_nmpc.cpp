@@ -48,19 +48,16 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 
-// Over the paper's cost, with the altitude term (expert.w_alt) and with repel-only neighbours
-// (expert.separation_same_leg; both start inside d_ref and one leaves it along the plan).
-enum class Cost { kPaper, kAltitude, kRepelOnly };
-class NmpcDerivatives : public ::testing::TestWithParam<Cost> {};
+// Over the paper's cost and with the altitude term (expert.w_alt).
+class NmpcDerivatives : public ::testing::TestWithParam<bool> {};
 
 TEST_P(NmpcDerivatives, DerivativeCheckerFindsNoErrors) {
   ExpertConfig cfg;
-  cfg.w_alt = GetParam() == Cost::kAltitude ? 0.3 : 0.0;
+  cfg.w_alt = GetParam() ? 0.3 : 0.0;
   cfg.prune_margin = 100;  // keep every safety row so that all of them are checked
   cfg.agent_penalty = cfg.obstacle_penalty = 10;  // slack terms are linear; a 1e5 cost swamps f's finite differences
-  const char* names[] = {"paper", "altitude", "repel_only"};
-  const std::string log =
-      std::string(SWARMSIM_BINARY_DIR) + "/nmpc_derivative_test_" + names[int(GetParam())] + ".log";
+  const std::string log = std::string(SWARMSIM_BINARY_DIR) + "/nmpc_derivative_test_" +
+                          (GetParam() ? "altitude" : "paper") + ".log";
   std::remove(log.c_str());
   NmpcSolver solver(cfg, {{"derivative_test", "second-order"},
                           {"derivative_test_tol", "1e-5"},
@@ -68,9 +65,7 @@ TEST_P(NmpcDerivatives, DerivativeCheckerFindsNoErrors) {
                           {"output_file", log},
                           {"file_print_level", "5"},
                           {"max_iter", "1"}});
-  Problem p = crowded_problem(cfg);
-  for (NeighbourState& n : p.neighbours) n.repel_only = GetParam() == Cost::kRepelOnly;
-  solver.solve(p);
+  solver.solve(crowded_problem(cfg));
   const std::string out = slurp(log);
   ASSERT_NE(out.find("Starting derivative checker for second derivatives"), std::string::npos)
       << out.substr(0, 2000);
@@ -79,7 +74,7 @@ TEST_P(NmpcDerivatives, DerivativeCheckerFindsNoErrors) {
   EXPECT_EQ(out.find("Derivative checker detected"), std::string::npos);
 }
 
-INSTANTIATE_TEST_SUITE_P(Nmpc, NmpcDerivatives, ::testing::Values(Cost::kPaper, Cost::kAltitude, Cost::kRepelOnly));
+INSTANTIATE_TEST_SUITE_P(Nmpc, NmpcDerivatives, ::testing::Bool());
 
 // Closed loop on the prediction model itself: execute u_0, shift, re-solve; returns the state
 // after `ticks` control periods.
@@ -172,7 +167,7 @@ INSTANTIATE_TEST_SUITE_P(Nmpc, NmpcSafetyStride, ::testing::Values(1, 2, 3));
 
 // Eq. (4) averages over N_i(t) only; a neighbour outside it (privileged, beside or behind)
 // still gets the eq. (8) rows.
-TEST(Nmpc, UnseenAndRepelOnlyNeighboursDoNotAttract) {
+TEST(Nmpc, UnseenNeighboursAreAvoidedButDoNotAttract) {
   ExpertConfig cfg;
   cfg.safety_stride = 1;  // rows at every step, where the closest approach below is checked
   NmpcSolver solver(cfg);
@@ -189,20 +184,6 @@ TEST(Nmpc, UnseenAndRepelOnlyNeighboursDoNotAttract) {
   ASSERT_TRUE(ignored.ok());
   for (int l = 1; l <= cfg.horizon; ++l)
     EXPECT_NEAR((ignored.p(l) - free.p(l)).norm(), 0.0, 1e-3) << "step " << l;
-
-  beside.neighbours[0] = {{0.0, 3.5, 5.0}, {2.0, 0.0, 0.0}, true, true};  // repel-only, beyond d_ref: no pull
-  const Solution unpulled = solver.solve(beside);
-  ASSERT_TRUE(unpulled.ok());
-  for (int l = 1; l <= cfg.horizon; ++l)
-    EXPECT_NEAR((unpulled.p(l) - free.p(l)).norm(), 0.0, 1e-3) << "step " << l;
-  beside.neighbours[0].p.y() = 1.8;  // repel-only, inside d_ref: pushed away
-  const Solution pushed = solver.solve(beside);
-  beside.neighbours[0].repel_only = false;
-  const Solution full = solver.solve(beside);
-  ASSERT_TRUE(pushed.ok() && full.ok());
-  EXPECT_LT(pushed.p(cfg.horizon).y(), -0.1);
-  for (int l = 1; l <= cfg.horizon; ++l)  // the plan stays inside d_ref, where the two terms agree
-    EXPECT_NEAR((pushed.p(l) - full.p(l)).norm(), 0.0, 1e-6) << "step " << l;
 
   Problem head_on = alone;
   head_on.neighbours = {{{5.0, 0.05, 5.0}, {-2.0, 0.0, 0.0}, false}};
@@ -276,7 +257,6 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   ExpertConfig cfg;
   Problem p = crowded_problem(cfg);
   p.neighbours[1].seen = false;
-  p.neighbours[1].repel_only = true;
   p.warm_duals = {{0.5, 0.25}, {1.5}, {-2.0, 3.0, 4.0}};
   std::vector<char> buf;
   serialize(p, buf);
@@ -287,8 +267,6 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   EXPECT_EQ(q.neighbours[1].v, p.neighbours[1].v);
   EXPECT_TRUE(q.neighbours[0].seen);
   EXPECT_FALSE(q.neighbours[1].seen);
-  EXPECT_FALSE(q.neighbours[0].repel_only);
-  EXPECT_TRUE(q.neighbours[1].repel_only);
   EXPECT_EQ(q.obstacles[1].kind, ObstacleShape::kBox);
   EXPECT_EQ(q.obstacles[1].b, p.obstacles[1].b);
   EXPECT_EQ(q.warm_u, p.warm_u);
