@@ -1,6 +1,6 @@
 """experiments/plot.py --against on hand-made cells: a vector axis (wind.mean) is drawn by its
-length, a range at its middle, a value that is neither a number nor a vector is refused with the file and key, and two
-students are never pooled into one point."""
+length and a range at its middle, a value that is neither is refused with the file and key, and
+two students are never pooled into one point."""
 import json
 import os
 import sys
