@@ -37,9 +37,17 @@ template <class T>
 void leaky_relu(Mat<T>& x, T slope) {
   x = x.array().max(x.array() * slope);  // slope < 1
 }
+// The backward passes are plain loops: Eigen's select() with dy on both sides compiled to a branch
+// per element (a tenth of a training epoch), these to vector masks. dy * 1 is dy bit for bit.
 template <class T>
 void leaky_relu_backward(const Mat<T>& y, T slope, Mat<T>& dy) {
-  dy = (y.array() > T(0)).select(dy.array(), dy.array() * slope);
+  eigen_assert(y.size() == dy.size());
+  const T* __restrict py = y.data();
+  T* __restrict pd = dy.data();
+  for (Eigen::Index i = 0, n = dy.size(); i < n; ++i) {
+    const T factor = py[i] > T(0) ? T(1) : slope;  // a select, then one multiply: vectorises
+    pd[i] *= factor;
+  }
 }
 template <class T>
 void relu(Mat<T>& x) {
@@ -47,7 +55,10 @@ void relu(Mat<T>& x) {
 }
 template <class T>
 void relu_backward(const Mat<T>& y, Mat<T>& dy) {
-  dy = (y.array() > T(0)).select(dy.array(), T(0));
+  eigen_assert(y.size() == dy.size());
+  const T* __restrict py = y.data();
+  T* __restrict pd = dy.data();
+  for (Eigen::Index i = 0, n = dy.size(); i < n; ++i) pd[i] = py[i] > T(0) ? pd[i] : T(0);
 }
 template <class T>
 void tanh_forward(Mat<T>& x) {
