@@ -50,7 +50,7 @@ void BM_StudentStep(benchmark::State& state) {
   const policies::Sequence obs = synthetic(cfg, batch, 7);
   const policies::InputStats stats;
   policies::nn::Inputs<float> in;
-  policies::reset_inputs(in, batch, batch * kBoxes, engine::kBoxSize, pixels);
+  policies::reset_inputs(in, batch, batch * kBoxes, engine::kBoxSize, pixels, engine::kImuSize);
   for (int c = 0; c < batch; ++c)
     policies::fill_column(in, stats, policies::BoxFeatures{}, c, obs.tick(c));
   std::vector<std::vector<float>> history(batch, std::vector<float>(net.history_size(), 0.0f));

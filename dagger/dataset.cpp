@@ -254,7 +254,7 @@ void write_iteration(const std::string& dir, const IterationData& data) {
         write_dataset(io, obs.get(), "detections", {T, hsize_t(s.max_boxes), 4}, s.detections, false);
         write_dataset(io, obs.get(), "detection_count", {T}, s.detection_count, false);
         write_dataset(io, obs.get(), "depth", {T, H, W}, s.depth, true);
-        write_dataset(io, obs.get(), "imu", {T, hsize_t(engine::kImuSize)}, s.imu, false);
+        write_dataset(io, obs.get(), "imu", {T, hsize_t(s.imu_size)}, s.imu, false);
         write_dataset(io, g.get(), "actions", {T, 3}, s.actions, false);
         write_dataset(io, g.get(), "executed_expert", {T}, d.executed_expert, false);
         write_attr<int>(io, g.get(), "num_samples", s.ticks);
@@ -341,15 +341,24 @@ IterationData read_iteration(const std::string& path) {
     if (H5Sget_simple_extent_ndims(depth_space.get()) != 3 ||
         H5Sget_simple_extent_dims(depth_space.get(), depth_dims, nullptr) < 0)
       io.fail(name + "/obs/depth is not (T, H, W)");
+    Handle imu(io.check(H5Dopen2(g.get(), "obs/imu", H5P_DEFAULT), "missing " + name + "/obs/imu"), H5Dclose);
+    Handle imu_space(io.check(H5Dget_space(imu.get()), "H5Dget_space"), H5Sclose);
+    hsize_t imu_dims[2] = {0, 0};
+    // The IMU vector, and the altitude after it when the run's student reads it (student.altitude_input).
+    if (H5Sget_simple_extent_ndims(imu_space.get()) != 2 || H5Sget_simple_extent_dims(imu_space.get(), imu_dims, nullptr) < 0 ||
+        (imu_dims[1] != hsize_t(engine::kImuSize) && imu_dims[1] != hsize_t(engine::kImuSize + 1)))
+      io.fail(name + "/obs/imu is not (T, " + std::to_string(engine::kImuSize) + ") or (T, " +
+              std::to_string(engine::kImuSize + 1) + ")");
     data.depth_height = int(depth_dims[1]);
     data.depth_width = int(depth_dims[2]);
     const hsize_t t = hsize_t(T);
     d.seq.ticks = T;
     d.seq.max_boxes = int(det_dims[1]);
+    d.seq.imu_size = int(imu_dims[1]);
     read_dataset(io, root.get(), name + "/obs/detections", {t, det_dims[1], 4}, d.seq.detections);
     read_dataset(io, root.get(), name + "/obs/detection_count", {t}, d.seq.detection_count);
     read_dataset(io, root.get(), name + "/obs/depth", {t, depth_dims[1], depth_dims[2]}, d.seq.depth);
-    read_dataset(io, root.get(), name + "/obs/imu", {t, hsize_t(engine::kImuSize)}, d.seq.imu);
+    read_dataset(io, root.get(), name + "/obs/imu", {t, imu_dims[1]}, d.seq.imu);
     read_dataset(io, root.get(), name + "/actions", {t, 3}, d.seq.actions);
     read_dataset(io, root.get(), name + "/executed_expert", {t}, d.executed_expert);
     data.demos.push_back(std::move(d));

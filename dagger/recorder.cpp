@@ -47,6 +47,7 @@ Recorded record_demonstrations(const engine::Model& m, const policies::StudentCo
         demo.agent = i;
         demo.seed = req.seeds[first + k];
         demo.seq.max_boxes = m.cfg.sensors.max_detections;
+        demo.seq.imu_size = policies::imu_inputs(student_cfg);
       }
     labeller.begin(m, batch.all());
     if (student) student->begin(m, batch.all());

@@ -24,6 +24,8 @@ std::span<const int> known_neighbours(const Model& m, const Data& d, int i);
 Vec3 reference_direction(const Model& m, const Data& d, int i);
 // Fills d.imu for agent i: v, a, R (row-major), reference direction.
 void imu_sample(const Model& m, Data& d, int i);
+// What a barometer on agent i reads: its height above the ground plane z = 0 (m).
+inline float altitude(const Data& d, int i) { return static_cast<float>(d.pos[i].z()); }
 
 // The migration point agent i flies to (the last one once every point is passed).
 const Triple& current_waypoint(const Model& m, const Data& d, int i);

@@ -5,17 +5,23 @@
 #include <string>
 
 #include "engine/config_io.hpp"
+#include "engine/perception.hpp"
 #include "engine/render.hpp"
 
 namespace swarmsim::policies {
 
 ObservationEncoder::ObservationEncoder(const StudentConfig& cfg)
-    : cfg_(cfg), pooled_(std::size_t(cfg.depth_height) * cfg.depth_width) {}
+    : cfg_(cfg), pooled_(std::size_t(cfg.depth_height) * cfg.depth_width),
+      imu_(cfg.altitude_input ? std::size_t(imu_inputs(cfg)) : 0) {}
 
 InputTick ObservationEncoder::operator()(const engine::Model& m, const engine::Data& d, int i) {
   const auto& cam = m.cfg.sensors.depth;
   pool_depth(engine::depth_of(m, d, i).data(), cam.height, cam.width, cfg_, pooled_.data());
-  return {engine::detections_of(m, d, i), pooled_, engine::imu_of(d, i)};
+  const std::span<const float> imu = engine::imu_of(d, i);
+  if (!cfg_.altitude_input) return {engine::detections_of(m, d, i), pooled_, imu};
+  std::copy(imu.begin(), imu.end(), imu_.begin());
+  imu_[engine::kImuSize] = engine::altitude(d, i);
+  return {engine::detections_of(m, d, i), pooled_, imu_};
 }
 
 BoxFeatures::BoxFeatures(const StudentConfig& cfg, const engine::CameraConfig* gray)
@@ -66,12 +72,12 @@ void pool_depth(const float* raw, int height, int width, const StudentConfig& cf
 }
 
 template <class T>
-void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int box_features, int depth_pixels) {
+void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int box_features, int depth_pixels, int imu_size) {
   in.columns = columns;
   in.boxes.resize(box_features, boxes);
   in.box_offsets.assign(std::size_t(columns) + 1, 0);
   in.depth.resize(1, Eigen::Index(columns) * depth_pixels);
-  in.imu.resize(engine::kImuSize, columns);
+  in.imu.resize(imu_size, columns);
 }
 
 template <class T>
@@ -87,12 +93,13 @@ void fill_column(nn::Inputs<T>& in, const InputStats& st, const BoxFeatures& fea
   const std::size_t pixels = tick.depth.size();
   T* d = in.depth.data() + column * pixels;
   for (std::size_t k = 0; k < pixels; ++k) d[k] = T((tick.depth[k] - st.depth_mean) / st.depth_std);
-  for (int k = 0; k < engine::kImuSize; ++k)
-    in.imu(k, column) = T((tick.imu[k] - st.imu_mean[k]) / st.imu_std[k]);
+  eigen_assert(tick.imu.size() == st.imu_mean.size());
+  for (std::size_t k = 0; k < st.imu_mean.size(); ++k)
+    in.imu(Eigen::Index(k), column) = T((tick.imu[k] - st.imu_mean[k]) / st.imu_std[k]);
 }
 
-template void reset_inputs<float>(nn::Inputs<float>&, int, int, int, int);
-template void reset_inputs<double>(nn::Inputs<double>&, int, int, int, int);
+template void reset_inputs<float>(nn::Inputs<float>&, int, int, int, int, int);
+template void reset_inputs<double>(nn::Inputs<double>&, int, int, int, int, int);
 template void fill_column<float>(nn::Inputs<float>&, const InputStats&, const BoxFeatures&, int,
                                  const InputTick&);
 template void fill_column<double>(nn::Inputs<double>&, const InputStats&, const BoxFeatures&, int,

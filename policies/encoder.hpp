@@ -15,11 +15,13 @@
 
 namespace swarmsim::policies {
 
+using nn::imu_inputs;
+
 // One agent-step as the student reads it, before normalisation.
 struct InputTick {
   std::span<const float> boxes;  // (count * engine::kBoxSize) the detector's valid boxes
   std::span<const float> depth;  // (depth_height * depth_width) m, pooled (see pool_depth)
-  std::span<const float> imu;    // (engine::kImuSize) see engine::kImuSize
+  std::span<const float> imu;    // (imu_inputs) see imu_inputs
   int count() const { return static_cast<int>(boxes.size()) / engine::kBoxSize; }
 };
 
@@ -33,6 +35,7 @@ class ObservationEncoder {
  private:
   StudentConfig cfg_;
   std::vector<float> pooled_;  // (depth_height * depth_width) m
+  std::vector<float> imu_;     // (imu_inputs) the IMU vector and the altitude; empty without altitude_input
 };
 
 // What the detection branch reads of a box (StudentConfig::det_features). "box": the detector's
@@ -55,13 +58,12 @@ class BoxFeatures {
 
 // Per-feature affine normalisation x -> (x - mean) / std, fitted on training data.
 struct InputStats {
-  explicit InputStats(int box_features = engine::kBoxSize)
-      : box_mean(std::size_t(box_features), 0.0f), box_std(std::size_t(box_features), 1.0f) {
-    imu_std.fill(1);
-  }
+  explicit InputStats(int box_features = engine::kBoxSize, int imu_size = engine::kImuSize)
+      : box_mean(std::size_t(box_features), 0.0f), box_std(std::size_t(box_features), 1.0f),
+        imu_mean(std::size_t(imu_size), 0.0f), imu_std(std::size_t(imu_size), 1.0f) {}
   std::vector<float> box_mean, box_std;  // (box features)
   float depth_mean = 0, depth_std = 1;
-  std::array<float, engine::kImuSize> imu_mean{}, imu_std{};
+  std::vector<float> imu_mean, imu_std;  // (imu_inputs)
   bool operator==(const InputStats&) const = default;
 };
 
@@ -72,7 +74,7 @@ void pool_depth(const float* raw, int height, int width, const StudentConfig& cf
 
 // Sizes `in` for `columns` columns with `boxes` valid boxes in total; then fill columns in order.
 template <class T>
-void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int box_features, int depth_pixels);
+void reset_inputs(nn::Inputs<T>& in, int columns, int boxes, int box_features, int depth_pixels, int imu_size);
 // Column `column` of `in`: the tick's features, normalised by `st`.
 template <class T>
 void fill_column(nn::Inputs<T>& in, const InputStats& st, const BoxFeatures& features, int column,

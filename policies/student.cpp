@@ -43,7 +43,7 @@ void StudentPolicy::act(const engine::Model& m, std::span<engine::Data* const> l
     columns += d->n;
     for (int i = 0; i < d->n; ++i) boxes += d->detection_count[i];
   }
-  reset_inputs(in_, columns, boxes, features_.size(), pixels);
+  reset_inputs(in_, columns, boxes, features_.size(), pixels, imu_inputs(w_.config));
   rings_.resize(columns);
   col_ticks_.resize(columns);
   int c = 0;

@@ -91,6 +91,9 @@ struct StudentConfig {
   int depth_fc = 128;               // depth branch output features
   std::vector<int> imu_layers{128, 64, 64, 64, 32};
   int imu_fc = 128;                 // IMU branch output features
+  // The IMU branch also reads the altitude (m above the ground plane, what a barometer gives):
+  // without it the student cannot hold the height its teacher flies at (results/generalisation.md).
+  bool altitude_input = false;
   int tcn_channels = 128;           // width of every TemporalBlock
   int tcn_kernel = 2;               // taps of the causal convolutions
   // Receptive field 1 + (tcn_kernel - 1) * sum(dilations) = 10 ticks = the paper's 1 s window.
@@ -115,6 +118,7 @@ struct StudentConfig {
     v("depth_fc", depth_fc, Range{1, 4096});
     v("imu_layers", imu_layers, Range{1, 4096});
     v("imu_fc", imu_fc, Range{1, 4096});
+    v("altitude_input", altitude_input);
     v("tcn_channels", tcn_channels, Range{1, 4096});
     v("tcn_kernel", tcn_kernel, Range{1, 16});
     v("tcn_dilations", tcn_dilations, Range{1, 64});

@@ -16,10 +16,10 @@ using binary::put_floats;
 const std::string kWhat = "student weight file";
 
 // Box mean and std, depth mean and std, IMU mean and std.
-std::size_t stats_floats(const StudentConfig& c) { return 2 * std::size_t(nn::box_features(c)) + 2 + 2 * engine::kImuSize; }
+std::size_t stats_floats(const StudentConfig& c) { return 2 * std::size_t(nn::box_features(c)) + 2 + 2 * std::size_t(nn::imu_inputs(c)); }
 
 InputStats unpack_stats(const StudentConfig& c, const float* f) {
-  InputStats s(nn::box_features(c));
+  InputStats s(nn::box_features(c), nn::imu_inputs(c));
   std::size_t k = 0;
   for (float& v : s.box_mean) v = f[k++];
   for (float& v : s.box_std) v = f[k++];

@@ -3,8 +3,9 @@
 // XXH3-64 checksum. Layout (version 2):
 //   "SWSTUDNT" | u32 version | u64 n, n bytes of StudentConfig YAML |
 //   u64 n, n bytes of Frames YAML (n = 0: not recorded) | f64 output_scale |
-//   f32 x (2F + 38) InputStats (box mean F, box std F, depth mean, depth std, imu mean 18,
-//   imu std 18; F = nn::box_features(config), 4 unless det_features is bearing) |
+//   f32 x (2F + 2 + 2I) InputStats (box mean F, box std F, depth mean, depth std, imu mean I,
+//   imu std I; F = nn::box_features(config), 4 unless det_features is bearing; I =
+//   nn::imu_inputs(config), 18, or 19 with the altitude) |
 //   u64 n, n x f32 parameters (order of nn::Network's allocation) | u64 XXH3-64 of all before.
 // Version 1 files (no Frames block) still load, with the frames not recorded.
 #pragma once

@@ -95,8 +95,8 @@ Network::Network(const StudentConfig& cfg, double output_scale) : cfg_(cfg), out
   }
   depth_fc_ = Linear(ch * s.width, cfg.depth_fc, a);
 
-  imu_ = make_mlp(engine::kImuSize, cfg.imu_layers, a);
-  imu_fc_ = Linear(imu_.empty() ? engine::kImuSize : imu_.back().out, cfg.imu_fc, a);
+  imu_ = make_mlp(imu_inputs(cfg), cfg.imu_layers, a);
+  imu_fc_ = Linear(imu_.empty() ? imu_inputs(cfg) : imu_.back().out, cfg.imu_fc, a);
   for (auto* l : {&det_, &imu_})
     for (const Linear& x : *l) linear_init(x, he);
   for (const Linear* l : {&det_fc_, &depth_fc_, &imu_fc_}) linear_init(*l, he);

@@ -19,6 +19,10 @@
 
 namespace swarmsim::policies::nn {
 
+// Entries of the vector the IMU branch reads: the engine's IMU + reference vector (kImuSize), then
+// the altitude (m) when StudentConfig::altitude_input is on.
+inline int imu_inputs(const StudentConfig& cfg) { return engine::kImuSize + (cfg.altitude_input ? 1 : 0); }
+
 inline constexpr int kBearingFeatures = 5;  // direction (3) and extent (2) of a box
 // Features per box the detection branch reads (student.det_features).
 inline int box_features(const StudentConfig& cfg) {
@@ -34,7 +38,7 @@ struct Inputs {
   Mat<T> boxes;                  // (box features x total boxes) valid boxes of every column, in column order
   std::vector<int> box_offsets;  // (columns + 1) boxes of column c: [box_offsets[c], [c+1])
   Mat<T> depth;                  // (1 x columns * h * w) pooled depth frames, row-major each
-  Mat<T> imu;                    // (kImuSize x columns)
+  Mat<T> imu;                    // (imu_inputs x columns)
 };
 
 // Training batch: `sequences` chunks of `ticks` ticks; dropout keyed per (sequence id, tick).

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
+
+#include "engine/config_io.hpp"
 
 
 namespace swarmsim::policies {
@@ -13,7 +16,10 @@ void Sequence::push_back(const InputTick& tick, const engine::Vec3& action) {
   detections.resize(detections.size() + std::size_t(max_boxes - count) * engine::kBoxSize, 0.0f);
   detection_count.push_back(count);
   depth.insert(depth.end(), tick.depth.begin(), tick.depth.end());
-  imu.insert(imu.end(), tick.imu.begin(), tick.imu.begin() + engine::kImuSize);
+  if (int(tick.imu.size()) != imu_size)
+    throw std::invalid_argument("Sequence::push_back: an IMU vector of " + std::to_string(tick.imu.size()) +
+                                " entries where the sequence holds " + std::to_string(imu_size));
+  imu.insert(imu.end(), tick.imu.begin(), tick.imu.end());
   for (int k = 0; k < 3; ++k) actions.push_back(float(action[k]));
   ++ticks;
 }
@@ -23,7 +29,7 @@ InputTick Sequence::tick(int t) const {
   return {std::span(detections).subspan(std::size_t(t) * max_boxes * engine::kBoxSize,
                                         std::size_t(detection_count[t]) * engine::kBoxSize),
           std::span(depth).subspan(std::size_t(t) * pixels, pixels),
-          std::span(imu).subspan(std::size_t(t) * engine::kImuSize, engine::kImuSize)};
+          std::span(imu).subspan(std::size_t(t) * imu_size, std::size_t(imu_size))};
 }
 
 namespace {
@@ -44,7 +50,7 @@ struct Moments {
 }  // namespace
 
 void mirror_observation(const float* boxes, int count, const float* depth, int height, int width,
-                        const float* imu, float* boxes_out, float* depth_out, float* imu_out) {
+                        const float* imu, int imu_size, float* boxes_out, float* depth_out, float* imu_out) {
   for (int b = 0; b < count; ++b) {
     const float* in = boxes + b * engine::kBoxSize;
     float* out = boxes_out + b * engine::kBoxSize;
@@ -59,28 +65,32 @@ void mirror_observation(const float* boxes, int count, const float* depth, int h
   static constexpr float kSign[engine::kImuSize] = {1, -1, 1,  1, -1, 1,  1, -1, 1, -1, 1, -1, 1, -1, 1,
                                                     1, -1, 1};
   for (int k = 0; k < engine::kImuSize; ++k) imu_out[k] = kSign[k] * imu[k];
+  std::copy(imu + engine::kImuSize, imu + imu_size, imu_out + engine::kImuSize);  // the altitude
 }
 
 InputStats fit_stats(std::span<const Sequence> data, const BoxFeatures& features) {
   const int F = features.size();
-  std::vector<Moments> box(static_cast<std::size_t>(F));
-  std::array<Moments, engine::kImuSize> imu;
+  const int I = data.empty() ? engine::kImuSize : data.front().imu_size;
+  std::vector<Moments> box(static_cast<std::size_t>(F)), imu(static_cast<std::size_t>(I));
   Moments depth;
   std::vector<float> f(static_cast<std::size_t>(F));
-  for (const Sequence& s : data)
+  for (const Sequence& s : data) {
+    if (s.imu_size != I)
+      throw engine::ConfigError("student training: sequences with " + std::to_string(I) + " and with " +
+                                std::to_string(s.imu_size) + " IMU entries a tick (student.altitude_input) mixed");
     for (int t = 0; t < s.ticks; ++t) {
       for (int b = 0; b < s.detection_count[t]; ++b) {
         features.encode(&s.detections[(std::size_t(t) * s.max_boxes + b) * engine::kBoxSize], f.data());
         for (int k = 0; k < F; ++k) box[k].add(f[k]);
       }
-      for (int k = 0; k < engine::kImuSize; ++k)
-        imu[k].add(s.imu[std::size_t(t) * engine::kImuSize + k]);
+      for (int k = 0; k < I; ++k) imu[k].add(s.imu[std::size_t(t) * I + k]);
     }
+  }
   for (const Sequence& s : data)
     for (float v : s.depth) depth.add(v);
-  InputStats st(F);
+  InputStats st(F, I);
   for (int k = 0; k < F; ++k) box[k].write(st.box_mean[k], st.box_std[k]);
-  for (int k = 0; k < engine::kImuSize; ++k) imu[k].write(st.imu_mean[k], st.imu_std[k]);
+  for (int k = 0; k < I; ++k) imu[k].write(st.imu_mean[k], st.imu_std[k]);
   depth.write(st.depth_mean, st.depth_std);
   return st;
 }

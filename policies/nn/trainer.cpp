@@ -30,7 +30,7 @@ double learning_rate(const TrainConfig& c, int epoch) {
 }  // namespace
 
 Trainer::Trainer(const StudentConfig& cfg, double output_scale, std::optional<Frames> frames)
-    : w_{cfg, output_scale, InputStats(nn::box_features(cfg)), {}, std::move(frames)},
+    : w_{cfg, output_scale, InputStats(nn::box_features(cfg), imu_inputs(cfg)), {}, std::move(frames)},
       net_(cfg, output_scale),
       features_(cfg, w_.frames ? &w_.frames->gray : nullptr) {
   w_.params = init_params(net_, cfg.train.seed);
@@ -60,12 +60,12 @@ void Trainer::make_batch(std::span<const Sequence> data, std::span<const Chunk> 
     T = std::max(T, c.context + c.ticks);
     for (int t = c.start - c.context; t < c.start + c.ticks; ++t) boxes += data[c.seq].detection_count[t];
   }
-  const int pixels = w_.config.depth_height * w_.config.depth_width;
+  const int pixels = w_.config.depth_height * w_.config.depth_width, imu_size = imu_inputs(w_.config);
   // Padding after a chunk's end: causal layers never let it reach the loss ticks.
   static thread_local std::vector<float> zeros, boxes_m, depth_m, imu_m;
-  zeros.assign(std::max(pixels, engine::kImuSize), 0.0f);
+  zeros.assign(std::max(pixels, imu_size), 0.0f);
   depth_m.resize(pixels);
-  imu_m.resize(engine::kImuSize);
+  imu_m.resize(imu_size);
   b.sequences = S;
   b.ticks = T;
   b.train = train;
@@ -73,7 +73,7 @@ void Trainer::make_batch(std::span<const Sequence> data, std::span<const Chunk> 
   b.dropout_epoch = std::uint64_t(epoch);
   b.seq_id.resize(S);
   b.tick0.resize(S);
-  reset_inputs(b.in, T * S, boxes, features_.size(), pixels);
+  reset_inputs(b.in, T * S, boxes, features_.size(), pixels, imu_size);
   for (int s = 0; s < S; ++s) {
     b.seq_id[s] = std::uint64_t(task[s].seq);
     b.tick0[s] = task[s].start - task[s].context;
@@ -88,12 +88,13 @@ void Trainer::make_batch(std::span<const Sequence> data, std::span<const Chunk> 
         if (c.mirrored) {
           boxes_m.resize(in.boxes.size());
           mirror_observation(in.boxes.data(), in.count(), in.depth.data(), w_.config.depth_height,
-                             w_.config.depth_width, in.imu.data(), boxes_m.data(), depth_m.data(), imu_m.data());
+                             w_.config.depth_width, in.imu.data(), imu_size, boxes_m.data(), depth_m.data(),
+                             imu_m.data());
           in = {boxes_m, depth_m, imu_m};
         }
         fill_column(b.in, w_.stats, features_, t * S + s, in);
       } else
-        fill_column(b.in, w_.stats, features_, t * S + s, InputTick{{}, std::span(zeros).first(pixels), std::span(zeros).first(engine::kImuSize)});
+        fill_column(b.in, w_.stats, features_, t * S + s, InputTick{{}, std::span(zeros).first(pixels), std::span(zeros).first(imu_size)});
     }
 }
 
@@ -193,6 +194,12 @@ TrainReport Trainer::fit(std::span<const Sequence> data, int threads, const Epoc
   }
   if (train_ids.empty()) std::swap(train_ids, val_ids);
   if (train_ids.empty()) throw engine::ConfigError("student training: no sequences to train on");
+  for (const Sequence& q : data)
+    if (q.imu_size != imu_inputs(w_.config))
+      throw engine::ConfigError("student training: the data holds " + std::to_string(q.imu_size) +
+                                " IMU entries a tick and the student reads " + std::to_string(imu_inputs(w_.config)) +
+                                " (student.altitude_input " + (w_.config.altitude_input ? "on" : "off") +
+                                "); data for the other setting has to be collected anew");
   if (tc.mirror > 0 && w_.frames && w_.frames->mount[1] != 0)
     throw engine::ConfigError("student.train.mirror: the cameras are mounted to the side (sensors.mount has a "
                               "nonzero y), so a mirrored frame is not what the mirrored drone would see; set "

@@ -25,7 +25,8 @@ float value(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
 }
 
 // Demos with distinct, seed-dependent values in every array; depth 4 x 5 (non-square on purpose).
-IterationData make_iteration(int iteration, int episodes, int agents, int ticks) {
+// imu_size kImuSize + 1: recorded for a student that reads the altitude.
+IterationData make_iteration(int iteration, int episodes, int agents, int ticks, int imu_size = engine::kImuSize) {
   IterationData it;
   it.iteration = iteration;
   it.seed = 1000 + iteration;
@@ -41,8 +42,9 @@ IterationData make_iteration(int iteration, int episodes, int agents, int ticks)
       d.seed = it.seed + e;
       d.success = (e + a) % 2 == 0;
       d.seq.max_boxes = 3;
+      d.seq.imu_size = imu_size;
       for (int t = 0; t < ticks + a; ++t) {
-        std::vector<float> boxes(12), depth(20), imu(engine::kImuSize);
+        std::vector<float> boxes(12), depth(20), imu(static_cast<std::size_t>(imu_size));
         for (auto& x : boxes) x = value(it.seed, t, n++);
         for (auto& x : depth) x = 20 * value(it.seed, t, n++);
         for (auto& x : imu) x = value(it.seed, t, n++) - 0.5f;
@@ -62,6 +64,7 @@ void expect_same(const Demo& a, const Demo& b) {
   EXPECT_EQ(a.success, b.success);
   EXPECT_EQ(a.seq.ticks, b.seq.ticks);
   EXPECT_EQ(a.seq.max_boxes, b.seq.max_boxes);
+  EXPECT_EQ(a.seq.imu_size, b.seq.imu_size);
   EXPECT_EQ(a.seq.detections, b.seq.detections);
   EXPECT_EQ(a.seq.detection_count, b.seq.detection_count);
   EXPECT_EQ(a.seq.depth, b.seq.depth);
@@ -85,6 +88,17 @@ TEST(Dataset, RoundTrip) {
   EXPECT_EQ(back.depth_width, 5);
   ASSERT_EQ(back.demos.size(), it.demos.size());
   for (std::size_t k = 0; k < it.demos.size(); ++k) expect_same(it.demos[k], back.demos[k]);
+}
+
+TEST(Dataset, RoundTripKeepsTheAltitudeAfterTheImu) {
+  const fs::path dir = fresh_dir("dataset_altitude");
+  const IterationData it = make_iteration(0, 2, 2, 5, engine::kImuSize + 1);
+  write_iteration(dir.string(), it);
+  const IterationData back = read_iteration(iteration_file(dir.string(), 0));
+  ASSERT_EQ(back.demos.size(), it.demos.size());
+  for (std::size_t k = 0; k < it.demos.size(); ++k) expect_same(it.demos[k], back.demos[k]);
+  EXPECT_EQ(back.demos[0].seq.imu_size, engine::kImuSize + 1);
+  EXPECT_EQ(back.demos[0].seq.tick(1).imu.size(), std::size_t(engine::kImuSize + 1));
 }
 
 TEST(Dataset, AppendKeepsEarlierIterationsAndOrder) {

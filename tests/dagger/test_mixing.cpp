@@ -147,6 +147,31 @@ TEST(Collector, ExecutedActionDrivesTheEpisode) {
   EXPECT_LT(vx(by_student), vx(by_expert) - 0.1);
 }
 
+TEST(Collector, RecordsTheAltitudeForAStudentThatReadsIt) {
+  // The drones start at 5 m and the expert flies level: the altitude entry reads ~5 m after the
+  // IMU vector, which is the one recorded without it.
+  const engine::Model m = small_model(1.0);
+  policies::StudentConfig scfg;
+  StubExpert expert(2.0);
+  const std::vector<std::uint64_t> seeds{5};
+  RecordRequest req;
+  req.seeds = seeds;
+  const Recorded plain = record_demonstrations(m, scfg, expert, nullptr, req);
+  scfg.altitude_input = true;
+  const Recorded with = record_demonstrations(m, scfg, expert, nullptr, req);
+  ASSERT_EQ(with.demos.size(), plain.demos.size());
+  const int I = engine::kImuSize;
+  for (std::size_t k = 0; k < with.demos.size(); ++k) {
+    const policies::Sequence &a = with.demos[k].seq, &b = plain.demos[k].seq;
+    ASSERT_EQ(a.imu_size, I + 1);
+    ASSERT_EQ(a.ticks, b.ticks);
+    for (int t = 0; t < a.ticks; ++t) {
+      for (int j = 0; j < I; ++j) EXPECT_EQ(a.imu[std::size_t(t) * (I + 1) + j], b.imu[std::size_t(t) * I + j]);
+      EXPECT_NEAR(a.imu[std::size_t(t) * (I + 1) + I], 5.0, 0.2) << "tick " << t;
+    }
+  }
+}
+
 TEST(Collector, ProgressSaysWhereEachBatchIsAndChangesNothing) {
   const engine::Model m = small_model(1.0);
   policies::StudentConfig scfg;

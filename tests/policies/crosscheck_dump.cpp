@@ -33,7 +33,7 @@ nn::Batch<T> batch_of(const StudentConfig& cfg, const InputStats& st, const std:
   int boxes = 0;
   for (const auto& s : seqs)
     for (int c : s.detection_count) boxes += c;
-  reset_inputs(b.in, S * ticks, boxes, engine::kBoxSize, pixels);
+  reset_inputs(b.in, S * ticks, boxes, engine::kBoxSize, pixels, nn::imu_inputs(cfg));
   b.sequences = S;
   b.ticks = ticks;
   for (int t = 0; t < ticks; ++t)

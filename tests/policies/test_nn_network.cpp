@@ -22,7 +22,7 @@ nn::Batch<T> batch_of(const StudentConfig& cfg, const std::vector<Sequence>& seq
   int boxes = 0;
   for (const auto& s : seqs)
     for (int c : s.detection_count) boxes += c;
-  reset_inputs(b.in, S * ticks, boxes, engine::kBoxSize, pixels);
+  reset_inputs(b.in, S * ticks, boxes, engine::kBoxSize, pixels, nn::imu_inputs(cfg));
   b.sequences = S;
   b.ticks = ticks;
   b.train = train;
@@ -31,7 +31,7 @@ nn::Batch<T> batch_of(const StudentConfig& cfg, const std::vector<Sequence>& seq
     b.seq_id.push_back(s);
     b.tick0.push_back(0);
   }
-  const InputStats st;
+  const InputStats st(engine::kBoxSize, nn::imu_inputs(cfg));
   for (int t = 0; t < ticks; ++t)
     for (int s = 0; s < S; ++s) {
       const Sequence& q = seqs[s];
@@ -48,11 +48,8 @@ TEST(NnNetwork, DefaultArchitecture) {
   EXPECT_GT(net.macs_per_step(8), net.macs_per_step(0));
 }
 
-class NnNetworkPool : public ::testing::TestWithParam<DetPool> {};
-
-TEST_P(NnNetworkPool, GradientMatchesFiniteDifferences) {
-  StudentConfig cfg = tiny_config();
-  cfg.det_pool = GetParam();
+// Central differences on every ~150th parameter against backward().
+void expect_gradient_matches_finite_differences(const StudentConfig& cfg) {
   const nn::Network net(cfg, 2.0);
   std::vector<double> p(net.size());
   net.init(3, p.data());
@@ -90,6 +87,37 @@ TEST_P(NnNetworkPool, GradientMatchesFiniteDifferences) {
   EXPECT_GT(nonzero, 100);
 }
 
+class NnNetworkPool : public ::testing::TestWithParam<DetPool> {};
+
+TEST_P(NnNetworkPool, GradientMatchesFiniteDifferences) {
+  StudentConfig cfg = tiny_config();
+  cfg.det_pool = GetParam();
+  expect_gradient_matches_finite_differences(cfg);
+}
+
+TEST(NnNetwork, AltitudeInputIsOneMoreImuBranchInput) {
+  StudentConfig cfg = tiny_config();
+  cfg.altitude_input = true;
+  expect_gradient_matches_finite_differences(cfg);
+  // One more input column of the IMU branch's first layer, nothing else.
+  EXPECT_EQ(nn::Network(cfg, 2.0).size(), nn::Network(tiny_config(), 2.0).size() + std::size_t(cfg.imu_layers[0]));
+  // The altitude alone moves the command.
+  const nn::Network net(cfg, 2.0);
+  std::vector<double> p(net.size());
+  net.init(3, p.data());
+  std::vector<Sequence> seqs{random_sequence(cfg, 4, 1)};
+  auto out = [&] {
+    nn::Tape<double> t;
+    net.forward(p.data(), batch_of<double>(cfg, seqs, false), t);
+    return nn::Mat<double>(t.out);
+  };
+  const nn::Mat<double> before = out();
+  seqs[0].imu[std::size_t(3) * seqs[0].imu_size + engine::kImuSize] += 1.0f;  // tick 3's altitude
+  const nn::Mat<double> after = out();
+  EXPECT_TRUE(before.leftCols(3) == after.leftCols(3));  // causal
+  EXPECT_GT((before.col(3) - after.col(3)).norm(), 1e-6);
+}
+
 INSTANTIATE_TEST_SUITE_P(NnNetwork, NnNetworkPool, ::testing::Values(DetPool::kMean, DetPool::kSum, DetPool::kMax));
 
 TEST(NnNetwork, StepByStepEqualsWholeSequence) {
@@ -113,7 +141,7 @@ TEST(NnNetwork, StepByStepEqualsWholeSequence) {
     nn::Inputs<float> in;
     int boxes = 0;
     for (const auto& s : seqs) boxes += s.detection_count[t];
-    reset_inputs(in, agents, boxes, engine::kBoxSize, pixels);
+    reset_inputs(in, agents, boxes, engine::kBoxSize, pixels, engine::kImuSize);
     for (int a = 0; a < agents; ++a)
       fill_column(in, st, BoxFeatures{}, a, seqs[a].tick(t));
     const std::vector<int> tick(agents, t);

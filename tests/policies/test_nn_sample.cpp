@@ -100,7 +100,7 @@ TEST(MirrorObservation, TwiceIsTheIdentity) {
   for (int k = 0; k < engine::kImuSize; ++k) imu[k] = float(k + 1);
   float b1[count * engine::kBoxSize], d1[h * w], i1[engine::kImuSize];
   float b2[count * engine::kBoxSize], d2[h * w], i2[engine::kImuSize];
-  mirror_observation(boxes, count, depth, h, w, imu, b1, d1, i1);
+  mirror_observation(boxes, count, depth, h, w, imu, engine::kImuSize, b1, d1, i1);
   EXPECT_FLOAT_EQ(b1[0], 0.9f);
   EXPECT_FLOAT_EQ(b1[1], 0.4f);
   EXPECT_EQ(std::vector<float>(d1, d1 + h * w), (std::vector<float>{3, 2, 1, 6, 5, 4}));
@@ -108,7 +108,7 @@ TEST(MirrorObservation, TwiceIsTheIdentity) {
   EXPECT_EQ(i1[6], 7.0f);    // R_xx
   EXPECT_EQ(i1[7], -8.0f);   // R_xy
   EXPECT_EQ(i1[10], 11.0f);  // R_yy
-  mirror_observation(b1, count, d1, h, w, i1, b2, d2, i2);
+  mirror_observation(b1, count, d1, h, w, i1, engine::kImuSize, b2, d2, i2);
   for (int k = 0; k < count * engine::kBoxSize; ++k) EXPECT_FLOAT_EQ(b2[k], boxes[k]);
   for (int k = 0; k < h * w; ++k) EXPECT_EQ(d2[k], depth[k]);
   for (int k = 0; k < engine::kImuSize; ++k) EXPECT_EQ(i2[k], imu[k]);
@@ -162,7 +162,7 @@ TEST(MirrorObservation, IsWhatTheDroneSeesInTheMirroredWorld) {
   ASSERT_EQ(mirrored.count, 2);
   View expect = original;
   mirror_observation(original.boxes.data(), original.count, original.depth.data(), student.depth_height,
-                     student.depth_width, original.imu.data(), expect.boxes.data(), expect.depth.data(),
+                     student.depth_width, original.imu.data(), engine::kImuSize, expect.boxes.data(), expect.depth.data(),
                      expect.imu.data());
   const float px = 1.0f / float(cfg.sensors.gray.width);
   for (int b = 0; b < 2; ++b) {  // boxes come sorted by size, and the sizes differ

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "policies/nn/trainer.hpp"
@@ -21,8 +22,12 @@ std::vector<Sequence> dataset(const StudentConfig& cfg, int sequences, int ticks
   return data;
 }
 
-TEST(NnTrainer, FitsALinearPolicy) {
+// With the altitude input the label also holds the drone at 3 m, which only the altitude tells.
+class NnTrainerAltitude : public ::testing::TestWithParam<bool> {};
+
+TEST_P(NnTrainerAltitude, FitsALinearPolicy) {
   StudentConfig cfg = tiny_config();
+  cfg.altitude_input = GetParam();
   cfg.imu_layers = {32, 32};
   cfg.imu_fc = 16;
   cfg.tcn_channels = 16;
@@ -51,6 +56,27 @@ TEST(NnTrainer, FitsALinearPolicy) {
     }
   }
   EXPECT_LT(err / mag, 0.01) << "relative L1 error of the fitted policy on unseen sequences";
+}
+
+INSTANTIATE_TEST_SUITE_P(NnTrainer, NnTrainerAltitude, ::testing::Bool(),
+                         [](const auto& p) { return p.param ? "WithAltitude" : "WithoutAltitude"; });
+
+TEST(NnTrainer, RefusesDataRecordedForTheOtherAltitudeSetting) {
+  StudentConfig cfg = tiny_config();
+  const auto without = dataset(cfg, 2, 10, 1);
+  cfg.altitude_input = true;
+  const auto with = dataset(cfg, 2, 10, 1);
+  cfg.train.epochs = 1;
+  for (const bool altitude : {true, false}) {
+    cfg.altitude_input = altitude;
+    Trainer t(cfg, 2.0);
+    try {
+      t.fit(altitude ? without : with, 1);
+      ADD_FAILURE() << "no error";
+    } catch (const engine::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("student.altitude_input"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(NnTrainer, SameWeightsForOneAndTwoThreads) {
@@ -85,7 +111,7 @@ TEST(NnTrainer, MirroredChunksAreTheMirroredSequences) {
       Sequence& q = mirrored[i];
       const std::size_t b = std::size_t(t) * q.max_boxes * engine::kBoxSize;
       mirror_observation(&o.detections[b], o.detection_count[t], &o.depth[std::size_t(t) * pixels],
-                         cfg.depth_height, cfg.depth_width, &o.imu[std::size_t(t) * engine::kImuSize],
+                         cfg.depth_height, cfg.depth_width, &o.imu[std::size_t(t) * engine::kImuSize], engine::kImuSize,
                          &q.detections[b], &q.depth[std::size_t(t) * pixels], &q.imu[std::size_t(t) * engine::kImuSize]);
       mirror_action(&o.actions[std::size_t(t) * 3], &q.actions[std::size_t(t) * 3]);
     }

@@ -90,6 +90,21 @@ TEST_F(WeightsFile, RoundTripsBearingFeatures) {
   EXPECT_EQ(r.config.det_features, DetFeatures::kBearing);
 }
 
+// With the altitude input the file holds 19 IMU means and stds and the wider first IMU layer.
+TEST_F(WeightsFile, RoundTripsTheAltitudeInput) {
+  StudentConfig cfg = testing::tiny_config();
+  cfg.altitude_input = true;
+  Weights a = Trainer(cfg, 2.5).weights();
+  ASSERT_EQ(a.stats.imu_mean.size(), std::size_t(engine::kImuSize + 1));
+  EXPECT_EQ(a.params.size(), w.params.size() + std::size_t(cfg.imu_layers[0]));
+  a.stats.imu_mean.back() = 3.25f;
+  save_weights(path, a);
+  const Weights r = load_weights(path);
+  EXPECT_EQ(r.stats, a.stats);
+  EXPECT_EQ(r.params, a.params);
+  EXPECT_TRUE(r.config.altitude_input);
+}
+
 // A version 1 file is a version 2 file without the frames block.
 TEST_F(WeightsFile, ReadsVersionOneFiles) {
   std::string b = bytes();
