@@ -4,7 +4,9 @@
 # then: swarmsim sweep experiments/studies/generalisation_forest.yaml --out runs/generalisation_forest
 #       (and generalisation_swarm.yaml)
 # policies/models/forest_random.weights is to be a checkpoint of this run chosen on validation forests
-# (family 3, seeds 500-519); none flies them yet (results/generalisation.md, rounds 1-6).
+# (family 3, seeds 500-519). The student reads the altitude (student.altitude_input): without it
+# rounds 1-8 flew at most 2 of the 20 validation forests, most losses drones that had been stacked
+# 0.5-1.8 m apart meeting (results/generalisation.md, session 30).
 # The training distribution, stated in scenes/forest_random.yaml: density 0.008-0.016 trees per
 # m^2 (the paper's grid, 0.0133, inside), trunk radius 0.5-1.0 m, 3.6-5 m between trunks, forest
 # family random_forest.seed 1. The generalisation table evaluates family 2 on seeds 20-39, so no
@@ -21,6 +23,7 @@ set:
   - scene=../scenes/forest_random.yaml
   - sim.t_max=110       # s, collection episodes end at success or here
   - student.train.loss=l2
+  - student.altitude_input=true   # the teacher stacks drones in its column; the student must hold a height
   - expert.d_agent_safety=1.6   # m, the Table 1 expert keeps 1.4 (as dagger_forest.yaml)
   - expert.d_obs_safety=2.0     # m, the Table 1 expert keeps 1.8
 seed: 1000              # collection episodes use seeds 1000+, forest family 1
