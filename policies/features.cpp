@@ -15,6 +15,7 @@ StudentConfig encoder_config(const FeatureLayout& l) {
   c.depth_width = l.depth_width;
   c.depth_pool = l.depth_pool;
   c.det_features = l.det_features;
+  c.altitude_input = l.altitude;
   return c;
 }
 }  // namespace
@@ -22,7 +23,7 @@ StudentConfig encoder_config(const FeatureLayout& l) {
 int box_feature_size(const FeatureLayout& l) { return nn::box_features(encoder_config(l)); }
 
 int feature_size(const FeatureLayout& l) {
-  return engine::kImuSize + l.boxes * (box_feature_size(l) + 1) + l.depth_height * l.depth_width;
+  return nn::imu_inputs(encoder_config(l)) + l.boxes * (box_feature_size(l) + 1) + l.depth_height * l.depth_width;
 }
 
 FeatureEncoder::FeatureEncoder(const FeatureLayout& l, const engine::CameraConfig& gray)

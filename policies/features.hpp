@@ -1,7 +1,7 @@
 // A fixed-length feature vector per agent-step for learners that read flat vectors (the RL
 // actors of policies/rl/ and their C++ twin, policies/rl_actor.hpp): what the student sees,
 // through the student's own ObservationEncoder and BoxFeatures, laid out as
-//   [ IMU (18: v, a, R row-major, direction) |
+//   [ IMU (18: v, a, R row-major, direction) | the altitude (1, m, with `altitude`) |
 //     `boxes` slots of (box features F, valid flag), the largest boxes first, zero when empty |
 //     depth pooled to depth_height x depth_width, m, row-major ]
 // Python's VecEnv hands out the same vector (observation "features"), so trainers and the C++
@@ -28,6 +28,7 @@ struct FeatureLayout {
   DepthPool depth_pool = DepthPool::kMin;  // min keeps the nearest obstacle of a block
   DetFeatures det_features = DetFeatures::kBearing;  // bearing: smooth across the panorama's seam
   int boxes = 4;                           // box slots (the swarm's other four drones)
+  bool altitude = false;                   // the altitude after the IMU vector, as student.altitude_input
   template <class V>
   void visit(V& v) {
     v("depth_height", depth_height, engine::Range{1, 1024});
@@ -35,6 +36,7 @@ struct FeatureLayout {
     v("depth_pool", depth_pool);
     v("det_features", det_features);
     v("boxes", boxes, engine::Range{0, 256});
+    v("altitude", altitude);
   }
 };
 

@@ -223,7 +223,12 @@ class Run:
         seed_everything(args.seed)
         self.ckpt_path = os.path.join(args.out, "checkpoint.pt")
         self.ckpt = load_checkpoint(self.ckpt_path) if args.resume and os.path.exists(self.ckpt_path) else None
+        saved = self.ckpt.get("args", {}) if self.ckpt else {}
+        if "features" in saved and saved["features"] != args.features:  # the networks' input width
+            raise SystemExit(f"{self.ckpt_path}: trained with --features {saved['features']}, "
+                             f"resumed with {args.features}; resume with the same")
         self.env = SwarmEnv(args.exp, args.num_envs, args.seed, parse_overrides(args.set),
+                            features=parse_overrides(args.features),
                             episodes_started=self.ckpt["episodes_started"] if self.ckpt else 0)
 
 
@@ -291,6 +296,8 @@ def add_common_args(p) -> None:
     p.add_argument("--num-envs", type=int, default=8, help="episodes stepped in lockstep")
     p.add_argument("--checkpoint-minutes", type=float, default=5.0)
     p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.pt")
+    p.add_argument("--features", action="append", default=[], metavar="KEY=VALUE",
+                   help="a key of the features observation's layout (policies/features.hpp), e.g. altitude=true")
 
 
 class Replay:

@@ -36,6 +36,12 @@ def test_features_observation_is_the_encoders_vector():
     assert small.reset()[0]["features"].shape == (1, 5, 18 + 6 + 2 * 8)
     with pytest.raises(ValueError, match="boxes"):
         swarmsim.VecEnv(exp, observations=["features"], features={"boxes": -1})
+    # The altitude (as student.altitude_input) follows the IMU vector.
+    alt = swarmsim.VecEnv(exp, num_envs=2, seed=3, observations=["features", "state"], features={"altitude": "true"})
+    obs, _ = alt.reset()
+    assert obs["features"].shape == (2, 5, 18 + 1 + 4 * 6 + 64)
+    np.testing.assert_allclose(obs["features"][..., 18], obs["state"]["position"][..., 2], rtol=1e-6)
+    np.testing.assert_array_equal(obs["features"][..., 19:], env.reset()[0]["features"][..., 18:])
 
 
 def random_actor(tmp_path, activation):
@@ -141,3 +147,12 @@ def test_resume_refuses_a_corrupt_checkpoint_and_leaves_it(tmp_path, name):
         module.main(["--exp", STREET, "--seed", "3", "--out", str(out), "--num-envs", "1", "--resume",
                      "--budget-steps", "100", *sum((["--set", s] for s in SMALL_SET), []), *extra])
     assert (out / "checkpoint.pt").read_bytes() == junk
+
+
+def test_resume_refuses_other_features(tmp_path):
+    module, extra, first, _ = TRAINERS["ppo"]
+    base = ["--exp", STREET, "--seed", "3", "--out", str(tmp_path / "ppo"), "--num-envs", "1",
+            *sum((["--set", s] for s in SMALL_SET), []), *extra, "--budget-steps", str(first)]
+    module.main(base)
+    with pytest.raises(SystemExit, match="--features"):
+        module.main(base + ["--resume", "--features", "altitude=true"])

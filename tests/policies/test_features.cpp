@@ -2,6 +2,7 @@
 // pooled depth, as the student's encoder reads them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "engine/data.hpp"
@@ -40,6 +41,17 @@ TEST(Features, LayOutImuBoxesLargestFirstAndPooledDepth) {
   for (int k = 0; k < 15; ++k) EXPECT_EQ(f[18 + k], slots[k]) << k;
   EXPECT_EQ(f[33], 3.0f);
   EXPECT_EQ(f[34], 1.0f);
+
+  // With the altitude, it follows the IMU vector and the rest moves up by one.
+  d.pos[0].z() = 2.75;
+  l.altitude = true;
+  FeatureEncoder with(l, m.cfg.sensors.gray);
+  ASSERT_EQ(with.size(), enc.size() + 1);
+  std::vector<float> g(std::size_t(with.size()), -1.0f);
+  with(m, d, 0, g.data());
+  EXPECT_EQ(g[18], 2.75f);
+  EXPECT_TRUE(std::equal(f.begin(), f.begin() + 18, g.begin()));
+  EXPECT_TRUE(std::equal(f.begin() + 18, f.end(), g.begin() + 19));
 }
 
 // A 0 is a pixel with no return (faults.depth_dropout): the pool skips it, so a block keeps the
