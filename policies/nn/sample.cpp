@@ -7,7 +7,6 @@
 
 #include "engine/config_io.hpp"
 
-
 namespace swarmsim::policies {
 
 void Sequence::push_back(const InputTick& tick, const engine::Vec3& action) {
