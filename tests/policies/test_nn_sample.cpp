@@ -114,6 +114,17 @@ TEST(MirrorObservation, TwiceIsTheIdentity) {
   for (int k = 0; k < engine::kImuSize; ++k) EXPECT_EQ(i2[k], imu[k]);
 }
 
+// The altitude after the IMU vector (student.altitude_input) is the same in the mirrored world.
+TEST(MirrorObservation, KeepsTheAltitude) {
+  const int I = engine::kImuSize + 1;
+  const float depth[2] = {1, 2};
+  float imu[I], out[I], d[2];
+  for (int k = 0; k < I; ++k) imu[k] = float(k + 1);
+  mirror_observation(nullptr, 0, depth, 1, 2, imu, I, nullptr, d, out);
+  EXPECT_EQ(out[1], -2.0f);  // v_y
+  EXPECT_EQ(out[engine::kImuSize], imu[engine::kImuSize]);
+}
+
 // Two trees, two neighbours (one behind, across the panorama's seam) and a tilted drone, then
 // the same world with every y negated: the mirrored drone's frames, boxes and IMU vector are
 // mirror_observation of the original's, as the experiments' cameras render them.
