@@ -165,14 +165,16 @@ void VecEnv::step(std::span<const double> actions) {
   engine::end_tick(m_, *batch_);
   for (int e = 0; e < E; ++e) {
     engine::Data& d = (*batch_)[e];
-    const bool timeout = d.done && !d.success && !(d.metrics.crashes > 0 && m_.cfg.sim.stop_on_crash);
     for (int i = 0; i < N; ++i) {
       const std::size_t k = std::size_t(e) * N + i;
       const auto t = engine::reward_terms(m_, d, i, before[k]);
       reward_[k] = 0;
       for (int r = 0; r < engine::kRewardTerms; ++r) terms_[r * std::size_t(E) * N + k] = t[r], reward_[k] += t[r];
-      terminated_[k] = (d.done && !timeout) || (d.crashed[i] && !before[k].crashed);
-      truncated_[k] = d.done && timeout;
+      // An agent's own MDP ends when it crashes or the swarm arrives. An episode stopped by another
+      // agent's crash, or by t_max, is cut short for the rest: a survivor whose episode ended at a
+      // neighbour's crash must not learn that the crash spared it the route's remaining cost.
+      terminated_[k] = (d.crashed[i] && !before[k].crashed) || (d.done && d.success);
+      truncated_[k] = d.done && !terminated_[k];
     }
     ended_[e] = d.done;
     if (!d.done) continue;

@@ -338,7 +338,7 @@ class Replay:
 def transition_targets(env_obs_next: np.ndarray, final, term: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The next features to store per actor (the terminal ones where its episode ended, not the
     new episode's) and the done flag that stops bootstrapping (termination only: a truncation
-    at t_max bootstraps)."""
+    (t_max, or a neighbour's crash) bootstraps)."""
     nxt = env_obs_next.copy()
     if final is not None:
         nxt[final[0]] = final[1][final[0]]

@@ -151,6 +151,23 @@ def test_same_step_autoreset():
     assert sorted(env.digest()) == [10, 11]
 
 
+def test_a_crash_terminates_the_crashing_agent_and_truncates_the_survivors():
+    exp = swarmsim.Experiment(STREET)
+    env = swarmsim.VecEnv(exp, num_envs=1, observations=["state"])
+    env.reset()
+    dive = np.zeros((1, env.num_agents, 3))
+    dive[0, 0, 2] = -exp.v_max  # agent 0 flies into the ground, the rest hover
+    for tick in range(100):
+        _, reward, terminated, truncated, info = env.step(dive)
+        if info.get("_final_obs", np.zeros(1, bool)).any():
+            break
+        assert not terminated.any() and not truncated.any()
+    assert tick < 100 and env.metrics()["episodes"][0]["crash_log"][0]["hit"] == "ground"
+    assert terminated[0].tolist() == [True] + [False] * (env.num_agents - 1)
+    assert truncated[0].tolist() == [False] + [True] * (env.num_agents - 1)
+    assert info["reward_terms"]["crash"][0, 0] < 0 and (info["reward_terms"]["crash"][0, 1:] == 0).all()
+
+
 def test_rewards_are_the_sum_of_their_terms():
     exp = swarmsim.Experiment(STREET)
     env = swarmsim.VecEnv(exp, num_envs=2, observations=["state"])
