@@ -174,6 +174,16 @@ def export_actor(path: str, env: SwarmEnv, algorithm: str, activation: str, net:
                      mean.tolist(), std.tolist(), np.concatenate(params).tolist())
 
 
+def export_actors(args, agent_steps: int, env: SwarmEnv, algorithm: str, activation: str, net: nn.Sequential,
+                  normalizer: FeatureNormalizer) -> None:
+    """OUT/actor.bin, the latest actor, and OUT/actors/actor_<agent_steps>.bin beside the earlier
+    ones, so a checkpoint can be chosen on selection seeds after the run."""
+    export_actor(os.path.join(args.out, "actor.bin"), env, algorithm, activation, net, normalizer)
+    if args.keep_actors:
+        export_actor(os.path.join(args.out, "actors", f"actor_{agent_steps}.bin"), env, algorithm, activation,
+                     net, normalizer)
+
+
 class TorchActor:
     """An actor file read back into PyTorch (float64): the reference the C++ actor is checked against."""
 
@@ -296,6 +306,8 @@ def add_common_args(p) -> None:
     p.add_argument("--num-envs", type=int, default=8, help="episodes stepped in lockstep")
     p.add_argument("--checkpoint-minutes", type=float, default=5.0)
     p.add_argument("--resume", action="store_true", help="continue from OUT/checkpoint.pt")
+    p.add_argument("--keep-actors", type=int, default=1,
+                   help="1: every checkpoint also writes OUT/actors/actor_<agent-steps>.bin (for selection)")
     p.add_argument("--features", action="append", default=[], metavar="KEY=VALUE",
                    help="a key of the features observation's layout (policies/features.hpp), e.g. altitude=true")
 
@@ -413,8 +425,8 @@ class OffPolicyRun:
             "modules": state, "obs_rms": self.obs_norm.rms.state(), "replay": self.replay.state(), **self.counters,
             "rng": rng_state(), "np_rng": self.rng.bit_generator.state,
             "episodes_started": self.run.env.episodes_started, "args": vars(self.args)})
-        export_actor(os.path.join(self.args.out, "actor.bin"), self.run.env, self.algorithm, "relu", actor_net,
-                     self.obs_norm)
+        export_actors(self.args, self.counters["agent_steps"], self.run.env, self.algorithm, "relu", actor_net,
+                      self.obs_norm)
 
     def loop(self, explore, update, actor_net, status) -> None:
         """The collection loop: uniform actions for the first args.learning_starts agent-steps,

@@ -110,7 +110,7 @@ def main(argv=None):
             "agent": agent.state_dict(), "optimizer": opt.state_dict(), "obs_rms": obs_norm.rms.state(),
             "ret_rms": ret_rms.state(), "agent_steps": steps, "updates": updates, "rng": common.rng_state(),
             "episodes_started": env.episodes_started, "args": vars(args)})
-        common.export_actor(os.path.join(args.out, "actor.bin"), env, "ppo", "tanh", agent.actor_mean, obs_norm)
+        common.export_actors(args, steps, env, "ppo", "tanh", agent.actor_mean, obs_norm)
 
     obs_buf = np.zeros((T, B, F), np.float32)
     u_buf = torch.zeros((T, B, 3))

@@ -129,6 +129,10 @@ def test_trainer_end_to_end_with_resume(tmp_path, name):
     episodes = [int(r["episodes"]) for r in rows(out)]
     assert episodes == sorted(episodes) and episodes[-1] > 0
     actor = os.path.join(out, "actor.bin")
+    kept = {f"actor_{ckpt['agent_steps']}.bin", f"actor_{again['agent_steps']}.bin"}
+    assert set(os.listdir(os.path.join(out, "actors"))) == kept  # one per checkpoint, for selection
+    with open(actor, "rb") as a, open(os.path.join(out, "actors", f"actor_{again['agent_steps']}.bin"), "rb") as b:
+        assert a.read() == b.read()
     r = subprocess.run([CLI, "eval", STREET, "--policy", "rl:" + actor, "--episodes", "1", "--out",
                         str(tmp_path / "eval"), *sum((["--set", s] for s in SMALL_SET), [])],
                        capture_output=True, text=True)
