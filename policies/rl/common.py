@@ -13,6 +13,7 @@ from __future__ import annotations
 import csv
 import os
 import random
+import signal
 import time
 
 import numpy as np
@@ -358,14 +359,23 @@ def transition_targets(env_obs_next: np.ndarray, final, term: np.ndarray) -> tup
 
 
 class Clock:
-    """The wall-time budget (--budget-minutes) and the checkpoint period (--checkpoint-minutes)."""
+    """The wall-time budget (--budget-minutes) and the checkpoint period (--checkpoint-minutes).
+    SIGTERM or SIGINT ends the budget early: the trainer finishes its update, writes its checkpoint
+    and actor, and exits, so a run stopped by hand (or by a cluster's time limit) loses nothing."""
 
     def __init__(self, args):
         self.start = self.last = time.time()
         self.budget_s, self.period_s = 60 * args.budget_minutes, 60 * args.checkpoint_minutes
+        self.stopped = False
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            signal.signal(sig, self._stop)
+
+    def _stop(self, signum, frame) -> None:
+        print(f"{signal.Signals(signum).name}: stopping after this update", flush=True)
+        self.stopped = True
 
     def out_of_time(self) -> bool:
-        return bool(self.budget_s) and time.time() - self.start > self.budget_s
+        return self.stopped or (bool(self.budget_s) and time.time() - self.start > self.budget_s)
 
     def checkpoint_due(self) -> bool:
         if time.time() - self.last <= self.period_s:

@@ -160,3 +160,22 @@ def test_resume_refuses_other_features(tmp_path):
     module.main(base)
     with pytest.raises(SystemExit, match="--features"):
         module.main(base + ["--resume", "--features", "altitude=true"])
+
+
+def test_sigterm_stops_a_trainer_with_its_checkpoint_written(tmp_path):
+    out = tmp_path / "ppo"
+    cmd = [sys.executable, os.path.join(SRC, "policies", "rl", "ppo.py"), "--exp", STREET, "--seed", "3",
+           "--out", str(out), "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []),
+           *TRAINERS["ppo"][1], "--budget-steps", "100000000"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        for line in proc.stdout:  # wait for the first update, then stop it as a user would
+            if line.startswith("agent-steps"):
+                break
+        proc.terminate()
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0, err
+    ckpt = common.load_checkpoint(str(out / "checkpoint.pt"))
+    assert 0 < ckpt["agent_steps"] < 100000000 and (out / "actor.bin").exists()
