@@ -11,6 +11,7 @@ A run folder is named ALGO_SCENE_sSEED (its curve.csv is what the trainers write
 """
 
 import argparse
+import collections
 import csv
 import os
 
@@ -21,6 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 WINDOW = 100_000  # agent-steps over which the episode length is estimated
 COLOURS = {"ppo": "tab:blue", "sac": "tab:orange", "ddpg": "tab:green", "td3": "tab:red"}
+STYLES = ["-", "--", ":", "-."]  # runs of one algorithm (seeds, settings) share its colour
 
 
 def main():
@@ -31,6 +33,7 @@ def main():
     p.add_argument("--drones", type=int, default=5)
     args = p.parse_args()
     fig, (ax_r, ax_s, ax_l) = plt.subplots(1, 3, figsize=(16, 4))
+    runs_of = collections.Counter()
     for run in sorted(args.runs):
         path = os.path.join(run, "curve.csv")
         if not os.path.exists(path):
@@ -40,10 +43,13 @@ def main():
         if not rows:
             continue
         label = os.path.basename(run.rstrip("/"))
-        colour = COLOURS.get(label.split("_")[0])
+        algorithm = label.split("_")[0]
+        colour = COLOURS.get(algorithm)
+        style = dict(color=colour, linestyle=STYLES[runs_of[algorithm] % len(STYLES)])
+        runs_of[algorithm] += 1
         x = [int(r["agent_steps"]) for r in rows]
-        ax_r.plot(x, [float(r["return"]) for r in rows], label=label, color=colour)
-        ax_s.plot(x, [float(r["success"]) for r in rows], label=label, color=colour)
+        ax_r.plot(x, [float(r["return"]) for r in rows], label=label, **style)
+        ax_s.plot(x, [float(r["success"]) for r in rows], label=label, **style)
         ep = [int(r["episodes"]) for r in rows]
         lx, ly, j = [], [], 0
         for k in range(len(rows)):
@@ -52,7 +58,7 @@ def main():
             if x[k] - x[j] >= WINDOW and ep[k] > ep[j]:
                 lx.append(x[k])
                 ly.append((x[k] - x[j]) / (ep[k] - ep[j]) / args.drones * 0.1)
-        ax_l.plot(lx, ly, label=label, color=colour)
+        ax_l.plot(lx, ly, label=label, **style)
     ax_r.set(xlabel="agent-steps", ylabel="episode return (mean over drones, last 20 episodes)",
              title=f"{args.scene}: return")
     ax_s.set(xlabel="agent-steps", ylabel="episode success (last 20 episodes)", title=f"{args.scene}: success",
