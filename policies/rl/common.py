@@ -13,6 +13,7 @@ from __future__ import annotations
 import csv
 import os
 import random
+import shutil
 import signal
 import time
 
@@ -179,10 +180,11 @@ def export_actors(args, agent_steps: int, env: SwarmEnv, algorithm: str, activat
                   normalizer: FeatureNormalizer) -> None:
     """OUT/actor.bin, the latest actor, and OUT/actors/actor_<agent_steps>.bin beside the earlier
     ones, so a checkpoint can be chosen on selection seeds after the run."""
-    export_actor(os.path.join(args.out, "actor.bin"), env, algorithm, activation, net, normalizer)
+    latest = os.path.join(args.out, "actor.bin")
+    export_actor(latest, env, algorithm, activation, net, normalizer)
     if args.keep_actors:
-        export_actor(os.path.join(args.out, "actors", f"actor_{agent_steps}.bin"), env, algorithm, activation,
-                     net, normalizer)
+        os.makedirs(os.path.join(args.out, "actors"), exist_ok=True)
+        shutil.copyfile(latest, os.path.join(args.out, "actors", f"actor_{agent_steps}.bin"))
 
 
 class TorchActor:

@@ -162,7 +162,9 @@ def test_a_crash_terminates_the_crashing_agent_and_truncates_the_survivors():
         if info.get("_final_obs", np.zeros(1, bool)).any():
             break
         assert not terminated.any() and not truncated.any()
-    assert tick < 100 and env.metrics()["episodes"][0]["crash_log"][0]["hit"] == "ground"
+    else:
+        pytest.fail("the diving drone did not crash within 10 s")
+    assert env.metrics()["episodes"][0]["crash_log"][0]["hit"] == "ground"
     assert terminated[0].tolist() == [True] + [False] * (env.num_agents - 1)
     assert truncated[0].tolist() == [False] + [True] * (env.num_agents - 1)
     assert info["reward_terms"]["crash"][0, 0] < 0 and (info["reward_terms"]["crash"][0, 1:] == 0).all()
