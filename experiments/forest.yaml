@@ -19,14 +19,17 @@ sensors:
     hfov_deg: 360
     width: 720
     height: 360
-# Rewards for learners (Python VecEnv, policies/rl/; nothing else reads them). The expert's cost
-# weights make every per-tick reward negative, so with a crash penalty of 10 an early crash
-# scores better than hovering or flying slowly; separation (quartic in distance) and control
-# outweigh migration once drones spread out or brake hard.
-# Here a crash (500) costs more than hovering's discounted migration cost (~4.2 / (1 - 0.99)),
-# and flying the route well (about -110 per drone with flocking) beats both.
+# Rewards for learners (Python VecEnv, policies/rl/; nothing else reads them;
+# experiments/results/rl_baselines.md has the probes and runs behind each value). Every per-tick
+# term is negative: the crash must cost more than flying on does, or crashing early pays. At 500 a
+# PPO critic valued the ticks before a crash below the crash itself, and its drones flew into the
+# ground; at 2000 they did not. Separation (quartic in distance) at the engine's 0.02 outweighs
+# migration once drones spread out; 0.005 does not. The clearance terms (eqs. 8-9 as penalties
+# inside d_agent, d_obstacle) are 5 here, as in the forest runs since session 31.
 reward:
   w_sep: 0.005
-  w_u: 0.01
-  crash_penalty: 500
+  w_u: 0.1
+  w_agent: 5
+  w_obstacle: 5
+  crash_penalty: 2000
   waypoint_bonus: 10

@@ -143,6 +143,6 @@ policy: flocking
 sim: {t_max: 150.0}
 sensors:
   gray: {projection: equirectangular, hfov_deg: 360, width: 720, height: 360}
-reward: {w_sep: 0.005, w_u: 0.01, crash_penalty: 500, waypoint_bonus: 10}
+reward: {w_sep: 0.005, w_u: 0.1, w_agent: 5, w_obstacle: 5, crash_penalty: 2000, waypoint_bonus: 10}
 parallel_episodes: 1
 expert: {separation_same_way: true, separation_away_speed: 0.5}
