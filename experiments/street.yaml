@@ -22,8 +22,8 @@ sensors:
 # Rewards for learners (Python VecEnv, policies/rl/; nothing else reads them;
 # experiments/results/rl_baselines.md has the probes and runs behind each value). Every per-tick
 # term is negative: the crash must cost more than flying on does, or crashing early pays. At 500 a
-# PPO critic valued the ticks before a crash below the crash itself, and its drones flew into the
-# ground; at 2000 they did not. Separation (quartic in distance) at the engine's 0.02 outweighs
+# forest PPO critic valued the ticks before a crash below the crash itself, and its drones flew
+# into the ground; at 2000 they did not. Separation (quartic in distance) at the engine's 0.02 outweighs
 # migration once drones spread out; 0.005 does not. The clearance terms (eqs. 8-9 as penalties
 # inside d_agent, d_obstacle) are 50 here; SAC flies the street with these values.
 reward:
