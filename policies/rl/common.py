@@ -10,6 +10,7 @@ features (decentralised), so nothing privileged enters training either.
 
 from __future__ import annotations
 
+import copy
 import csv
 import os
 import random
@@ -177,14 +178,14 @@ def export_actor(path: str, env: SwarmEnv, algorithm: str, activation: str, net:
 
 
 def export_actors(args, agent_steps: int, env: SwarmEnv, algorithm: str, activation: str, net: nn.Sequential,
-                  normalizer: FeatureNormalizer) -> None:
-    """OUT/actor.bin, the latest actor, and OUT/actors/actor_<agent_steps>.bin beside the earlier
+                  normalizer: FeatureNormalizer, name: str = "actor") -> None:
+    """OUT/<name>.bin, the latest actor, and OUT/actors/<name>_<agent_steps>.bin beside the earlier
     ones, so a checkpoint can be chosen on selection seeds after the run."""
-    latest = os.path.join(args.out, "actor.bin")
+    latest = os.path.join(args.out, f"{name}.bin")
     export_actor(latest, env, algorithm, activation, net, normalizer)
     if args.keep_actors:
         os.makedirs(os.path.join(args.out, "actors"), exist_ok=True)
-        shutil.copyfile(latest, os.path.join(args.out, "actors", f"actor_{agent_steps}.bin"))
+        shutil.copyfile(latest, os.path.join(args.out, "actors", f"{name}_{agent_steps}.bin"))
 
 
 class TorchActor:
@@ -399,6 +400,25 @@ def add_off_policy_args(p) -> None:
     p.add_argument("--hidden", type=int, nargs="+", default=[128, 128],
                    help="CleanRL uses 256 256; 128 128 keeps updates near the engine's collection rate on one core")
     p.add_argument("--report-steps", type=int, default=10_000)
+    p.add_argument("--average-horizon", type=int, default=100_000,
+                   help="agent-steps: also export OUT/average.bin, an exponential moving average of the "
+                        "actor's weights over about this many agent-steps (0: off); training never reads it")
+
+
+class AveragedActor:
+    """An exponential moving average of the actor's weights (Polyak averaging of the iterates),
+    exported beside the actor. Successive DDPG and SAC actors a few minutes apart flew anywhere
+    from 0 to 7 of 8 selection episodes; an average over nearby iterates may be steadier, and
+    keeping it costs training nothing."""
+
+    def __init__(self, net: nn.Sequential, horizon: int, agents_per_tick: int):
+        self.net = copy.deepcopy(net)
+        self.rate = min(1.0, agents_per_tick / horizon)  # one update per lockstep tick of B agent-steps
+
+    def update(self, net: nn.Sequential) -> None:
+        with torch.no_grad():
+            for avg, p in zip(self.net.parameters(), net.parameters()):
+                avg.lerp_(p, self.rate)
 
 
 class OffPolicyRun:
@@ -430,22 +450,39 @@ class OffPolicyRun:
         self.rng.bit_generator.state = ckpt["np_rng"]
         self.counters = {"agent_steps": ckpt["agent_steps"], "grad_steps": ckpt["grad_steps"]}
 
-    def save(self, actor_net: nn.Sequential) -> None:
+    def save(self, actor_net: nn.Sequential, average: AveragedActor | None) -> None:
         state = {k: (v.detach().clone() if isinstance(v, torch.Tensor) else v.state_dict())
                  for k, v in self.modules.items()}
         save_checkpoint(self.run.ckpt_path, {
             "modules": state, "obs_rms": self.obs_norm.rms.state(), "replay": self.replay.state(), **self.counters,
             "rng": rng_state(), "np_rng": self.rng.bit_generator.state,
-            "episodes_started": self.run.env.episodes_started, "args": vars(self.args)})
+            "episodes_started": self.run.env.episodes_started, "args": vars(self.args),
+            "actor_average": average.net.state_dict() if average else None})
         export_actors(self.args, self.counters["agent_steps"], self.run.env, self.algorithm, "relu", actor_net,
                       self.obs_norm)
+        if average:
+            export_actors(self.args, self.counters["agent_steps"], self.run.env, self.algorithm, "relu",
+                          average.net, self.obs_norm, name="average")
+
+    def _average(self, actor_net: nn.Sequential) -> AveragedActor | None:
+        """The averaged actor, restored from the checkpoint (a checkpoint written without one
+        starts it from the current actor)."""
+        if not self.args.average_horizon:
+            return None
+        average = AveragedActor(actor_net, self.args.average_horizon, self.run.env.B)
+        saved = self.run.ckpt.get("actor_average") if self.run.ckpt else None
+        if saved:
+            average.net.load_state_dict(saved)
+        return average
 
     def loop(self, explore, update, actor_net, status) -> None:
         """The collection loop: uniform actions for the first args.learning_starts agent-steps,
         then explore(normalised features) -> actions in [-1, 1]; every tick stores the B
         transitions and, once learning, runs args.updates_per_step update() calls; actor_net()
-        is the network to export, status() adds to the progress line."""
+        is the network to export (and, with --average-horizon, to average), status() adds to the
+        progress line."""
         args, env, counters = self.args, self.run.env, self.counters
+        average = self._average(actor_net())
         clock = Clock(args)
         next_report = counters["agent_steps"] + args.report_steps
         collect_s = update_s = 0.0
@@ -471,6 +508,8 @@ class OffPolicyRun:
                 for _ in range(args.updates_per_step):
                     update()
                     counters["grad_steps"] += 1
+                if average:
+                    average.update(actor_net())
                 update_s += time.time() - t0
                 n_update += args.updates_per_step * args.batch_size
             if counters["agent_steps"] >= next_report:
@@ -481,6 +520,6 @@ class OffPolicyRun:
                 collect_s = update_s = 0.0
                 n_collect = n_update = 0
             if clock.checkpoint_due():
-                self.save(actor_net())
-        self.save(actor_net())
+                self.save(actor_net(), average)
+        self.save(actor_net(), average)
         print(f"wrote {os.path.join(args.out, 'actor.bin')}", flush=True)

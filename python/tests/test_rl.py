@@ -129,7 +129,8 @@ def test_trainer_end_to_end_with_resume(tmp_path, name):
     episodes = [int(r["episodes"]) for r in rows(out)]
     assert episodes == sorted(episodes) and episodes[-1] > 0
     actor = os.path.join(out, "actor.bin")
-    kept = {f"actor_{ckpt['agent_steps']}.bin", f"actor_{again['agent_steps']}.bin"}
+    names = ["actor"] if name == "ppo" else ["actor", "average"]  # the off-policy trainers also average
+    kept = {f"{n}_{c['agent_steps']}.bin" for n in names for c in (ckpt, again)}
     assert set(os.listdir(os.path.join(out, "actors"))) == kept  # one per checkpoint, for selection
     with open(actor, "rb") as a, open(os.path.join(out, "actors", f"actor_{again['agent_steps']}.bin"), "rb") as b:
         assert a.read() == b.read()
@@ -138,6 +139,28 @@ def test_trainer_end_to_end_with_resume(tmp_path, name):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert os.path.exists(tmp_path / "eval" / "metrics.json")
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+@pytest.mark.parametrize("name", ["sac", "ddpg"])
+def test_averaged_actor_follows_the_actor_and_is_resumed(tmp_path, name):
+    module, extra, first, _ = TRAINERS[name]
+    base = ["--exp", STREET, "--seed", "3", "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []), *extra,
+            "--budget-steps", str(first)]
+    whole = str(tmp_path / "whole")  # a horizon of one tick: the average is the actor
+    module.main(base + ["--out", whole, "--average-horizon", "1"])
+    assert read(os.path.join(whole, "average.bin")) == read(os.path.join(whole, "actor.bin"))
+    out = str(tmp_path / "avg")
+    module.main(base + ["--out", out])
+    averaged = read(os.path.join(out, "average.bin"))
+    assert averaged != read(os.path.join(out, "actor.bin"))
+    module.main(base + ["--out", out, "--resume"])  # nothing left to train: the checkpoint's average is written back
+    assert read(os.path.join(out, "average.bin")) == averaged
+    assert common.TorchActor(os.path.join(out, "average.bin")).sizes == common.TorchActor(os.path.join(out, "actor.bin")).sizes
 
 
 @pytest.mark.parametrize("name", list(TRAINERS))
