@@ -22,6 +22,7 @@ import common  # noqa: E402
 import ddpg  # noqa: E402
 import ppo  # noqa: E402
 import sac  # noqa: E402
+import selection  # noqa: E402
 
 
 def test_features_observation_is_the_encoders_vector():
@@ -202,3 +203,35 @@ def test_sigterm_stops_a_trainer_with_its_checkpoint_written(tmp_path):
     assert proc.returncode == 0, err
     ckpt = common.load_checkpoint(str(out / "checkpoint.pt"))
     assert 0 < ckpt["agent_steps"] < 100000000 and (out / "actor.bin").exists()
+
+
+def test_selection_rule_most_successes_then_latest_earliest_crash():
+    rows = [{"snapshot": "a", "agent_steps": 1, "success": 6, "earliest_crash_s": 40.0},
+            {"snapshot": "b", "agent_steps": 2, "success": 6, "earliest_crash_s": 48.0},
+            {"snapshot": "c", "agent_steps": 3, "success": 5, "earliest_crash_s": float("inf")},
+            {"snapshot": "d", "agent_steps": 4, "success": 6, "earliest_crash_s": 33.0}]
+    assert selection.choose(rows)["snapshot"] == "b"
+    rows.append({"snapshot": "e", "agent_steps": 5, "success": 6, "earliest_crash_s": 48.0})
+    assert selection.choose(rows)["snapshot"] == "e"  # a tie goes to the later snapshot
+
+
+def test_selection_flies_every_snapshot_once_and_refuses_the_reported_seeds(tmp_path, capsys):
+    module, extra, first, total = TRAINERS["ddpg"]
+    out = str(tmp_path / "ddpg")
+    sets = sum((["--set", s] for s in SMALL_SET), [])
+    module.main(["--exp", STREET, "--seed", "3", "--out", out, "--num-envs", "1", *sets, *extra,
+                 "--budget-steps", str(first), "--checkpoint-minutes", "0"])
+    kept = sorted(os.listdir(os.path.join(out, "actors")))
+    assert len(kept) >= 4  # actor and average at two checkpoints at least
+    argv = [out, "--exp", STREET, "--episodes", "1", "--seed", "500", "--cli", CLI, *sets]
+    best = selection.main(argv)
+    with open(os.path.join(out, "selection.csv")) as f:
+        table = list(csv.DictReader(f))
+    assert sorted(r["snapshot"] + ".bin" for r in table) == kept
+    assert best["snapshot"] + ".bin" in kept and "chosen on seeds 500-500" in capsys.readouterr().out
+    flown = os.path.join(out, "selection", "seeds_500-500", kept[0][:-4], "metrics.json")
+    stamp = os.stat(flown).st_mtime_ns
+    selection.main(argv)  # the eval folders are the cache
+    assert os.stat(flown).st_mtime_ns == stamp
+    with pytest.raises(SystemExit, match="seeds 0-39 are the reported ones"):
+        selection.main([out, "--exp", STREET, "--episodes", "8", "--seed", "35", "--cli", CLI, *sets])
