@@ -2,7 +2,9 @@
 """Learning curves of the RL baselines, one figure per scene: mean episode return and success
 (over the last 20 episodes of each report) against agent-steps, one line per run, and the mean
 episode length (s), estimated as agent-steps per finished episode / drones * 0.1 s over 100k agent-steps
-(every episode ends by success, crash or t_max, so longer means flying on for longer).
+(every episode ends by success, crash or t_max, so longer means flying on for longer). Where a run
+folder holds a selection.csv (policies/rl/selection.py), the success panel also marks each
+snapshot's success on the selection seeds (o: the actor, x: its moving average).
 
     /usr/bin/python3 policies/rl/plot_curves.py --scene street runs/rl/*_street_s*
         --out experiments/results/rl_street.png
@@ -59,6 +61,15 @@ def main():
                 lx.append(x[k])
                 ly.append((x[k] - x[j]) / (ep[k] - ep[j]) / args.drones * 0.1)
         ax_l.plot(lx, ly, label=label, **style)
+        selected = os.path.join(run, "selection.csv")
+        if os.path.exists(selected):
+            with open(selected) as f:
+                flown = list(csv.DictReader(f))
+            for kind, marker in (("actor", "o"), ("average", "x")):
+                pts = [(int(r["agent_steps"]), int(r["success"]) / int(r["episodes"])) for r in flown if r["kind"] == kind]
+                if pts:
+                    ax_s.scatter(*zip(*pts), marker=marker, color=colour, s=18, alpha=0.7,
+                                 label=f"{label}, {kind} on selection seeds")
     ax_r.set(xlabel="agent-steps", ylabel="episode return (mean over drones, last 20 episodes)",
              title=f"{args.scene}: return")
     ax_s.set(xlabel="agent-steps", ylabel="episode success (last 20 episodes)", title=f"{args.scene}: success",
