@@ -223,15 +223,20 @@ def test_selection_flies_every_snapshot_once_and_refuses_the_reported_seeds(tmp_
                  "--budget-steps", str(first), "--checkpoint-minutes", "0"])
     kept = sorted(os.listdir(os.path.join(out, "actors")))
     assert len(kept) >= 4  # actor and average at two checkpoints at least
-    argv = [out, "--exp", STREET, "--episodes", "1", "--seed", "500", "--cli", CLI, *sets]
+    argv = [out, "--exp", STREET, "--episodes", "1", "--seed", "500", "--finalists", "2", "--final-episodes", "3",
+            "--cli", CLI, *sets]
     best = selection.main(argv)
     with open(os.path.join(out, "selection.csv")) as f:
         table = list(csv.DictReader(f))
     assert sorted(r["snapshot"] + ".bin" for r in table) == kept
-    assert best["snapshot"] + ".bin" in kept and "chosen on seeds 500-500" in capsys.readouterr().out
+    finalists = [r for r in table if r["final_episodes"]]
+    assert len(finalists) == 2 and all(r["final_episodes"] == "3" for r in finalists)
+    assert best["snapshot"] in {r["snapshot"] for r in finalists} and best["episodes"] == 3
+    assert "chosen on seeds 500-502" in capsys.readouterr().out
+    assert len(os.listdir(os.path.join(out, "selection", "seeds_501-502"))) == 2  # only the finalists fly on
     flown = os.path.join(out, "selection", "seeds_500-500", kept[0][:-4], "metrics.json")
     stamp = os.stat(flown).st_mtime_ns
     selection.main(argv)  # the eval folders are the cache
     assert os.stat(flown).st_mtime_ns == stamp
-    with pytest.raises(SystemExit, match="seeds 0-39 are the reported ones"):
-        selection.main([out, "--exp", STREET, "--episodes", "8", "--seed", "35", "--cli", CLI, *sets])
+    with pytest.raises(SystemExit, match="seeds 0-39 are the reported ones"):  # 25-44 with the finalists' 20
+        selection.main([out, "--exp", STREET, "--episodes", "8", "--seed", "25", "--cli", CLI, *sets])
