@@ -238,5 +238,5 @@ def test_selection_flies_every_snapshot_once_and_refuses_the_reported_seeds(tmp_
     stamp = os.stat(flown).st_mtime_ns
     selection.main(argv)  # the eval folders are the cache
     assert os.stat(flown).st_mtime_ns == stamp
-    with pytest.raises(SystemExit, match="seeds 0-39 are the reported ones"):  # 25-44 with the finalists' 20
+    with pytest.raises(SystemExit, match="seeds 0-39 are the reported ones"):
         selection.main([out, "--exp", STREET, "--episodes", "8", "--seed", "25", "--cli", CLI, *sets])
