@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 import csv
+import json
 import os
 import random
 import shutil
@@ -244,6 +245,26 @@ class Run:
         self.env = SwarmEnv(args.exp, args.num_envs, args.seed, parse_overrides(args.set),
                             features=parse_overrides(args.features),
                             episodes_started=self.ckpt["episodes_started"] if self.ckpt else 0)
+        self.stages = training_stages(self.ckpt, args)
+        with open(os.path.join(args.out, "stages.json"), "w") as f:
+            json.dump(self.stages, f, indent=1)
+
+
+def training_stages(ckpt: dict | None, args) -> list[dict]:
+    """The experiments a run has trained on, each from the agent-steps it started at. A resume with
+    another --exp or --set (a curriculum: a sparse forest first, then the paper's) starts a stage;
+    one that changes nothing continues the last. Checkpoints written before stages were kept had one."""
+    here = {"exp": args.exp, "set": list(args.set)}
+    if not ckpt:
+        return [{"from_agent_steps": 0, **here}]
+    saved = ckpt.get("args", {})
+    stages = ckpt.get("stages") or [{"from_agent_steps": 0, "exp": saved.get("exp"), "set": list(saved.get("set", []))}]
+    last = stages[-1]
+    if (last["exp"], last["set"]) == (here["exp"], here["set"]):
+        return stages
+    if last["from_agent_steps"] == ckpt["agent_steps"]:  # the last stage never trained: replace it
+        stages = stages[:-1]
+    return stages + [{"from_agent_steps": ckpt["agent_steps"], **here}]
 
 
 def rng_state() -> dict:
@@ -456,7 +477,7 @@ class OffPolicyRun:
         save_checkpoint(self.run.ckpt_path, {
             "modules": state, "obs_rms": self.obs_norm.rms.state(), "replay": self.replay.state(), **self.counters,
             "rng": rng_state(), "np_rng": self.rng.bit_generator.state,
-            "episodes_started": self.run.env.episodes_started, "args": vars(self.args),
+            "episodes_started": self.run.env.episodes_started, "args": vars(self.args), "stages": self.run.stages,
             "actor_average": average.net.state_dict() if average else None})
         export_actors(self.args, self.counters["agent_steps"], self.run.env, self.algorithm, "relu", actor_net,
                       self.obs_norm)

@@ -4,7 +4,9 @@
 episode length (s), estimated as agent-steps per finished episode / drones * 0.1 s over 100k agent-steps
 (every episode ends by success, crash or t_max, so longer means flying on for longer). Where a run
 folder holds a selection.csv (policies/rl/selection.py), the success panel also marks each
-snapshot's success on the selection seeds (o: the actor, x: its moving average).
+snapshot's success on the selection seeds (o: the actor, x: its moving average). Where it holds a
+stages.json with more than one stage (a curriculum, common.training_stages), a dotted line marks
+where each later stage began.
 
     /usr/bin/python3 policies/rl/plot_curves.py --scene street runs/rl/*_street_s*
         --out experiments/results/rl_street.png
@@ -15,6 +17,7 @@ A run folder is named ALGO_SCENE_sSEED (its curve.csv is what the trainers write
 import argparse
 import collections
 import csv
+import json
 import os
 
 import matplotlib
@@ -61,6 +64,12 @@ def main():
                 lx.append(x[k])
                 ly.append((x[k] - x[j]) / (ep[k] - ep[j]) / args.drones * 0.1)
         ax_l.plot(lx, ly, label=label, **style)
+        stages = os.path.join(run, "stages.json")
+        if os.path.exists(stages):
+            with open(stages) as f:
+                for stage in json.load(f)[1:]:
+                    for ax in (ax_r, ax_s, ax_l):
+                        ax.axvline(stage["from_agent_steps"], color=colour, linestyle=":", linewidth=1)
         selected = os.path.join(run, "selection.csv")
         if os.path.exists(selected):
             with open(selected) as f:

@@ -109,7 +109,7 @@ def main(argv=None):
         common.save_checkpoint(ckpt_path, {
             "agent": agent.state_dict(), "optimizer": opt.state_dict(), "obs_rms": obs_norm.rms.state(),
             "ret_rms": ret_rms.state(), "agent_steps": steps, "updates": updates, "rng": common.rng_state(),
-            "episodes_started": env.episodes_started, "args": vars(args)})
+            "episodes_started": env.episodes_started, "args": vars(args), "stages": run.stages})
         common.export_actors(args, steps, env, "ppo", "tanh", agent.actor_mean, obs_norm)
 
     obs_buf = np.zeros((T, B, F), np.float32)

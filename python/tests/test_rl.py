@@ -1,6 +1,7 @@
 """The RL baselines (policies/rl/): the features observation, the C++ actor against PyTorch on
 recorded observations, and each trainer end to end at a few hundred agent-steps with resume."""
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -184,6 +185,24 @@ def test_resume_refuses_other_features(tmp_path):
     module.main(base)
     with pytest.raises(SystemExit, match="--features"):
         module.main(base + ["--resume", "--features", "altitude=true"])
+
+
+@pytest.mark.parametrize("name", ["ppo", "ddpg"])
+def test_a_resume_with_other_overrides_starts_a_training_stage(tmp_path, name):
+    module, extra, first, total = TRAINERS[name]
+    out = str(tmp_path / name)
+    base = ["--exp", STREET, "--seed", "3", "--out", out, "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []),
+            *extra]
+    module.main(base + ["--budget-steps", str(first)])
+    stage_one = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))["agent_steps"]
+    later = base + ["--set", "sim.t_max=3", "--resume"]  # a curriculum's next scene, as a user resumes into it
+    module.main(later + ["--budget-steps", str(total)])
+    module.main(later + ["--budget-steps", str(total + first)])  # the same overrides: the same stage
+    with open(os.path.join(out, "stages.json")) as f:
+        stages = json.load(f)
+    assert [s["from_agent_steps"] for s in stages] == [0, stage_one]
+    assert stages[0]["set"] == SMALL_SET and stages[1]["set"] == SMALL_SET + ["sim.t_max=3"]
+    assert common.load_checkpoint(os.path.join(out, "checkpoint.pt"))["stages"] == stages
 
 
 def test_sigterm_stops_a_trainer_with_its_checkpoint_written(tmp_path):
