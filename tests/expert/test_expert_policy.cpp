@@ -153,6 +153,37 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
   EXPECT_GT(kept_only_by_lenient, 0);
 }
 
+// hold_at_end: a drone past its last migration point brakes where it is, and keeps every
+// neighbour in eq. (4) though it has no way left to compare their velocities with; the others
+// still head for their points. Without the key the arrived drone flies on to the home point.
+TEST(ExpertPolicy, HoldAtEndBrakesADroneThatHasArrived) {
+  const engine::Model m = forest();
+  const int points = static_cast<int>(m.scene.waypoints.size());
+  auto flown = [&](bool hold) {
+    ExpertConfig cfg;
+    cfg.workers = 0;
+    cfg.hold_at_end = hold;
+    cfg.separation_same_way = true;
+    ExpertPolicy policy(cfg);
+    engine::Data d = engine::make_data(m, 3);
+    d.waypoint[0] = points;  // agent 0 has flown the route and is 12 m short of the home point's centre
+    d.pos[0] = {21.0, -15.0, 3.0};
+    d.vel[0] = {0.0, 2.0, 0.0};
+    engine::observe(m, d);
+    const Problem pr = make_problem(cfg, m, d, 0, WarmStart{});
+    EXPECT_EQ(pr.goal, hold ? d.pos[0] : engine::to_vec(m.scene.waypoints.back()));
+    for (const NeighbourState& nb : pr.neighbours) EXPECT_TRUE(!hold || nb.seen);
+    fly(m, policy, 20, d);
+    return std::pair{d.vel[0].norm(), d.vel[1].norm()};
+  };
+  const auto [held, other_held] = flown(true);
+  const auto [free, other_free] = flown(false);
+  EXPECT_LT(held, 0.3);   // m/s, 2 s after arriving
+  EXPECT_GT(free, 1.0);   // still closing on the point
+  EXPECT_GT(other_held, 1.0);
+  EXPECT_NEAR(other_held, other_free, 0.5);
+}
+
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
   const engine::Model m = forest();
   ExpertConfig cfg;
