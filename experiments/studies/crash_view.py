@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """Who could see whom before each drone-drone crash (issue 24): for the first drone-drone crash of
 every episode of a run folder, the share of the preceding window during which each drone of the
-pair had the other inside its gray camera.
+pair had the other inside its gray camera (and, with --obstacles, what the depth camera saw
+before each obstacle crash).
 
-usage: /usr/bin/python3 experiments/studies/crash_view.py RUN_DIR [--window 2.0] [--stacking]
+usage: /usr/bin/python3 experiments/studies/crash_view.py RUN_DIR [--window 2.0] [--stacking] [--obstacles]
 
 RUN_DIR is a `swarmsim eval --out` folder (metrics.json with crash_log, config.yaml, traj_<seed>.csv).
 The partner is the nearest drone at the crash tick. A drone is in view when its centre projects
@@ -15,6 +16,13 @@ where one drone had the other in view for most of the window is one the student 
 --stacking adds how often the swarm flies stacked, out of each other's cameras: the share of
 pair-ticks with two drones under 1 m apart horizontally and over 0.3 m apart vertically, and the
 median and 90th percentile of the height spread (highest minus lowest drone at a tick).
+--obstacles adds the first obstacle crash of every episode: the obstacle hit (the one whose
+surface is nearest the drone at the crash), how far its surface was at the start of the window,
+how fast that distance closed, and the share of the window during which the obstacle's nearest
+point (a trunk's axis at the drone's height, a box's point nearest the drone) was inside the depth
+camera (sensors.depth). An obstacle in view all along that closed at flying speed is one the
+policy saw and did not avoid. The scene is the episode's scene_<seed>.yaml when the run drew one,
+else config.yaml's.
 """
 import argparse
 import csv
@@ -84,6 +92,46 @@ def pair_crashes(run, window):
     return rows
 
 
+def nearest_point(obstacle, pos):
+    """The point of a cylinder's axis at pos's height, or of a box, that is nearest pos, and the
+    distance from pos to the obstacle's surface (negative inside)."""
+    if "radius" in obstacle:
+        axis = (obstacle["x"], obstacle["y"], pos[2])
+        return axis, math.dist(pos[:2], axis[:2]) - obstacle["radius"]
+    point = tuple(min(max(p, lo), hi) for p, lo, hi in zip(pos, obstacle["min"], obstacle["max"]))
+    return point, math.dist(pos, point)
+
+
+def obstacle_crashes(run, window):
+    """[(seed, t, agent, surface distance at t - window, closing speed, share in the depth camera)]
+    per episode's first obstacle crash."""
+    config = yaml.safe_load((run / "config.yaml").read_text())
+    depth = dict(config["sensors"]["depth"], projection=config["sensors"]["depth"].get("projection", "pinhole"))
+    metrics = json.loads((run / "metrics.json").read_text())
+    rows = []
+    for episode in metrics["episodes"]:
+        hits = [c for c in episode.get("crash_log") or [] if c["hit"] == "obstacle"]
+        if not hits:
+            continue
+        crash = min(hits, key=lambda c: c["t"])
+        drawn = run / f"scene_{episode['seed']}.yaml"
+        scene = yaml.safe_load(drawn.read_text()) if drawn.exists() else config["scene"]
+        obstacles = (scene.get("cylinders") or []) + (scene.get("boxes") or [])
+        ticks = load_ticks(run / f"traj_{episode['seed']}.csv")
+        a = crash["agent"]
+        t = min(ticks, key=lambda s: abs(s - crash["t"]))
+        hit = min(obstacles, key=lambda o: nearest_point(o, ticks[t][a][0])[1])
+        window_ticks = [s for s in sorted(ticks) if t - window <= s <= t and a in ticks[s]]
+        seen = [in_view(depth, ticks[s][a][1], [q - p for p, q in zip(ticks[s][a][0], nearest_point(hit, ticks[s][a][0])[0])])
+                for s in window_ticks]
+        start = nearest_point(hit, ticks[window_ticks[0]][a][0])[1]
+        end = nearest_point(hit, ticks[t][a][0])[1]
+        span = t - window_ticks[0]
+        rows.append((episode["seed"], crash["t"], a, start, (start - end) / span if span > 0 else 0.0,
+                     sum(seen) / len(seen)))
+    return rows
+
+
 def stacking(run, horizontal=1.0, vertical=0.3):
     """(stacked share of pair-ticks, median height spread, 90th percentile) over every trajectory."""
     stacked = pairs = 0
@@ -107,6 +155,7 @@ def main():
     parser.add_argument("run", type=Path)
     parser.add_argument("--window", type=float, default=2.0, help="s before the crash (default 2)")
     parser.add_argument("--stacking", action="store_true", help="also how often drones fly stacked")
+    parser.add_argument("--obstacles", action="store_true", help="also what the depth camera saw before obstacle crashes")
     args = parser.parse_args()
     rows = pair_crashes(args.run, args.window)
     print(f"| seed | t (s) | pair | first sees second | second sees first |\n| --- | --- | --- | --- | --- |")
@@ -116,6 +165,15 @@ def main():
     never = sum(max(ab, ba) == 0 for *_, ab, ba in rows)
     print(f"\n{len(rows)} drone-drone crashes; in {most} one drone had the other in view for half of the last "
           f"{args.window:g} s or more; in {never} neither saw the other.")
+    if args.obstacles:
+        hits = obstacle_crashes(args.run, args.window)
+        print(f"\n| seed | t (s) | agent | surface {args.window:g} s before (m) | closing (m/s) | in the depth camera |\n"
+              f"| --- | --- | --- | --- | --- | --- |")
+        for seed, t, a, start, closing, share in hits:
+            print(f"| {seed} | {t:.1f} | {a} | {start:.2f} | {closing:.2f} | {100 * share:.0f} % |")
+        seen = sum(share >= 0.5 for *_, share in hits)
+        print(f"\n{len(hits)} obstacle crashes; in {seen} the obstacle was in the depth camera for half of the last "
+              f"{args.window:g} s or more.")
     if args.stacking:
         share, median, p90 = stacking(args.run)
         print(f"stacked pair-ticks {100 * share:.1f} %; height spread median {median:.2f} m, p90 {p90:.2f} m")

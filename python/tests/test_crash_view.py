@@ -1,10 +1,12 @@
 """experiments/studies/crash_view.py on a hand-made run: the camera test against known bearings,
-and a crash where one drone flew into another that sat ahead of it the whole time."""
+and a crash where one drone flew into another that sat ahead of it the whole time; obstacle crashes
+in the depth camera or beside it."""
 import json
 import math
 import os
 import sys
 
+import pytest
 import yaml
 
 SRC = os.environ["SWARMSIM_SOURCE_DIR"]
@@ -57,3 +59,30 @@ def test_stacking_counts_a_pair_above_another(tmp_path):
     share, median, p90 = crash_view.stacking(tmp_path)
     assert share == 0.6
     assert median == 0.5 and p90 == 0.5
+
+
+def test_obstacle_crash_ahead_is_in_the_depth_camera_and_one_beside_is_not(tmp_path):
+    # Seed 3: agent 0 flies east at 2 m/s into a trunk (radius 0.5) at x = 10, reaching its surface
+    # at t = 2.5. Seed 4 drew its own scene: agent 0 flies north and drifts east into a trunk
+    # beside it, at x = 20, which config.yaml's scene does not have.
+    trunk = {"x": 10.0, "y": 0.0, "radius": 0.5, "height": 12}
+    ahead, beside = ["t,agent,x,y,z,heading"], ["t,agent,x,y,z,heading"]
+    for k in range(26):
+        t = 0.1 * k
+        ahead.append(f"{t:.2f},0,{4.5 + 2.0 * t},0,3,0")
+        beside.append(f"{t:.2f},0,{19.5 - 0.2 * (2.5 - t)},{-0.5 + 0.1 * t},3,{math.pi / 2}")
+    (tmp_path / "traj_3.csv").write_text("\n".join(ahead) + "\n")
+    (tmp_path / "traj_4.csv").write_text("\n".join(beside) + "\n")
+    (tmp_path / "scene_4.yaml").write_text(yaml.safe_dump({"cylinders": [dict(trunk, x=20.0)]}))
+    depth = {"width": 224, "height": 224, "hfov_deg": 90}  # pinhole unless said
+    far = {"x": 40.0, "y": 40.0, "radius": 1.0, "height": 12}
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump({"sensors": {"depth": depth},
+                                                          "scene": {"cylinders": [far, trunk]}}))
+    episodes = [{"seed": s, "crash_log": [{"agent": 0, "t": 2.5, "hit": "obstacle"}]} for s in (3, 4)]
+    (tmp_path / "metrics.json").write_text(json.dumps({"episodes": episodes}))
+    (head_on, start, closing, seen), (side, side_start, _, side_seen) = [
+        (r[0], *r[3:]) for r in crash_view.obstacle_crashes(tmp_path, 2.0)]
+    assert (head_on, side) == (3, 4)
+    assert side_start < 1.0  # the drawn trunk, not config.yaml's 9 m away
+    assert start == pytest.approx(4.0) and closing == pytest.approx(2.0)
+    assert seen == 1.0 and side_seen == 0.0
