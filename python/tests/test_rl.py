@@ -195,6 +195,7 @@ def test_a_resume_with_other_overrides_starts_a_training_stage(tmp_path, name):
             *extra]
     module.main(base + ["--budget-steps", str(first)])
     stage_one = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))["agent_steps"]
+    module.main(base + ["--set", "sim.t_max=4", "--resume", "--budget-steps", str(first)])  # nothing trained: no stage
     later = base + ["--set", "sim.t_max=3", "--resume"]  # a curriculum's next scene, as a user resumes into it
     module.main(later + ["--budget-steps", str(total)])
     module.main(later + ["--budget-steps", str(total + first)])  # the same overrides: the same stage
