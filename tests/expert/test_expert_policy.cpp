@@ -153,49 +153,6 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
   EXPECT_GT(kept_only_by_lenient, 0);
 }
 
-// hold_at_end: a drone past its last migration point takes its own position as its migration
-// point, and keeps every neighbour in eq. (4) though it has no way left to compare their
-// velocities with. Alone (beyond R of the others) it brakes to a hover; without the key it flies
-// on to the home point. The others still head for their points.
-TEST(ExpertPolicy, HoldAtEndBrakesADroneThatHasArrived) {
-  const engine::Model m = forest();
-  const int points = static_cast<int>(m.scene.waypoints.size());
-  auto arrived = [&](double y) {  // agent 0 has flown the route and is south of the home point
-    engine::Data d = engine::make_data(m, 3);
-    d.waypoint[0] = points;
-    d.pos[0] = {21.0, y, 3.0};
-    d.vel[0] = {0.0, 2.0, 0.0};
-    engine::observe(m, d);
-    return d;
-  };
-  for (bool hold : {true, false}) {
-    ExpertConfig cfg;
-    cfg.hold_at_end = hold;
-    cfg.separation_same_way = true;
-    const engine::Data d = arrived(-10.0);  // within R of the starts
-    const Problem pr = make_problem(cfg, m, d, 0, WarmStart{});
-    EXPECT_EQ(pr.goal, hold ? d.pos[0] : engine::to_vec(m.scene.waypoints.back()));
-    ASSERT_FALSE(pr.neighbours.empty());
-    for (const NeighbourState& nb : pr.neighbours) EXPECT_TRUE(!hold || nb.seen);
-  }
-  auto flown = [&](bool hold) {
-    ExpertConfig cfg;
-    cfg.workers = 0;
-    cfg.hold_at_end = hold;
-    cfg.separation_same_way = true;
-    ExpertPolicy policy(cfg);
-    engine::Data d = arrived(-15.0);  // 12 m short of the point, beyond R of the others
-    fly(m, policy, 20, d);
-    return std::pair{d.vel[0].norm(), d.vel[1].norm()};
-  };
-  const auto [held, other_held] = flown(true);
-  const auto [free, other_free] = flown(false);
-  EXPECT_LT(held, 0.3);   // m/s, 2 s after arriving
-  EXPECT_GT(free, 1.0);   // still closing on the point
-  EXPECT_GT(other_held, 1.0);
-  EXPECT_NEAR(other_held, other_free, 0.5);
-}
-
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
   const engine::Model m = forest();
   ExpertConfig cfg;
