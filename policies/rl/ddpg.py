@@ -54,10 +54,10 @@ def main(argv=None):
     modules = {"actor": actor, "actor_target": actor_target, "q_opt": q_opt, "a_opt": a_opt,
                **{f"q{k}": q for k, q in enumerate(qs)}, **{f"q{k}_target": q for k, q in enumerate(q_targets)}}
     off = common.OffPolicyRun(args, run, modules, rng, "td3" if args.td3 else "ddpg")
-    obs_norm, replay, counters = off.obs_norm, off.replay, off.counters
+    obs_norm, counters = off.obs_norm, off.counters
 
     def update():
-        o, a, r, o2, d = replay.sample(args.batch_size, rng)
+        o, a, r, o2, d = off.sample(args.batch_size)
         o, o2 = torch.from_numpy(obs_norm(o)), torch.from_numpy(obs_norm(o2))
         a, r, d = torch.from_numpy(a), torch.from_numpy(r * args.reward_scale), torch.from_numpy(d)
         with torch.no_grad():
