@@ -18,6 +18,7 @@ STREET = os.path.join(SRC, "experiments", "street.yaml")
 SMALL = {"sensors.gray.width": 96, "sensors.gray.height": 48, "sensors.depth.width": 32,
          "sensors.depth.height": 32, "sim.t_max": 2}
 SMALL_SET = [f"{k}={v}" for k, v in SMALL.items()]
+SMALL_ARGS = [a for s in SMALL_SET for a in ("--set", s)]
 sys.path.insert(0, os.path.join(SRC, "policies", "rl"))
 import common  # noqa: E402
 import ddpg  # noqa: E402
@@ -113,12 +114,16 @@ TRAINERS = {
 }
 
 
+def trainer_args(name, out):
+    """A trainer's command line on the small street: seed 3, one episode at a time, its small settings."""
+    return ["--exp", STREET, "--seed", "3", "--out", str(out), "--num-envs", "1", *SMALL_ARGS, *TRAINERS[name][1]]
+
+
 @pytest.mark.parametrize("name", list(TRAINERS))
 def test_trainer_end_to_end_with_resume(tmp_path, name):
-    module, extra, first, total = TRAINERS[name]
+    module, _, first, total = TRAINERS[name]
     out = str(tmp_path / name)
-    base = ["--exp", STREET, "--seed", "3", "--out", out, "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []),
-            *extra]
+    base = trainer_args(name, out)
     module.main(base + ["--budget-steps", str(first)])
     ckpt = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))
     assert ckpt["agent_steps"] >= first
@@ -137,7 +142,7 @@ def test_trainer_end_to_end_with_resume(tmp_path, name):
     with open(actor, "rb") as a, open(os.path.join(out, "actors", f"actor_{again['agent_steps']}.bin"), "rb") as b:
         assert a.read() == b.read()
     r = subprocess.run([CLI, "eval", STREET, "--policy", "rl:" + actor, "--episodes", "1", "--out",
-                        str(tmp_path / "eval"), *sum((["--set", s] for s in SMALL_SET), [])],
+                        str(tmp_path / "eval"), *SMALL_ARGS],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert os.path.exists(tmp_path / "eval" / "metrics.json")
@@ -150,38 +155,35 @@ def read(path):
 
 @pytest.mark.parametrize("name", ["sac", "ddpg"])
 def test_averaged_actor_follows_the_actor_and_is_resumed(tmp_path, name):
-    module, extra, first, _ = TRAINERS[name]
-    base = ["--exp", STREET, "--seed", "3", "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []), *extra,
-            "--budget-steps", str(first)]
+    module, _, first, _ = TRAINERS[name]
     whole = str(tmp_path / "whole")  # a horizon of one tick: the average is the actor
-    module.main(base + ["--out", whole, "--average-horizon", "1"])
+    module.main(trainer_args(name, whole) + ["--budget-steps", str(first), "--average-horizon", "1"])
     assert read(os.path.join(whole, "average.bin")) == read(os.path.join(whole, "actor.bin"))
     out = str(tmp_path / "avg")
-    module.main(base + ["--out", out])
+    base = trainer_args(name, out) + ["--budget-steps", str(first)]
+    module.main(base)
     averaged = read(os.path.join(out, "average.bin"))
     assert averaged != read(os.path.join(out, "actor.bin"))
-    module.main(base + ["--out", out, "--resume"])  # nothing left to train: the checkpoint's average is written back
+    module.main(base + ["--resume"])  # nothing left to train: the checkpoint's average is written back
     assert read(os.path.join(out, "average.bin")) == averaged
     assert common.TorchActor(os.path.join(out, "average.bin")).sizes == common.TorchActor(os.path.join(out, "actor.bin")).sizes
 
 
 @pytest.mark.parametrize("name", list(TRAINERS))
 def test_resume_refuses_a_corrupt_checkpoint_and_leaves_it(tmp_path, name):
-    module, extra, _, _ = TRAINERS[name]
+    module, *_ = TRAINERS[name]
     out = tmp_path / name
     out.mkdir()
     junk = b"not a torch file" * 8
     (out / "checkpoint.pt").write_bytes(junk)
     with pytest.raises(SystemExit, match="checkpoint.pt: not a checkpoint"):
-        module.main(["--exp", STREET, "--seed", "3", "--out", str(out), "--num-envs", "1", "--resume",
-                     "--budget-steps", "100", *sum((["--set", s] for s in SMALL_SET), []), *extra])
+        module.main(trainer_args(name, out) + ["--resume", "--budget-steps", "100"])
     assert (out / "checkpoint.pt").read_bytes() == junk
 
 
 def test_resume_refuses_other_features(tmp_path):
-    module, extra, first, _ = TRAINERS["ppo"]
-    base = ["--exp", STREET, "--seed", "3", "--out", str(tmp_path / "ppo"), "--num-envs", "1",
-            *sum((["--set", s] for s in SMALL_SET), []), *extra, "--budget-steps", str(first)]
+    module, _, first, _ = TRAINERS["ppo"]
+    base = trainer_args("ppo", tmp_path / "ppo") + ["--budget-steps", str(first)]
     module.main(base)
     with pytest.raises(SystemExit, match="--features"):
         module.main(base + ["--resume", "--features", "altitude=true"])
@@ -189,10 +191,9 @@ def test_resume_refuses_other_features(tmp_path):
 
 @pytest.mark.parametrize("name", ["ppo", "ddpg"])
 def test_a_resume_with_other_overrides_starts_a_training_stage(tmp_path, name):
-    module, extra, first, total = TRAINERS[name]
+    module, _, first, total = TRAINERS[name]
     out = str(tmp_path / name)
-    base = ["--exp", STREET, "--seed", "3", "--out", out, "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []),
-            *extra]
+    base = trainer_args(name, out)
     module.main(base + ["--budget-steps", str(first)])
     stage_one = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))["agent_steps"]
     module.main(base + ["--set", "sim.t_max=4", "--resume", "--budget-steps", str(first)])  # nothing trained: no stage
@@ -208,10 +209,9 @@ def test_a_resume_with_other_overrides_starts_a_training_stage(tmp_path, name):
 
 @pytest.mark.parametrize("name", ["sac", "ddpg"])
 def test_demonstrations_are_the_experts_transitions_kept_across_a_resume(tmp_path, name):
-    module, extra, first, total = TRAINERS[name]
+    module, _, first, total = TRAINERS[name]
     out = str(tmp_path / name)
-    base = ["--exp", STREET, "--seed", "3", "--out", out, "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []),
-            *extra, "--demo-episodes", "1"]
+    base = trainer_args(name, out) + ["--demo-episodes", "1"]
     module.main(base + ["--budget-steps", str(first)])
     ckpt = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))
     demo = ckpt["demo"]
@@ -245,9 +245,8 @@ def test_a_mixed_batch_draws_its_share_from_the_demonstrations():
 
 def test_sigterm_stops_a_trainer_with_its_checkpoint_written(tmp_path):
     out = tmp_path / "ppo"
-    cmd = [sys.executable, os.path.join(SRC, "policies", "rl", "ppo.py"), "--exp", STREET, "--seed", "3",
-           "--out", str(out), "--num-envs", "1", *sum((["--set", s] for s in SMALL_SET), []),
-           *TRAINERS["ppo"][1], "--budget-steps", "100000000"]
+    cmd = [sys.executable, os.path.join(SRC, "policies", "rl", "ppo.py"), *trainer_args("ppo", out),
+           "--budget-steps", "100000000"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         for line in proc.stdout:  # wait for the first update, then stop it as a user would
@@ -273,15 +272,13 @@ def test_selection_rule_most_successes_then_latest_earliest_crash():
 
 
 def test_selection_flies_every_snapshot_once_and_refuses_the_reported_seeds(tmp_path, capsys):
-    module, extra, first, total = TRAINERS["ddpg"]
+    module, _, first, _ = TRAINERS["ddpg"]
     out = str(tmp_path / "ddpg")
-    sets = sum((["--set", s] for s in SMALL_SET), [])
-    module.main(["--exp", STREET, "--seed", "3", "--out", out, "--num-envs", "1", *sets, *extra,
-                 "--budget-steps", str(first), "--checkpoint-minutes", "0"])
+    module.main(trainer_args("ddpg", out) + ["--budget-steps", str(first), "--checkpoint-minutes", "0"])
     kept = sorted(os.listdir(os.path.join(out, "actors")))
     assert len(kept) >= 4  # actor and average at two checkpoints at least
     argv = [out, "--exp", STREET, "--episodes", "1", "--seed", "500", "--finalists", "2", "--final-episodes", "3",
-            "--cli", CLI, *sets]
+            "--cli", CLI, *SMALL_ARGS]
     best = selection.main(argv)
     with open(os.path.join(out, "selection.csv")) as f:
         table = list(csv.DictReader(f))
@@ -296,4 +293,4 @@ def test_selection_flies_every_snapshot_once_and_refuses_the_reported_seeds(tmp_
     selection.main(argv)  # the eval folders are the cache
     assert os.stat(flown).st_mtime_ns == stamp
     with pytest.raises(SystemExit, match="seeds 0-39 are the reported ones"):
-        selection.main([out, "--exp", STREET, "--episodes", "8", "--seed", "25", "--cli", CLI, *sets])
+        selection.main([out, "--exp", STREET, "--episodes", "8", "--seed", "25", "--cli", CLI, *SMALL_ARGS])
