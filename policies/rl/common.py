@@ -508,6 +508,8 @@ class OffPolicyRun:
             chunks.append((obs, act, reward, *transition_targets(nxt, final, term)))
             ended += len(finished)
             successes += sum(e["success"] for e in finished)
+            if finished:
+                print(f"demonstrations: {ended}/{episodes} expert episodes, {time.time() - t0:.0f} s", flush=True)
         demo = Replay(sum(len(c[0]) for c in chunks), env.F)
         for c in chunks:
             demo.add(*c)
