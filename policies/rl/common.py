@@ -376,13 +376,27 @@ class Replay:
         self.size, self.at = n, s["at"]
 
 
+def demo_rows(demo: Replay | None, n: int, demo_ratio: float) -> int:
+    """How many of a batch of n are demonstrations: round(demo_ratio * n), none without any."""
+    return int(round(demo_ratio * n)) if demo is not None else 0
+
+
 def mixed_batch(replay: Replay, demo: Replay | None, n: int, demo_ratio: float, rng: np.random.Generator):
-    """n transitions: round(demo_ratio * n) from the demonstrations (when there are any), the rest
-    from the learner's own replay buffer."""
-    if demo is None:
+    """n transitions: the demo_rows() first from the demonstrations, the rest from the learner's
+    own replay buffer."""
+    k = demo_rows(demo, n, demo_ratio)
+    if not k:
         return replay.sample(n, rng)
-    k = int(round(demo_ratio * n))
     return tuple(np.concatenate(parts) for parts in zip(demo.sample(k, rng), replay.sample(n - k, rng)))
+
+
+def q_filtered_bc(q: nn.Module, obs: torch.Tensor, demo_act: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
+    """Nair et al. (2018)'s behaviour-cloning term for demonstrations: the squared distance of the
+    actor's action to the demonstrated one, counted only where the critic values the demonstrated
+    action above the actor's (the Q-filter), as a mean over the demonstration rows."""
+    with torch.no_grad():
+        better = (q(torch.cat([obs, demo_act], -1)) > q(torch.cat([obs, act], -1))).squeeze(-1).float()
+    return (better * (act - demo_act).pow(2).sum(-1)).mean()
 
 
 def transition_targets(env_obs_next: np.ndarray, final, term: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -461,9 +475,10 @@ class AveragedActor:
 
 class OffPolicyRun:
     """What SAC and DDPG keep beside their networks: the feature normaliser, the replay buffer (and,
-    with --demo-episodes, the demonstrations' buffer beside it), the counters ("agent_steps", "grad_steps") and the learning curve, restored from the run's
-    checkpoint when there is one; save() writes it back with every network, optimiser and tensor
-    of `modules` and every RNG state, and exports the actor."""
+    with --demo-episodes, the demonstrations' buffer beside it), the counters ("agent_steps",
+    "grad_steps") and the learning curve, restored from the run's checkpoint when there is one;
+    save() writes it back with every network, optimiser and tensor of `modules` and every RNG
+    state, and exports the actor."""
 
     def __init__(self, args, run: Run, modules: dict, rng: np.random.Generator, algorithm: str):
         self.args, self.run, self.modules, self.rng, self.algorithm = args, run, modules, rng, algorithm
@@ -518,8 +533,11 @@ class OffPolicyRun:
         return demo
 
     def sample(self, n: int):
-        """A batch of n transitions, args.demo_ratio of them demonstrations when there are any."""
+        """A batch of n transitions, its first demo_rows(n) the demonstrations'."""
         return mixed_batch(self.replay, self.demo, n, self.args.demo_ratio, self.rng)
+
+    def demo_rows(self, n: int) -> int:
+        return demo_rows(self.demo, n, self.args.demo_ratio)
 
     def save(self, actor_net: nn.Sequential, average: AveragedActor | None) -> None:
         state = {k: (v.detach().clone() if isinstance(v, torch.Tensor) else v.state_dict())

@@ -34,6 +34,9 @@ def parse_args(argv=None):
     p.add_argument("--policy-noise", type=float, default=0.2, help="TD3 target smoothing")
     p.add_argument("--noise-clip", type=float, default=0.5)
     p.add_argument("--policy-frequency", type=int, default=2)
+    p.add_argument("--bc-weight", type=float, default=0.0,
+                   help="with --demo-episodes: weight of the Q-filtered behaviour-cloning term on the "
+                        "demonstrations in the actor's loss (Nair et al. 2018; 0: off)")
     return p.parse_args(argv)
 
 
@@ -74,7 +77,11 @@ def main(argv=None):
         q_loss.backward()
         q_opt.step()
         if counters["grad_steps"] % (args.policy_frequency if args.td3 else 1) == 0:
-            a_loss = -qs[0](torch.cat([o, torch.tanh(actor(o))], -1)).mean()
+            a_pi = torch.tanh(actor(o))
+            a_loss = -qs[0](torch.cat([o, a_pi], -1)).mean()
+            k = off.demo_rows(args.batch_size)
+            if args.bc_weight and k:
+                a_loss = a_loss + args.bc_weight * common.q_filtered_bc(qs[0], o[:k], a[:k], a_pi[:k])
             a_opt.zero_grad()
             a_loss.backward()
             a_opt.step()

@@ -207,11 +207,11 @@ def test_a_resume_with_other_overrides_starts_a_training_stage(tmp_path, name):
     assert common.load_checkpoint(os.path.join(out, "checkpoint.pt"))["stages"] == stages
 
 
-@pytest.mark.parametrize("name", ["sac", "ddpg"])
-def test_demonstrations_are_the_experts_transitions_kept_across_a_resume(tmp_path, name):
+@pytest.mark.parametrize("name,more", [("sac", []), ("ddpg", ["--bc-weight", "1"])])
+def test_demonstrations_are_the_experts_transitions_kept_across_a_resume(tmp_path, name, more):
     module, _, first, total = TRAINERS[name]
     out = str(tmp_path / name)
-    base = trainer_args(name, out) + ["--demo-episodes", "1"]
+    base = trainer_args(name, out) + ["--demo-episodes", "1", *more]
     module.main(base + ["--budget-steps", str(first)])
     ckpt = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))
     demo = ckpt["demo"]
@@ -240,7 +240,18 @@ def test_a_mixed_batch_draws_its_share_from_the_demonstrations():
         o, a, r, o2, d = common.mixed_batch(replay, demo, 32, ratio, rng)
         assert a.shape == (32, 3) and int((a[:, 0] > 0).sum()) == n_demo == int(r.sum())
     _, a, *_ = common.mixed_batch(replay, None, 32, 0.25, rng)
-    assert (a < 0).all()
+    assert (a < 0).all() and common.demo_rows(None, 32, 0.25) == 0
+
+
+def test_q_filtered_bc_pulls_the_actor_only_where_the_critic_prefers_the_demonstration():
+    q = lambda x: x[:, -3:-2]  # the critic values an action by its first component
+    obs = torch.zeros(2, 4)
+    demo = torch.tensor([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
+    act = torch.tensor([[0.0, 0.5, 0.0], [0.0, 0.5, 0.0]], requires_grad=True)
+    loss = common.q_filtered_bc(q, obs, demo, act)
+    assert loss.item() == pytest.approx((1.0 + 0.25) / 2)  # only row 0's demonstration is valued higher
+    loss.backward()
+    np.testing.assert_allclose(act.grad.numpy(), [[-1.0, 0.5, 0.0], [0.0, 0.0, 0.0]])
 
 
 def test_sigterm_stops_a_trainer_with_its_checkpoint_written(tmp_path):
