@@ -36,7 +36,8 @@ def parse_args(argv=None):
     p.add_argument("--policy-frequency", type=int, default=2)
     p.add_argument("--bc-weight", type=float, default=0.0,
                    help="with --demo-episodes: weight of the Q-filtered behaviour-cloning term on the "
-                        "demonstrations in the actor's loss (Nair et al. 2018; 0: off)")
+                        "demonstrations (Nair et al. 2018) against Q divided by its batch mean |Q| "
+                        "(TD3+BC's scaling: 0.4 is its alpha 2.5); 0: off")
     return p.parse_args(argv)
 
 
@@ -78,10 +79,13 @@ def main(argv=None):
         q_opt.step()
         if counters["grad_steps"] % (args.policy_frequency if args.td3 else 1) == 0:
             a_pi = torch.tanh(actor(o))
-            a_loss = -qs[0](torch.cat([o, a_pi], -1)).mean()
+            q_pi = qs[0](torch.cat([o, a_pi], -1))
             k = off.demo_rows(args.batch_size)
-            if args.bc_weight and k:
-                a_loss = a_loss + args.bc_weight * common.q_filtered_bc(qs[0], o[:k], a[:k], a_pi[:k])
+            if args.bc_weight and k:  # Q in units of its batch mean magnitude, as TD3+BC scales it
+                a_loss = -q_pi.mean() / q_pi.abs().mean().detach().clamp(min=1e-6) + \
+                    args.bc_weight * common.q_filtered_bc(qs[0], o[:k], a[:k], a_pi[:k])
+            else:
+                a_loss = -q_pi.mean()
             a_opt.zero_grad()
             a_loss.backward()
             a_opt.step()
