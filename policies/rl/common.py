@@ -99,10 +99,6 @@ class SwarmEnv:
         self.obs = obs["features"].reshape(self.B, -1).copy()
         return self.obs, reward, terminated.reshape(self.B), truncated.reshape(self.B), final, episodes
 
-    def expert_actions(self) -> np.ndarray:
-        """The privileged NMPC expert's command for every actor now, in action units (B, 3)."""
-        return np.clip(self.env.expert_actions().reshape(self.B, 3) / self.scale, -1.0, 1.0).astype(np.float32)
-
 
 class RunningMeanStd:
     """Running mean and variance (Welford over batches), float64; state as plain arrays."""
@@ -376,29 +372,6 @@ class Replay:
         self.size, self.at = n, s["at"]
 
 
-def demo_rows(demo: Replay | None, n: int, demo_ratio: float) -> int:
-    """How many of a batch of n are demonstrations: round(demo_ratio * n), none without any."""
-    return int(round(demo_ratio * n)) if demo is not None else 0
-
-
-def mixed_batch(replay: Replay, demo: Replay | None, n: int, demo_ratio: float, rng: np.random.Generator):
-    """n transitions: the demo_rows() first from the demonstrations, the rest from the learner's
-    own replay buffer."""
-    k = demo_rows(demo, n, demo_ratio)
-    if not k:
-        return replay.sample(n, rng)
-    return tuple(np.concatenate(parts) for parts in zip(demo.sample(k, rng), replay.sample(n - k, rng)))
-
-
-def q_filtered_bc(q: nn.Module, obs: torch.Tensor, demo_act: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
-    """Nair et al. (2018)'s behaviour-cloning term for demonstrations: the squared distance of the
-    actor's action to the demonstrated one, counted only where the critic values the demonstrated
-    action above the actor's (the Q-filter), as a mean over the demonstration rows."""
-    with torch.no_grad():
-        better = (q(torch.cat([obs, demo_act], -1)) > q(torch.cat([obs, act], -1))).squeeze(-1).float()
-    return (better * (act - demo_act).pow(2).sum(-1)).mean()
-
-
 def transition_targets(env_obs_next: np.ndarray, final, term: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The next features to store per actor (the terminal ones where its episode ended, not the
     new episode's) and the done flag that stops bootstrapping (termination only: a truncation
@@ -448,10 +421,6 @@ def add_off_policy_args(p) -> None:
     p.add_argument("--hidden", type=int, nargs="+", default=[128, 128],
                    help="CleanRL uses 256 256; 128 128 keeps updates near the engine's collection rate on one core")
     p.add_argument("--report-steps", type=int, default=10_000)
-    p.add_argument("--demo-episodes", type=int, default=0,
-                   help="episodes the NMPC expert flies before learning; their transitions stay in a replay "
-                        "buffer of their own (demonstrations, DDPGfD-style; the learner's objective is unchanged)")
-    p.add_argument("--demo-ratio", type=float, default=0.25, help="share of every batch drawn from the demonstrations")
     p.add_argument("--average-horizon", type=int, default=100_000,
                    help="agent-steps: also export OUT/average.bin, an exponential moving average of the "
                         "actor's weights over about this many agent-steps (0: off); training never reads it")
@@ -474,23 +443,19 @@ class AveragedActor:
 
 
 class OffPolicyRun:
-    """What SAC and DDPG keep beside their networks: the feature normaliser, the replay buffer (and,
-    with --demo-episodes, the demonstrations' buffer beside it), the counters ("agent_steps",
-    "grad_steps") and the learning curve, restored from the run's checkpoint when there is one;
-    save() writes it back with every network, optimiser and tensor of `modules` and every RNG
-    state, and exports the actor."""
+    """What SAC and DDPG keep beside their networks: the feature normaliser, the replay buffer, the
+    counters ("agent_steps", "grad_steps") and the learning curve, restored from the run's
+    checkpoint when there is one; save() writes it back with every network, optimiser and tensor
+    of `modules` and every RNG state, and exports the actor."""
 
     def __init__(self, args, run: Run, modules: dict, rng: np.random.Generator, algorithm: str):
         self.args, self.run, self.modules, self.rng, self.algorithm = args, run, modules, rng, algorithm
         self.obs_norm = FeatureNormalizer(run.env.F)
         self.replay = Replay(args.buffer_size, run.env.F)
         self.counters = {"agent_steps": 0, "grad_steps": 0}
-        self.demo = None
         if run.ckpt:
             self._restore(run.ckpt)
             print(f"resumed {run.ckpt_path} at {self.counters['agent_steps']} agent-steps", flush=True)
-        if args.demo_episodes and self.demo is None:
-            self.demo = self._demonstrate(args.demo_episodes)
         self.progress = Progress(args.out, resume_steps=self.counters["agent_steps"] if run.ckpt else None)
 
     def _restore(self, ckpt: dict) -> None:
@@ -505,46 +470,12 @@ class OffPolicyRun:
         set_rng_state(ckpt["rng"])
         self.rng.bit_generator.state = ckpt["np_rng"]
         self.counters = {"agent_steps": ckpt["agent_steps"], "grad_steps": ckpt["grad_steps"]}
-        if ckpt.get("demo"):
-            self.demo = Replay(len(ckpt["demo"]["rew"]), self.run.env.F)
-            self.demo.load(ckpt["demo"])
-
-    def _demonstrate(self, episodes: int) -> Replay:
-        """The expert flies the training episodes until `episodes` of them have ended; every
-        transition is kept (the feature statistics include them). These agent-steps are not the
-        learner's: the counters and the curve leave them out. Episodes still in flight then go on
-        under the learner."""
-        env, t0 = self.run.env, time.time()
-        chunks, ended, successes = [], 0, 0
-        while ended < episodes:
-            obs, act = env.obs, env.expert_actions()
-            self.obs_norm.rms.update(obs)
-            nxt, reward, term, trunc, final, finished = env.step(act)
-            chunks.append((obs, act, reward, *transition_targets(nxt, final, term)))
-            ended += len(finished)
-            successes += sum(e["success"] for e in finished)
-            if finished:
-                print(f"demonstrations: {ended}/{episodes} expert episodes, {time.time() - t0:.0f} s", flush=True)
-        demo = Replay(sum(len(c[0]) for c in chunks), env.F)
-        for c in chunks:
-            demo.add(*c)
-        print(f"demonstrations: {ended} expert episodes ({successes} successful), {demo.size} transitions "
-              f"in {time.time() - t0:.0f} s", flush=True)
-        return demo
-
-    def sample(self, n: int):
-        """A batch of n transitions, its first demo_rows(n) the demonstrations'."""
-        return mixed_batch(self.replay, self.demo, n, self.args.demo_ratio, self.rng)
-
-    def demo_rows(self, n: int) -> int:
-        return demo_rows(self.demo, n, self.args.demo_ratio)
 
     def save(self, actor_net: nn.Sequential, average: AveragedActor | None) -> None:
         state = {k: (v.detach().clone() if isinstance(v, torch.Tensor) else v.state_dict())
                  for k, v in self.modules.items()}
         save_checkpoint(self.run.ckpt_path, {
             "modules": state, "obs_rms": self.obs_norm.rms.state(), "replay": self.replay.state(), **self.counters,
-            "demo": self.demo.state() if self.demo else None,
             "rng": rng_state(), "np_rng": self.rng.bit_generator.state,
             "episodes_started": self.run.env.episodes_started, "args": vars(self.args), "stages": self.run.stages,
             "actor_average": average.net.state_dict() if average else None})

@@ -34,10 +34,6 @@ def parse_args(argv=None):
     p.add_argument("--policy-noise", type=float, default=0.2, help="TD3 target smoothing")
     p.add_argument("--noise-clip", type=float, default=0.5)
     p.add_argument("--policy-frequency", type=int, default=2)
-    p.add_argument("--bc-weight", type=float, default=0.0,
-                   help="with --demo-episodes: weight of the Q-filtered behaviour-cloning term on the "
-                        "demonstrations (Nair et al. 2018) against Q divided by its batch mean |Q| "
-                        "(TD3+BC's scaling: 0.4 is its alpha 2.5); 0: off")
     return p.parse_args(argv)
 
 
@@ -58,10 +54,10 @@ def main(argv=None):
     modules = {"actor": actor, "actor_target": actor_target, "q_opt": q_opt, "a_opt": a_opt,
                **{f"q{k}": q for k, q in enumerate(qs)}, **{f"q{k}_target": q for k, q in enumerate(q_targets)}}
     off = common.OffPolicyRun(args, run, modules, rng, "td3" if args.td3 else "ddpg")
-    obs_norm, counters = off.obs_norm, off.counters
+    obs_norm, replay, counters = off.obs_norm, off.replay, off.counters
 
     def update():
-        o, a, r, o2, d = off.sample(args.batch_size)
+        o, a, r, o2, d = replay.sample(args.batch_size, rng)
         o, o2 = torch.from_numpy(obs_norm(o)), torch.from_numpy(obs_norm(o2))
         a, r, d = torch.from_numpy(a), torch.from_numpy(r * args.reward_scale), torch.from_numpy(d)
         with torch.no_grad():
@@ -78,14 +74,7 @@ def main(argv=None):
         q_loss.backward()
         q_opt.step()
         if counters["grad_steps"] % (args.policy_frequency if args.td3 else 1) == 0:
-            a_pi = torch.tanh(actor(o))
-            q_pi = qs[0](torch.cat([o, a_pi], -1))
-            k = off.demo_rows(args.batch_size)
-            if args.bc_weight and k:  # Q in units of its batch mean magnitude, as TD3+BC scales it
-                a_loss = -q_pi.mean() / q_pi.abs().mean().detach().clamp(min=1e-6) + \
-                    args.bc_weight * common.q_filtered_bc(qs[0], o[:k], a[:k], a_pi[:k])
-            else:
-                a_loss = -q_pi.mean()
+            a_loss = -qs[0](torch.cat([o, torch.tanh(actor(o))], -1)).mean()
             a_opt.zero_grad()
             a_loss.backward()
             a_opt.step()

@@ -82,10 +82,10 @@ def main(argv=None):
     modules = {"actor": actor, "q0": qs[0], "q1": qs[1], "q0_target": q_targets[0], "q1_target": q_targets[1],
                "q_opt": q_opt, "a_opt": a_opt, "alpha_opt": alpha_opt, "log_alpha": log_alpha}
     off = common.OffPolicyRun(args, run, modules, rng, "sac")
-    obs_norm, counters = off.obs_norm, off.counters
+    obs_norm, replay, counters = off.obs_norm, off.replay, off.counters
 
     def update():
-        o, a, r, o2, d = off.sample(args.batch_size)
+        o, a, r, o2, d = replay.sample(args.batch_size, rng)
         o, o2 = torch.from_numpy(obs_norm(o)), torch.from_numpy(obs_norm(o2))
         a, r, d = torch.from_numpy(a), torch.from_numpy(r * args.reward_scale), torch.from_numpy(d)
         alpha = log_alpha.exp().detach()

@@ -207,53 +207,6 @@ def test_a_resume_with_other_overrides_starts_a_training_stage(tmp_path, name):
     assert common.load_checkpoint(os.path.join(out, "checkpoint.pt"))["stages"] == stages
 
 
-@pytest.mark.parametrize("name,more", [("sac", []), ("ddpg", ["--bc-weight", "1"])])
-def test_demonstrations_are_the_experts_transitions_kept_across_a_resume(tmp_path, name, more):
-    module, _, first, total = TRAINERS[name]
-    out = str(tmp_path / name)
-    base = trainer_args(name, out) + ["--demo-episodes", "1", *more]
-    module.main(base + ["--budget-steps", str(first)])
-    ckpt = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))
-    demo = ckpt["demo"]
-    env = common.SwarmEnv(STREET, 1, 3, SMALL)  # the run's first training episode, flown by the expert
-    assert len(demo["rew"]) > 0 and len(demo["rew"]) % env.B == 0
-    for t in range(3):
-        obs, act = env.obs.copy(), env.expert_actions()
-        assert np.abs(act).max() > 0.1  # the expert is flying, not hovering
-        np.testing.assert_array_equal(demo["obs"][t * env.B:(t + 1) * env.B], obs)
-        np.testing.assert_array_equal(demo["act"][t * env.B:(t + 1) * env.B], act)
-        env.step(act)
-    assert ckpt["agent_steps"] < first + 100  # the expert's agent-steps are not the learner's
-    module.main(base + ["--budget-steps", str(total), "--resume"])
-    again = common.load_checkpoint(os.path.join(out, "checkpoint.pt"))
-    assert again["agent_steps"] >= total
-    for k in ("obs", "act", "rew", "next_obs", "done"):  # kept, not flown again
-        np.testing.assert_array_equal(again["demo"][k], demo[k])
-
-
-def test_a_mixed_batch_draws_its_share_from_the_demonstrations():
-    replay, demo = common.Replay(100, 4), common.Replay(50, 4)
-    replay.add(np.zeros((100, 4)), -np.ones((100, 3)), np.zeros(100), np.zeros((100, 4)), np.zeros(100))
-    demo.add(np.ones((50, 4)), np.ones((50, 3)), np.ones(50), np.ones((50, 4)), np.zeros(50))
-    rng = np.random.default_rng(0)
-    for ratio, n_demo in [(0.25, 8), (0.5, 16), (0.0, 0)]:
-        o, a, r, o2, d = common.mixed_batch(replay, demo, 32, ratio, rng)
-        assert a.shape == (32, 3) and int((a[:, 0] > 0).sum()) == n_demo == int(r.sum())
-    _, a, *_ = common.mixed_batch(replay, None, 32, 0.25, rng)
-    assert (a < 0).all() and common.demo_rows(None, 32, 0.25) == 0
-
-
-def test_q_filtered_bc_pulls_the_actor_only_where_the_critic_prefers_the_demonstration():
-    q = lambda x: x[:, -3:-2]  # the critic values an action by its first component
-    obs = torch.zeros(2, 4)
-    demo = torch.tensor([[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
-    act = torch.tensor([[0.0, 0.5, 0.0], [0.0, 0.5, 0.0]], requires_grad=True)
-    loss = common.q_filtered_bc(q, obs, demo, act)
-    assert loss.item() == pytest.approx((1.0 + 0.25) / 2)  # only row 0's demonstration is valued higher
-    loss.backward()
-    np.testing.assert_allclose(act.grad.numpy(), [[-1.0, 0.5, 0.0], [0.0, 0.0, 0.0]])
-
-
 def test_sigterm_stops_a_trainer_with_its_checkpoint_written(tmp_path):
     out = tmp_path / "ppo"
     cmd = [sys.executable, os.path.join(SRC, "policies", "rl", "ppo.py"), *trainer_args("ppo", out),
