@@ -99,6 +99,11 @@ class SwarmEnv:
         self.obs = obs["features"].reshape(self.B, -1).copy()
         return self.obs, reward, terminated.reshape(self.B), truncated.reshape(self.B), final, episodes
 
+    def expert_actions(self) -> np.ndarray:
+        """The privileged NMPC expert's command for every actor now, in action units (B, 3): labels
+        for imitate.py only, never a trainer's input."""
+        return np.clip(self.env.expert_actions().reshape(self.B, 3) / self.scale, -1.0, 1.0).astype(np.float32)
+
 
 class RunningMeanStd:
     """Running mean and variance (Welford over batches), float64; state as plain arrays."""

@@ -22,6 +22,7 @@ SMALL_ARGS = [a for s in SMALL_SET for a in ("--set", s)]
 sys.path.insert(0, os.path.join(SRC, "policies", "rl"))
 import common  # noqa: E402
 import ddpg  # noqa: E402
+import imitate  # noqa: E402
 import ppo  # noqa: E402
 import sac  # noqa: E402
 import selection  # noqa: E402
@@ -258,3 +259,25 @@ def test_selection_flies_every_snapshot_once_and_refuses_the_reported_seeds(tmp_
     assert os.stat(flown).st_mtime_ns == stamp
     with pytest.raises(SystemExit, match="seeds 0-39 are the reported ones"):
         selection.main([out, "--exp", STREET, "--episodes", "8", "--seed", "25", "--cli", CLI, *SMALL_ARGS])
+
+
+def test_imitate_fits_the_experts_labels_and_exports_every_round(tmp_path):
+    env = common.SwarmEnv(STREET, 1, 3, SMALL)
+    x, y, ended = imitate.fly(env, None, 1)  # the expert flies one 2 s episode: 20 ticks of 5 drones
+    assert len(ended) == 1 and x.shape == (100, env.F) and y.shape == (100, 3)
+    assert np.abs(y).max() <= 1.0 and np.abs(y).max() > 0.1  # the expert's commands, in action units
+    mean, std = x.mean(0), np.maximum(x.std(0), 1e-3)
+    net = imitate.fit(((x - mean) / std).astype(np.float32), y, [64, 64], 300)
+    with torch.no_grad():
+        fitted = torch.tanh(net(torch.from_numpy(((x - mean) / std).astype(np.float32)))).numpy()
+    assert np.abs(fitted - y).mean() < 0.25 * np.abs(y - y.mean(0)).mean()  # it learnt the labels
+    out = tmp_path / "imitate"
+    imitate.main(["--exp", STREET, *SMALL_ARGS, "--seed", "3", "--num-envs", "1", "--episodes", "1",
+                  "--rounds", "1", "--hidden", "16", "--out", str(out)])
+    with open(out / "rounds.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [r["flown_by"] for r in rows] == ["expert", "mlp"]
+    assert int(rows[0]["labels"]) == 100 and int(rows[1]["aggregate"]) == 100 + int(rows[1]["labels"])
+    exp = swarmsim.Experiment(STREET, overrides=SMALL)
+    for k in (0, 1):  # every round's fit is an actor file the engine flies
+        assert swarmsim.policy(f"rl:{out / f'round_{k}.bin'}", exp).name == "rl:imitate"
