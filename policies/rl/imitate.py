@@ -11,7 +11,7 @@ sees the expert.
 
 Each round's fit is OUT/round_<k>.bin, an actor file that `swarmsim eval` and selection.py fly;
 OUT/rounds.csv has, per round, who flew, the training episodes that ended, their successes and
-crashes, and the labels. Features are normalised with the mean and std of round 0's.
+crashes, and the labels. Features are normalised as the trainers do, with round 0's statistics.
 """
 
 import argparse
@@ -19,7 +19,6 @@ import csv
 import os
 import sys
 import time
-import types
 
 import numpy as np
 import torch
@@ -80,6 +79,7 @@ def main(argv=None):
     os.makedirs(args.out, exist_ok=True)
     env = common.SwarmEnv(args.exp, args.num_envs, args.seed, common.parse_overrides(args.set),
                           features=common.parse_overrides(args.features))
+    norm = common.FeatureNormalizer(env.F)  # the trainers' normaliser, frozen after round 0
     X, Y, net, rows = [], [], None, []
     for k in range(args.rounds + 1):
         t0 = time.time()
@@ -88,11 +88,9 @@ def main(argv=None):
         X.append(x)
         Y.append(y)
         if k == 0:
-            mean, std = x.mean(0), np.maximum(x.std(0), 1e-3)
-            stats = types.SimpleNamespace(stats=lambda: (mean.astype(np.float32), std.astype(np.float32)))
-            norm = lambda f: np.clip((f - mean) / std, -common.CLIP, common.CLIP).astype(np.float32)  # noqa: E731
+            norm(x, update=True)
         net = fit(norm(np.concatenate(X)), np.concatenate(Y), args.hidden, args.epochs)
-        common.export_actor(os.path.join(args.out, f"round_{k}.bin"), env, "imitate", "relu", net, stats)
+        common.export_actor(os.path.join(args.out, f"round_{k}.bin"), env, "imitate", "relu", net, norm)
         rows.append({"round": k, "flown_by": "expert" if k == 0 else "mlp", "episodes": len(ended),
                      "successes": sum(e["success"] for e in ended), "crashes": sum(e["crashes"] for e in ended),
                      "labels": len(x), "aggregate": sum(map(len, X)), "wall_s": round(time.time() - t0, 1)})
@@ -101,7 +99,6 @@ def main(argv=None):
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
-
 
 if __name__ == "__main__":
     main()

@@ -266,10 +266,11 @@ def test_imitate_fits_the_experts_labels_and_exports_every_round(tmp_path):
     x, y, ended = imitate.fly(env, None, 1)  # the expert flies one 2 s episode: 20 ticks of 5 drones
     assert len(ended) == 1 and x.shape == (100, env.F) and y.shape == (100, 3)
     assert np.abs(y).max() <= 1.0 and np.abs(y).max() > 0.1  # the expert's commands, in action units
-    mean, std = x.mean(0), np.maximum(x.std(0), 1e-3)
-    net = imitate.fit(((x - mean) / std).astype(np.float32), y, [64, 64], 300)
+    norm = common.FeatureNormalizer(env.F)
+    norm(x, update=True)
+    net = imitate.fit(norm(x), y, [64, 64], 300)
     with torch.no_grad():
-        fitted = torch.tanh(net(torch.from_numpy(((x - mean) / std).astype(np.float32)))).numpy()
+        fitted = torch.tanh(net(torch.from_numpy(norm(x)))).numpy()
     assert np.abs(fitted - y).mean() < 0.25 * np.abs(y - y.mean(0)).mean()  # it learnt the labels
     out = tmp_path / "imitate"
     imitate.main(["--exp", STREET, *SMALL_ARGS, "--seed", "3", "--num-envs", "1", "--episodes", "1",
