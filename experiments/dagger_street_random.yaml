@@ -1,12 +1,13 @@
 # DAgger for the random-street student (issue 28): dagger_street.yaml's recipe over street
 # layouts drawn per episode (scenes/street_random.yaml, every collection episode its own layout).
-#   swarmsim train experiments/dagger_street_random.yaml --out runs/street_margin        # ~75 min on 2 cores
-#   swarmsim train experiments/dagger_street_random.yaml --refit runs/street_margin --out runs/street_margin_refit \
-#       --param takeover_weight=10 --param epochs=30                                     # 29 min
+#   swarmsim train experiments/dagger_street_random.yaml --out runs/street15                # 45 min on 2 cores
+#   swarmsim train experiments/dagger_street_random.yaml --refit runs/street15 --out runs/street15_refit \
+#       --param takeover_weight=10 --param epochs=30                                     # 28 min
 # policies/models/street_random.weights is the refit's student.weights (as street.weights is a refit
-# of its run), chosen over rounds 5 and 6 of the run on validation layouts (family 3, seeds 500-519).
-# Its teacher keeps 0.2 m more from the drones than the Table 1 expert, as dagger_forest.yaml's:
-# taught by that expert itself, the student came 9.6 % closer to its neighbours on validation.
+# of its run), chosen over rounds 5-7 of the run on validation layouts (family 3, seeds 500-519).
+# Its teacher keeps 0.1 m more from the drones than the Table 1 expert: taught by that expert itself,
+# the student came 9.6 % closer to its neighbours on validation, and by one with 0.2 m more, 7.3 %
+# farther (experiments/results/generalisation.md, sessions 28, 29 and 38).
 # then: swarmsim sweep experiments/studies/generalisation_street.yaml --out runs/generalisation_street
 #       (and generalisation_swarm.yaml)
 # The training distribution, stated in scenes/street_random.yaml: right and left turns, main street
@@ -19,7 +20,7 @@ experiment: street.yaml
 set:
   - scene=../scenes/street_random.yaml
   - sim.t_max=60       # s, collection episodes end at success or here
-  - expert.d_agent_safety=1.6   # m, the Table 1 expert keeps 1.4
+  - expert.d_agent_safety=1.5   # m, the Table 1 expert keeps 1.4
 seed: 1000              # collection episodes use seeds 1000+, layout family 1
 iterations: 6           # DAgger collection rounds with the student after the expert rollouts
 initial_episodes: 10    # iteration 0: expert rollouts (whole episodes, up to sim.t_max)
