@@ -100,5 +100,6 @@ def main(argv=None):
             w.writeheader()
             w.writerows(rows)
 
+
 if __name__ == "__main__":
     main()
