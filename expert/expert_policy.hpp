@@ -27,10 +27,11 @@ struct WarmStart {
 };
 
 // The problem of agent i from privileged ground truth: itself, its FOV neighbours N_i(t)
-// (nearest max_neighbours, predicted at constant velocity), the nearest obstacles, the
-// current migration point, and the warm start shifted by one step.
+// (nearest max_neighbours, predicted at constant velocity or along their shifted plans), the
+// nearest obstacles, the current migration point, and its warm start shifted by one step.
+// `warm` holds every agent's of the episode (empty: none yet).
 Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engine::Data& d, int i,
-                     const WarmStart& warm);
+                     std::span<const WarmStart> warm);
 
 // Turns a solve into a plan and updates the warm start. A failed solve falls back to the
 // previous plan shifted by one step (while it still reaches past command_step), else brakes
@@ -48,14 +49,12 @@ class ExpertPolicy final : public policies::Policy {
   // Plans of every agent of every live episode (plans[e][i]; crashed agents get a zero plan),
   // without writing d.action; failed solves are added to d.policy_failures.
   std::vector<std::vector<Plan>> plan(const engine::Model& m, std::span<engine::Data* const> live);
-  // The same for one agent (one solve; updates that agent's warm start).
-  Plan plan_agent(const engine::Model& m, engine::Data& d, int i);
 
   const ExpertConfig& config() const { return cfg_; }
   const SolverPool& pool() const { return *pool_; }
 
  private:
-  WarmStart& warm(const engine::Data& d, int i);
+  std::vector<WarmStart>& warm(const engine::Data& d);  // the episode's, one per agent
 
   ExpertConfig cfg_;
   std::unique_ptr<SolverPool> pool_;

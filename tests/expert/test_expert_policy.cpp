@@ -63,8 +63,8 @@ TEST(ExpertPolicy, SafetyNeighboursAreTheDronesInRangeOrInTheSector) {
   int unseen = 0;
   for (int i = 0; i < d.n; ++i) {
     const int in_sector = d.nb_offset[i + 1] - d.nb_offset[i];
-    const Problem a = make_problem(range, m, d, i, WarmStart{});
-    const Problem b = make_problem(fov, m, d, i, WarmStart{});
+    const Problem a = make_problem(range, m, d, i, {});
+    const Problem b = make_problem(fov, m, d, i, {});
     int in_range = 0, seen = 0;
     for (int j = 0; j < d.n; ++j) in_range += j != i && (d.pos[j] - d.pos[i]).norm() <= m.cfg.fov.range;
     for (std::size_t k = 0; k < a.neighbours.size(); ++k) {
@@ -92,8 +92,8 @@ TEST(ExpertPolicy, SeparationOverRangeSeparatesFromEverySafetyNeighbour) {
   sector.separation_neighbours = NeighbourSet::kFov;
   int unseen = 0;
   for (int i = 0; i < d.n; ++i) {
-    const Problem a = make_problem(sector, m, d, i, WarmStart{});
-    const Problem b = make_problem(all, m, d, i, WarmStart{});
+    const Problem a = make_problem(sector, m, d, i, {});
+    const Problem b = make_problem(all, m, d, i, {});
     ASSERT_EQ(a.neighbours.size(), b.neighbours.size());
     for (std::size_t k = 0; k < a.neighbours.size(); ++k) {
       EXPECT_EQ(a.neighbours[k].p, b.neighbours[k].p);
@@ -114,8 +114,8 @@ TEST(ExpertPolicy, SeparationSameWayDropsDronesFlyingTheOtherWay) {
   engine::observe(m, d);
   ExpertConfig all, same_way;
   same_way.separation_same_way = true;
-  const Problem a = make_problem(all, m, d, 0, WarmStart{});
-  const Problem b = make_problem(same_way, m, d, 0, WarmStart{});
+  const Problem a = make_problem(all, m, d, 0, {});
+  const Problem b = make_problem(same_way, m, d, 0, {});
   ASSERT_EQ(a.neighbours.size(), b.neighbours.size());
   int dropped = 0;
   for (std::size_t k = 0; k < b.neighbours.size(); ++k) {
@@ -140,8 +140,8 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
   ExpertConfig strict, lenient;
   strict.separation_same_way = lenient.separation_same_way = true;
   lenient.separation_away_speed = 0.5;
-  const Problem a = make_problem(strict, m, d, 0, WarmStart{});
-  const Problem b = make_problem(lenient, m, d, 0, WarmStart{});
+  const Problem a = make_problem(strict, m, d, 0, {});
+  const Problem b = make_problem(lenient, m, d, 0, {});
   ASSERT_EQ(a.neighbours.size(), b.neighbours.size());
   int kept_only_by_lenient = 0;
   for (std::size_t k = 0; k < b.neighbours.size(); ++k) {
@@ -151,6 +151,43 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
     kept_only_by_lenient += b.neighbours[k].seen && !a.neighbours[k].seen;
   }
   EXPECT_GT(kept_only_by_lenient, 0);
+}
+
+// neighbour_prediction plan: a neighbour's path is its own warm controls shifted by one tick
+// and rolled out from its measured state (constant acceleration: closed form); without a plan,
+// or with constant_velocity, the path is empty (the solver's constant-velocity prediction).
+TEST(ExpertPolicy, PlanPredictionRollsOutTheNeighboursShiftedPlan) {
+  const engine::Model m = forest();
+  engine::Data d = engine::make_data(m, 3);
+  engine::observe(m, d);
+  ExpertConfig cv, plan;
+  plan.neighbour_prediction = NeighbourPrediction::kPlan;
+  const Vec3 a(0.5, -0.3, 0.1);  // m/s^2, every agent's planned acceleration
+  std::vector<WarmStart> warm(d.n);
+  for (int j = 0; j < d.n; ++j) d.vel[j] = Vec3(1.0 + 0.1 * j, 0.2, 0.0);
+  for (int j = 1; j < d.n; ++j)
+    for (int l = 0; l < plan.horizon; ++l) warm[j].u.insert(warm[j].u.end(), {a.x(), a.y(), a.z()});
+  const Problem none = make_problem(plan, m, d, 0, {});
+  const Problem constant = make_problem(cv, m, d, 0, warm);
+  const Problem planned = make_problem(plan, m, d, 0, warm);
+  ASSERT_FALSE(planned.neighbours.empty());
+  for (std::size_t k = 0; k < planned.neighbours.size(); ++k) {
+    EXPECT_TRUE(none.neighbours[k].path.empty());
+    EXPECT_TRUE(constant.neighbours[k].path.empty());
+    const NeighbourState& n = planned.neighbours[k];
+    ASSERT_EQ(static_cast<int>(n.path.size()), plan.horizon);
+    // The shift drops the first control and holds zero at the last step.
+    for (int l = 1; l < plan.horizon; ++l) {
+      const double t = l * plan.dt;
+      EXPECT_NEAR((n.path[l - 1] - (n.p + t * n.v + 0.5 * t * t * a)).norm(), 0.0, 1e-10) << "step " << l;
+    }
+    const double t = (plan.horizon - 1) * plan.dt;
+    const Vec3 last = n.p + t * n.v + 0.5 * t * t * a + plan.dt * (n.v + t * a);
+    EXPECT_NEAR((n.path.back() - last).norm(), 0.0, 1e-10);
+  }
+  // Agent 0 has no plan yet: its neighbours see it at constant velocity.
+  const Problem from_1 = make_problem(plan, m, d, 1, warm);
+  for (const NeighbourState& n : from_1.neighbours) EXPECT_EQ(n.path.empty(), n.p == d.pos[0]);
 }
 
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
@@ -180,7 +217,7 @@ TEST(ExpertPolicy, MultiplierWarmStartSavesIterationsNotAccuracy) {
   for (int t = 0; t < 40; ++t) {
     engine::observe(m, d);
     for (int i = 0; i < d.n; ++i) {
-      const Problem pp = make_problem(primal, m, d, i, wp[i]), pd = make_problem(dual, m, d, i, wd[i]);
+      const Problem pp = make_problem(primal, m, d, i, wp), pd = make_problem(dual, m, d, i, wd);
       EXPECT_TRUE(pp.warm_duals.lambda.empty());
       EXPECT_EQ(pd.warm_duals.lambda.empty(), t == 0);
       const Solution a = sp.solve(pp), b = sd.solve(pd);
