@@ -135,6 +135,10 @@ struct ExpertConfig {
   // rolled out from its measured state (the decentralised NMPC of Luis & Schoellig 2019);
   // where every drone of a crowd turns at once, constant velocity predicts none of them.
   NeighbourPrediction neighbour_prediction = NeighbourPrediction::kConstantVelocity;
+  // A drone past its last migration point brakes and holds where it is (its migration point is
+  // its own position) instead of closing on the point while the rest arrive: twenty drones
+  // gathering on one home point flew into each other (widened forests).
+  bool hold_at_end = false;
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
@@ -174,6 +178,7 @@ struct ExpertConfig {
     v("separation_same_way", separation_same_way);
     v("separation_away_speed", separation_away_speed, Range{0, 100});
     v("neighbour_prediction", neighbour_prediction);
+    v("hold_at_end", hold_at_end);
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});

@@ -72,7 +72,8 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   Problem pr;
   pr.p0 = d.pos[i];
   pr.v0 = d.vel[i];
-  pr.goal = engine::to_vec(engine::current_waypoint(m, d, i));
+  const bool holding = cfg.hold_at_end && d.waypoint[i] >= static_cast<int>(d.world->scene.waypoints.size());
+  pr.goal = holding ? pr.p0 : engine::to_vec(engine::current_waypoint(m, d, i));
   // N_i(t) (with the drones fov.memory holds), or every flying drone within R; the nearest
   // first (ties by id: both lists ascend).
   const std::span<const int> known = engine::known_neighbours(m, d, i);
@@ -93,7 +94,7 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   const double away = -cfg.separation_away_speed * to_goal.norm();  // bound on v_j . to_goal
   auto separates = [&](int j) {
     if (engine::failed(d, j)) return false;  // a failed drone is only avoided, never flocked with
-    if (cfg.separation_same_way && d.vel[j].dot(to_goal) <= away) return false;
+    if (cfg.separation_same_way && !holding && d.vel[j].dot(to_goal) <= away) return false;  // no way to go
     return separate_all || std::binary_search(known.begin(), known.end(), j);
   };
   // A failed drone no longer follows its plan; one without a plan yet keeps its velocity.

@@ -153,41 +153,47 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
   EXPECT_GT(kept_only_by_lenient, 0);
 }
 
-// neighbour_prediction plan: a neighbour's path is its own warm controls shifted by one tick
-// and rolled out from its measured state (constant acceleration: closed form); without a plan,
-// or with constant_velocity, the path is empty (the solver's constant-velocity prediction).
-TEST(ExpertPolicy, PlanPredictionRollsOutTheNeighboursShiftedPlan) {
+// hold_at_end: a drone past its last migration point takes its own position as its migration
+// point, and keeps every neighbour in eq. (4) though it has no way left to compare their
+// velocities with. Alone (beyond R of the others) it brakes to a hover; without the key it flies
+// on to the home point. The others still head for their points.
+TEST(ExpertPolicy, HoldAtEndBrakesADroneThatHasArrived) {
   const engine::Model m = forest();
-  engine::Data d = engine::make_data(m, 3);
-  engine::observe(m, d);
-  ExpertConfig cv, plan;
-  plan.neighbour_prediction = NeighbourPrediction::kPlan;
-  const Vec3 a(0.5, -0.3, 0.1);  // m/s^2, every agent's planned acceleration
-  std::vector<WarmStart> warm(d.n);
-  for (int j = 0; j < d.n; ++j) d.vel[j] = Vec3(1.0 + 0.1 * j, 0.2, 0.0);
-  for (int j = 1; j < d.n; ++j)
-    for (int l = 0; l < plan.horizon; ++l) warm[j].u.insert(warm[j].u.end(), {a.x(), a.y(), a.z()});
-  const Problem none = make_problem(plan, m, d, 0, {});
-  const Problem constant = make_problem(cv, m, d, 0, warm);
-  const Problem planned = make_problem(plan, m, d, 0, warm);
-  ASSERT_FALSE(planned.neighbours.empty());
-  for (std::size_t k = 0; k < planned.neighbours.size(); ++k) {
-    EXPECT_TRUE(none.neighbours[k].path.empty());
-    EXPECT_TRUE(constant.neighbours[k].path.empty());
-    const NeighbourState& n = planned.neighbours[k];
-    ASSERT_EQ(static_cast<int>(n.path.size()), plan.horizon);
-    // The shift drops the first control and holds zero at the last step.
-    for (int l = 1; l < plan.horizon; ++l) {
-      const double t = l * plan.dt;
-      EXPECT_NEAR((n.path[l - 1] - (n.p + t * n.v + 0.5 * t * t * a)).norm(), 0.0, 1e-10) << "step " << l;
-    }
-    const double t = (plan.horizon - 1) * plan.dt;
-    const Vec3 last = n.p + t * n.v + 0.5 * t * t * a + plan.dt * (n.v + t * a);
-    EXPECT_NEAR((n.path.back() - last).norm(), 0.0, 1e-10);
+  const int points = static_cast<int>(m.scene.waypoints.size());
+  auto arrived = [&](double y) {  // agent 0 has flown the route and is south of the home point
+    engine::Data d = engine::make_data(m, 3);
+    d.waypoint[0] = points;
+    d.pos[0] = {21.0, y, 3.0};
+    d.vel[0] = {0.0, 2.0, 0.0};
+    engine::observe(m, d);
+    return d;
+  };
+  for (bool hold : {true, false}) {
+    ExpertConfig cfg;
+    cfg.hold_at_end = hold;
+    cfg.separation_same_way = true;
+    const engine::Data d = arrived(-10.0);  // within R of the starts
+    const Problem pr = make_problem(cfg, m, d, 0, {});
+    EXPECT_EQ(pr.goal, hold ? d.pos[0] : engine::to_vec(m.scene.waypoints.back()));
+    ASSERT_FALSE(pr.neighbours.empty());
+    for (const NeighbourState& nb : pr.neighbours) EXPECT_TRUE(!hold || nb.seen);
   }
-  // Agent 0 has no plan yet: its neighbours see it at constant velocity.
-  const Problem from_1 = make_problem(plan, m, d, 1, warm);
-  for (const NeighbourState& n : from_1.neighbours) EXPECT_EQ(n.path.empty(), n.p == d.pos[0]);
+  auto flown = [&](bool hold) {
+    ExpertConfig cfg;
+    cfg.workers = 0;
+    cfg.hold_at_end = hold;
+    cfg.separation_same_way = true;
+    ExpertPolicy policy(cfg);
+    engine::Data d = arrived(-15.0);  // 12 m short of the point, beyond R of the others
+    fly(m, policy, 20, d);
+    return std::pair{d.vel[0].norm(), d.vel[1].norm()};
+  };
+  const auto [held, other_held] = flown(true);
+  const auto [free, other_free] = flown(false);
+  EXPECT_LT(held, 0.3);   // m/s, 2 s after arriving
+  EXPECT_GT(free, 1.0);   // still closing on the point
+  EXPECT_GT(other_held, 1.0);
+  EXPECT_NEAR(other_held, other_free, 0.5);
 }
 
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
