@@ -33,7 +33,7 @@ std::vector<Problem> forest_problems(int ticks, int every) {
   for (int t = 0; t <= ticks; ++t) {
     engine::observe(m, d);
     for (int i = 0; i < d.n; ++i) {
-      const Problem p = make_problem(cfg, m, d, i, warm);
+      const Problem p = make_problem(cfg, m, d, i, warm[i]);
       d.action[i] = make_plan(cfg, p, solver.solve(p), warm[i]).command;
       if (t > 0 && t % every == 0) problems.push_back(p);
     }

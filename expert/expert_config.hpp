@@ -16,12 +16,6 @@ constexpr std::array<const char*, 2> enum_names(MuStrategy) { return {"monotone"
 // fov: N_i(t) of eq. (1), the paper's; range: every drone within fov.range (privileged).
 enum class NeighbourSet { kFov, kRange };
 constexpr std::array<const char*, 2> enum_names(NeighbourSet) { return {"fov", "range"}; }
-// How a neighbour's future positions are predicted: at its current velocity (the paper's), or
-// along its own last plan shifted to this tick (privileged: drones share their plans).
-enum class NeighbourPrediction { kConstantVelocity, kPlan };
-constexpr std::array<const char*, 2> enum_names(NeighbourPrediction) {
-  return {"constant_velocity", "plan"};
-}
 
 // Options handed to Ipopt verbatim (names follow Ipopt's option names).
 struct IpoptConfig {
@@ -131,14 +125,6 @@ struct ExpertConfig {
   // hovering or crossing drone left eq. (4) too, and with nothing but its safety rows left a
   // neighbour sliding sideways through a tree gap was flown into (ten-drone forest).
   double separation_away_speed = 0.0;  // m/s
-  // "plan": neighbour j's predicted q_j(l) is its last plan's controls, shifted by one tick,
-  // rolled out from its measured state (the decentralised NMPC of Luis & Schoellig 2019);
-  // where every drone of a crowd turns at once, constant velocity predicts none of them.
-  NeighbourPrediction neighbour_prediction = NeighbourPrediction::kConstantVelocity;
-  // A drone past its last migration point brakes and holds where it is (its migration point is
-  // its own position) instead of closing on the point while the rest arrive: twenty drones
-  // gathering on one home point flew into each other (widened forests).
-  bool hold_at_end = false;
   double obstacle_range = 8.0;    // m, obstacles whose surface is this close are considered
   int max_neighbours = 6;         // nearest neighbours (of the safety_neighbours set) in the problem
   int max_obstacles = 6;          // nearest obstacles in the problem
@@ -177,8 +163,6 @@ struct ExpertConfig {
     v("separation_neighbours", separation_neighbours);
     v("separation_same_way", separation_same_way);
     v("separation_away_speed", separation_away_speed, Range{0, 100});
-    v("neighbour_prediction", neighbour_prediction);
-    v("hold_at_end", hold_at_end);
     v("obstacle_range", obstacle_range, Range{0, 1000});
     v("max_neighbours", max_neighbours, Range{0, 256});
     v("max_obstacles", max_obstacles, Range{0, 256});

@@ -68,12 +68,11 @@ ObstacleShape shape_of(const engine::Scene& s, const engine::ObstacleRef& r) {
 }  // namespace
 
 Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engine::Data& d, int i,
-                     std::span<const WarmStart> warm) {
+                     const WarmStart& warm) {
   Problem pr;
   pr.p0 = d.pos[i];
   pr.v0 = d.vel[i];
-  const bool holding = cfg.hold_at_end && d.waypoint[i] >= static_cast<int>(d.world->scene.waypoints.size());
-  pr.goal = holding ? pr.p0 : engine::to_vec(engine::current_waypoint(m, d, i));
+  pr.goal = engine::to_vec(engine::current_waypoint(m, d, i));
   // N_i(t) (with the drones fov.memory holds), or every flying drone within R; the nearest
   // first (ties by id: both lists ascend).
   const std::span<const int> known = engine::known_neighbours(m, d, i);
@@ -94,21 +93,10 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
   const double away = -cfg.separation_away_speed * to_goal.norm();  // bound on v_j . to_goal
   auto separates = [&](int j) {
     if (engine::failed(d, j)) return false;  // a failed drone is only avoided, never flocked with
-    if (cfg.separation_same_way && !holding && d.vel[j].dot(to_goal) <= away) return false;  // no way to go
+    if (cfg.separation_same_way && d.vel[j].dot(to_goal) <= away) return false;
     return separate_all || std::binary_search(known.begin(), known.end(), j);
   };
-  // A failed drone no longer follows its plan; one without a plan yet keeps its velocity.
-  auto path = [&](int j) {
-    std::vector<Vec3> q;
-    if (cfg.neighbour_prediction != NeighbourPrediction::kPlan || warm.empty() ||
-        warm[j].u.empty() || engine::failed(d, j))
-      return q;
-    Solution view;
-    view.x = rollout(cfg, d.pos[j], d.vel[j], shifted(warm[j].u, 3, false));
-    for (int l = 1; l <= cfg.horizon; ++l) q.push_back(view.p(l));
-    return q;
-  };
-  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j), path(j)});
+  for (int j : nb) pr.neighbours.push_back({d.pos[j], d.vel[j], separates(j)});
   const engine::World& w = *d.world;
   if (!w.obstacles.empty() && cfg.max_obstacles > 0) {
     std::vector<engine::ObstacleRef> refs;
@@ -116,9 +104,8 @@ Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engi
     if (static_cast<int>(refs.size()) > cfg.max_obstacles) refs.resize(cfg.max_obstacles);
     for (const engine::ObstacleRef& r : refs) pr.obstacles.push_back(shape_of(w.scene, r));
   }
-  if (warm.empty()) return pr;
-  if (!warm[i].u.empty()) pr.warm_u = shifted(warm[i].u, 3, false);
-  if (cfg.ipopt.warm_start_duals) pr.warm_duals = shifted(warm[i].duals);
+  if (!warm.u.empty()) pr.warm_u = shifted(warm.u, 3, false);
+  if (cfg.ipopt.warm_start_duals) pr.warm_duals = shifted(warm.duals);
   return pr;
 }
 
@@ -155,21 +142,19 @@ void ExpertPolicy::begin(const engine::Model& m, std::span<engine::Data* const> 
   }
 }
 
-std::vector<WarmStart>& ExpertPolicy::warm(const engine::Data& d) {
+WarmStart& ExpertPolicy::warm(const engine::Data& d, int i) {
   if (d.slot >= static_cast<int>(warm_.size())) warm_.resize(d.slot + 1);
   std::vector<WarmStart>& w = warm_[d.slot];
   if (static_cast<int>(w.size()) < d.n) w.resize(d.n);
-  return w;
+  return w[i];
 }
 
 std::vector<std::vector<Plan>> ExpertPolicy::plan(const engine::Model& m,
                                                   std::span<engine::Data* const> live) {
-  // Every problem is built before any warm start is updated: a neighbour's path is its plan
-  // of the previous tick, whatever the order of the agents.
   problems_.clear();
   for (engine::Data* d : live)
     for (int i = 0; i < d->n; ++i)
-      if (!d->crashed[i] && !engine::failed(*d, i)) problems_.push_back(make_problem(cfg_, m, *d, i, warm(*d)));
+      if (!d->crashed[i] && !engine::failed(*d, i)) problems_.push_back(make_problem(cfg_, m, *d, i, warm(*d, i)));
   solutions_.assign(problems_.size(), Solution{});
   pool_->solve(problems_, solutions_);
   std::vector<std::vector<Plan>> plans(live.size());
@@ -179,7 +164,7 @@ std::vector<std::vector<Plan>> ExpertPolicy::plan(const engine::Model& m,
     plans[e].resize(d.n);
     for (int i = 0; i < d.n; ++i) {
       if (d.crashed[i] || engine::failed(d, i)) continue;
-      plans[e][i] = make_plan(cfg_, problems_[k], solutions_[k], warm(d)[i]);
+      plans[e][i] = make_plan(cfg_, problems_[k], solutions_[k], warm(d, i));
       if (!plans[e][i].solved) ++d.policy_failures;
       ++k;
     }

@@ -27,11 +27,10 @@ struct WarmStart {
 };
 
 // The problem of agent i from privileged ground truth: itself, its FOV neighbours N_i(t)
-// (nearest max_neighbours, predicted at constant velocity or along their shifted plans), the
-// nearest obstacles, the current migration point, and its warm start shifted by one step.
-// `warm` holds every agent's of the episode (empty: none yet).
+// (nearest max_neighbours, predicted at constant velocity), the nearest obstacles, the
+// current migration point, and the warm start shifted by one step.
 Problem make_problem(const ExpertConfig& cfg, const engine::Model& m, const engine::Data& d, int i,
-                     std::span<const WarmStart> warm);
+                     const WarmStart& warm);
 
 // Turns a solve into a plan and updates the warm start. A failed solve falls back to the
 // previous plan shifted by one step (while it still reaches past command_step), else brakes
@@ -54,7 +53,7 @@ class ExpertPolicy final : public policies::Policy {
   const SolverPool& pool() const { return *pool_; }
 
  private:
-  std::vector<WarmStart>& warm(const engine::Data& d);  // the episode's, one per agent
+  WarmStart& warm(const engine::Data& d, int i);
 
   ExpertConfig cfg_;
   std::unique_ptr<SolverPool> pool_;

@@ -290,9 +290,7 @@ class NmpcTnlp : public Ipopt::TNLP {
   double cost(const SafetyRow& r) const { return scaled_ ? 1.0 : penalty(r); }    // per t_k
 
   Vec3 predicted(std::size_t j, int l) const {
-    const NeighbourState& n = pr_.neighbours[j];
-    if (l > 0 && static_cast<int>(n.path.size()) == P_) return n.path[l - 1];
-    return n.p + (l * cfg_.dt) * n.v;
+    return pr_.neighbours[j].p + (l * cfg_.dt) * pr_.neighbours[j].v;
   }
 
   // v*(p) / v_ref of eq. (6), smoothed near the goal: r / sqrt(|r|^2 + s^2).
@@ -587,11 +585,8 @@ void serialize(const Problem& p, std::vector<char>& out) {
   put_vec3(out, p.v0);
   put_vec3(out, p.goal);
   put(out, static_cast<std::uint32_t>(p.neighbours.size()));
-  for (const NeighbourState& n : p.neighbours) {
+  for (const NeighbourState& n : p.neighbours)
     put_vec3(out, n.p), put_vec3(out, n.v), put(out, static_cast<std::uint8_t>(n.seen));
-    put(out, static_cast<std::uint32_t>(n.path.size()));
-    for (const Vec3& q : n.path) put_vec3(out, q);
-  }
   put(out, static_cast<std::uint32_t>(p.obstacles.size()));
   for (const ObstacleShape& o : p.obstacles)
     put(out, static_cast<std::int32_t>(o.kind)), put_vec3(out, o.a), put_vec3(out, o.b);
@@ -603,17 +598,12 @@ bool deserialize(const char* data, std::size_t size, Problem& p) {
   Cursor c{data, data + size};
   std::uint32_t n = 0;
   if (!c.get_vec3(p.p0) || !c.get_vec3(p.v0) || !c.get_vec3(p.goal)) return false;
-  if (!c.get_count(n, 6 * sizeof(double) + 1 + 4)) return false;
+  if (!c.get_count(n, 6 * sizeof(double) + 1)) return false;
   p.neighbours.resize(n);
   for (NeighbourState& s : p.neighbours) {
     std::uint8_t seen = 0;
-    std::uint32_t steps = 0;
     if (!c.get_vec3(s.p) || !c.get_vec3(s.v) || !c.get(seen) || seen > 1) return false;
     s.seen = seen != 0;
-    if (!c.get_count(steps, 3 * sizeof(double))) return false;
-    s.path.resize(steps);
-    for (Vec3& q : s.path)
-      if (!c.get_vec3(q)) return false;
   }
   if (!c.get_count(n, 4 + 6 * sizeof(double))) return false;
   p.obstacles.resize(n);

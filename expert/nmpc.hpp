@@ -10,7 +10,6 @@
 // the problem infeasible). Constraints: the double-integrator dynamics (6 rows per stage), then
 // one row g_k(p_l) + t_k / penalty_k >= lower_k per kept safety pair (neighbour or obstacle, step l):
 //   neighbour j (eq. 8):  |p_l - q_j(l)|^2 >= d_agent_safety^2, q_j(l) = p_j + l dt v_j
-//                         or the neighbour's own predicted path (NeighbourState::path)
 //   cylinder (eq. 9):     (p_x - c_x)^2 + (p_y - c_y)^2 >= (radius + d_obs_safety)^2
 //                         (trees are taller than the flight altitude: horizontal distance)
 //   box (eq. 9):          sum_k max(0, lo_k - p_k, p_k - hi_k)^2 >= d_obs_safety^2
@@ -34,9 +33,8 @@ using engine::Vec3;
 
 struct NeighbourState {
   Vec3 p;            // m, privileged current position
-  Vec3 v;            // m/s, privileged current velocity (predicted constant without a path)
+  Vec3 v;            // m/s, privileged current velocity (predicted constant)
   bool seen = true;  // enters the separation cost of eq. (4); every neighbour gets eq. (8) rows
-  std::vector<Vec3> path{};  // (P) m, predicted q_j(1) .. q_j(P); any other size = constant velocity
 };
 
 struct ObstacleShape {

@@ -63,8 +63,8 @@ TEST(ExpertPolicy, SafetyNeighboursAreTheDronesInRangeOrInTheSector) {
   int unseen = 0;
   for (int i = 0; i < d.n; ++i) {
     const int in_sector = d.nb_offset[i + 1] - d.nb_offset[i];
-    const Problem a = make_problem(range, m, d, i, {});
-    const Problem b = make_problem(fov, m, d, i, {});
+    const Problem a = make_problem(range, m, d, i, WarmStart{});
+    const Problem b = make_problem(fov, m, d, i, WarmStart{});
     int in_range = 0, seen = 0;
     for (int j = 0; j < d.n; ++j) in_range += j != i && (d.pos[j] - d.pos[i]).norm() <= m.cfg.fov.range;
     for (std::size_t k = 0; k < a.neighbours.size(); ++k) {
@@ -92,8 +92,8 @@ TEST(ExpertPolicy, SeparationOverRangeSeparatesFromEverySafetyNeighbour) {
   sector.separation_neighbours = NeighbourSet::kFov;
   int unseen = 0;
   for (int i = 0; i < d.n; ++i) {
-    const Problem a = make_problem(sector, m, d, i, {});
-    const Problem b = make_problem(all, m, d, i, {});
+    const Problem a = make_problem(sector, m, d, i, WarmStart{});
+    const Problem b = make_problem(all, m, d, i, WarmStart{});
     ASSERT_EQ(a.neighbours.size(), b.neighbours.size());
     for (std::size_t k = 0; k < a.neighbours.size(); ++k) {
       EXPECT_EQ(a.neighbours[k].p, b.neighbours[k].p);
@@ -114,8 +114,8 @@ TEST(ExpertPolicy, SeparationSameWayDropsDronesFlyingTheOtherWay) {
   engine::observe(m, d);
   ExpertConfig all, same_way;
   same_way.separation_same_way = true;
-  const Problem a = make_problem(all, m, d, 0, {});
-  const Problem b = make_problem(same_way, m, d, 0, {});
+  const Problem a = make_problem(all, m, d, 0, WarmStart{});
+  const Problem b = make_problem(same_way, m, d, 0, WarmStart{});
   ASSERT_EQ(a.neighbours.size(), b.neighbours.size());
   int dropped = 0;
   for (std::size_t k = 0; k < b.neighbours.size(); ++k) {
@@ -140,8 +140,8 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
   ExpertConfig strict, lenient;
   strict.separation_same_way = lenient.separation_same_way = true;
   lenient.separation_away_speed = 0.5;
-  const Problem a = make_problem(strict, m, d, 0, {});
-  const Problem b = make_problem(lenient, m, d, 0, {});
+  const Problem a = make_problem(strict, m, d, 0, WarmStart{});
+  const Problem b = make_problem(lenient, m, d, 0, WarmStart{});
   ASSERT_EQ(a.neighbours.size(), b.neighbours.size());
   int kept_only_by_lenient = 0;
   for (std::size_t k = 0; k < b.neighbours.size(); ++k) {
@@ -151,49 +151,6 @@ TEST(ExpertPolicy, SeparationAwaySpeedKeepsHoveringAndSlowDrones) {
     kept_only_by_lenient += b.neighbours[k].seen && !a.neighbours[k].seen;
   }
   EXPECT_GT(kept_only_by_lenient, 0);
-}
-
-// hold_at_end: a drone past its last migration point takes its own position as its migration
-// point, and keeps every neighbour in eq. (4) though it has no way left to compare their
-// velocities with. Alone (beyond R of the others) it brakes to a hover; without the key it flies
-// on to the home point. The others still head for their points.
-TEST(ExpertPolicy, HoldAtEndBrakesADroneThatHasArrived) {
-  const engine::Model m = forest();
-  const int points = static_cast<int>(m.scene.waypoints.size());
-  auto arrived = [&](double y) {  // agent 0 has flown the route and is south of the home point
-    engine::Data d = engine::make_data(m, 3);
-    d.waypoint[0] = points;
-    d.pos[0] = {21.0, y, 3.0};
-    d.vel[0] = {0.0, 2.0, 0.0};
-    engine::observe(m, d);
-    return d;
-  };
-  for (bool hold : {true, false}) {
-    ExpertConfig cfg;
-    cfg.hold_at_end = hold;
-    cfg.separation_same_way = true;
-    const engine::Data d = arrived(-10.0);  // within R of the starts
-    const Problem pr = make_problem(cfg, m, d, 0, {});
-    EXPECT_EQ(pr.goal, hold ? d.pos[0] : engine::to_vec(m.scene.waypoints.back()));
-    ASSERT_FALSE(pr.neighbours.empty());
-    for (const NeighbourState& nb : pr.neighbours) EXPECT_TRUE(!hold || nb.seen);
-  }
-  auto flown = [&](bool hold) {
-    ExpertConfig cfg;
-    cfg.workers = 0;
-    cfg.hold_at_end = hold;
-    cfg.separation_same_way = true;
-    ExpertPolicy policy(cfg);
-    engine::Data d = arrived(-15.0);  // 12 m short of the point, beyond R of the others
-    fly(m, policy, 20, d);
-    return std::pair{d.vel[0].norm(), d.vel[1].norm()};
-  };
-  const auto [held, other_held] = flown(true);
-  const auto [free, other_free] = flown(false);
-  EXPECT_LT(held, 0.3);   // m/s, 2 s after arriving
-  EXPECT_GT(free, 1.0);   // still closing on the point
-  EXPECT_GT(other_held, 1.0);
-  EXPECT_NEAR(other_held, other_free, 0.5);
 }
 
 TEST(ExpertPolicy, WorkerPoolActsExactlyLikeInProcess) {
@@ -223,7 +180,7 @@ TEST(ExpertPolicy, MultiplierWarmStartSavesIterationsNotAccuracy) {
   for (int t = 0; t < 40; ++t) {
     engine::observe(m, d);
     for (int i = 0; i < d.n; ++i) {
-      const Problem pp = make_problem(primal, m, d, i, wp), pd = make_problem(dual, m, d, i, wd);
+      const Problem pp = make_problem(primal, m, d, i, wp[i]), pd = make_problem(dual, m, d, i, wd[i]);
       EXPECT_TRUE(pp.warm_duals.lambda.empty());
       EXPECT_EQ(pd.warm_duals.lambda.empty(), t == 0);
       const Solution a = sp.solve(pp), b = sd.solve(pd);

@@ -196,33 +196,6 @@ TEST(Nmpc, UnseenNeighboursAreAvoidedButDoNotAttract) {
   EXPECT_LT(closest, cfg.d_agent_safety + 0.5);
 }
 
-// A neighbour's path replaces its constant-velocity prediction in the safety rows: one that
-// drifts away sideways at constant velocity, but whose path stops across our way, is avoided.
-TEST(Nmpc, NeighbourPathReplacesConstantVelocity) {
-  ExpertConfig cfg;
-  cfg.safety_stride = 1;
-  NmpcSolver solver(cfg);
-  Problem p = flight({0, 0, 5}, {2, 0, 0}, {50, 0, 5});
-  p.neighbours = {{{3.5, 2.0, 5.0}, {0.0, 2.0, 0.0}, false}};
-  const Solution straight = solver.solve(p);
-  ASSERT_TRUE(straight.ok());
-  for (int l = 1; l <= cfg.horizon; ++l)
-    p.neighbours[0].path.push_back({3.5, 2.0 - std::min(0.2 * l, 2.0), 5.0});  // stops at (3.5, 0)
-  const Solution avoiding = solver.solve(p);
-  ASSERT_TRUE(avoiding.ok()) << "status " << avoiding.status;
-  double passed = 1e9, kept = 1e9;
-  for (int l = 1; l <= cfg.horizon; ++l) {
-    passed = std::min(passed, (straight.p(l) - p.neighbours[0].path[l - 1]).norm());
-    kept = std::min(kept, (avoiding.p(l) - p.neighbours[0].path[l - 1]).norm());
-  }
-  EXPECT_LT(passed, 0.5);  // the constant-velocity plan flies through where the path stops
-  EXPECT_GE(kept, cfg.d_agent_safety - 1e-3);
-  p.neighbours[0].path.pop_back();  // a path of the wrong length is not used
-  const Solution fallback = solver.solve(p);
-  ASSERT_TRUE(fallback.ok());
-  EXPECT_EQ(fallback.x, straight.x);
-}
-
 // The real drone tracks plans imperfectly and can end up where no plan meets the hard
 // constraints: inside a tree's safety distance and heading in, below z_min, above v_max.
 TEST(Nmpc, AStateThatViolatesTheConstraintsStillGetsARecoveringPlan) {
@@ -284,7 +257,6 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   ExpertConfig cfg;
   Problem p = crowded_problem(cfg);
   p.neighbours[1].seen = false;
-  p.neighbours[1].path = {{1.0, 2.0, 3.0}, {4.0, 5.0, 6.0}};
   p.warm_duals = {{0.5, 0.25}, {1.5}, {-2.0, 3.0, 4.0}};
   std::vector<char> buf;
   serialize(p, buf);
@@ -295,8 +267,6 @@ TEST(Nmpc, BinaryFormRoundTrips) {
   EXPECT_EQ(q.neighbours[1].v, p.neighbours[1].v);
   EXPECT_TRUE(q.neighbours[0].seen);
   EXPECT_FALSE(q.neighbours[1].seen);
-  EXPECT_TRUE(q.neighbours[0].path.empty());
-  EXPECT_EQ(q.neighbours[1].path, p.neighbours[1].path);
   EXPECT_EQ(q.obstacles[1].kind, ObstacleShape::kBox);
   EXPECT_EQ(q.obstacles[1].b, p.obstacles[1].b);
   EXPECT_EQ(q.warm_u, p.warm_u);
