@@ -65,6 +65,20 @@ std::string outcome(const engine::EpisodeMetrics& m) {
   return buf;
 }
 
+// Moves episode k's trajectory and drawn scene out of `out` into their files.
+void write_episode_files(const std::string& dir, std::uint64_t seed, RunOutput& out, std::size_t k) {
+  namespace fs = std::filesystem;
+  const std::string id = std::to_string(seed);
+  if (k < out.trajectories.size()) {
+    engine::write_file_atomic((fs::path(dir) / ("traj_" + id + ".csv")).string(), out.trajectories[k]);
+    std::string().swap(out.trajectories[k]);
+  }
+  if (k < out.scenes.size() && !out.scenes[k].empty()) {
+    engine::write_file_atomic((fs::path(dir) / ("scene_" + id + ".yaml")).string(), out.scenes[k]);
+    std::string().swap(out.scenes[k]);
+  }
+}
+
 }  // namespace
 
 RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunOptions& opt) {
@@ -114,6 +128,7 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
             r.digest = opt.frame_digest ? engine::combine_digests({d.digest.hex(), frames[slot].hex()})
                                         : d.digest.hex();
             digests[k] = r.digest;
+            if (!opt.episode_dir.empty()) write_episode_files(opt.episode_dir, d.seed, out, k);
             ++finished;
             if (opt.progress)
               std::fprintf(stderr, "[%s] episode %d/%d seed %llu: %s, %.1f s simulated, %.1f s wall\n",
@@ -129,19 +144,13 @@ RunOutput run_episodes(const Experiment& e, policies::Policy& policy, const RunO
 
 std::vector<EpisodeResult> run_into(const Experiment& e, const std::string& out, bool trajectories,
                                     const std::string& label) {
-  namespace fs = std::filesystem;
   auto policy = make_policy(e, e.policy);
   begin_result_folder(out, resolved_yaml(e));
   RunOptions opt;
   opt.trajectories = trajectories;
   opt.label = label;
+  opt.episode_dir = out;
   const RunOutput r = run_episodes(e, *policy, opt);
-  for (std::size_t k = 0; k < r.trajectories.size(); ++k)
-    engine::write_file_atomic((fs::path(out) / ("traj_" + std::to_string(r.episodes[k].seed) + ".csv")).string(),
-                              r.trajectories[k]);
-  for (std::size_t k = 0; k < r.scenes.size(); ++k)
-    engine::write_file_atomic((fs::path(out) / ("scene_" + std::to_string(r.episodes[k].seed) + ".yaml")).string(),
-                              r.scenes[k]);
   finish_result_folder(out, r.episodes, r.digest);
   return r.episodes;
 }

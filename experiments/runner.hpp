@@ -18,12 +18,15 @@ struct RunOptions {
   bool frame_digest = false;   // render every tick and fold gray + depth into the digests
   bool progress = true;        // on stderr: a line per finished episode, and every 30 s
   std::string label = "run";   // prefix of the progress lines
+  // When set, each episode's traj_<seed>.csv and scene_<seed>.yaml go to this folder as the
+  // episode ends, not into RunOutput: a run stopped part-way keeps its finished episodes'.
+  std::string episode_dir;
 };
 
 struct RunOutput {
   std::vector<EpisodeResult> episodes;    // in seed order
-  std::vector<std::string> trajectories;  // CSV text per episode (when asked for)
-  std::vector<std::string> scenes;        // YAML of each episode's scene when drawn per episode
+  std::vector<std::string> trajectories;  // CSV text per episode (when asked for; empty with episode_dir)
+  std::vector<std::string> scenes;        // YAML of each episode's scene when drawn per episode (same)
   std::string digest;                     // all episodes' digests folded in order
   std::string isa;                        // Embree ISA when frames were rendered
 };

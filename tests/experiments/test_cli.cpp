@@ -11,6 +11,8 @@
 
 #include "engine/config_io.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/policy_factory.hpp"
+#include "experiments/runner.hpp"
 
 namespace swarmsim::experiments {
 namespace {
@@ -49,6 +51,27 @@ std::string read(const fs::path& p) {
 }
 
 const std::string kShort = " --set sim.t_max=3 ";
+
+// With episode_dir, each episode's trajectory is written as the episode ends (a run stopped
+// part-way keeps them) and not kept in memory; the files hold what RunOutput would have.
+TEST(Runner, EpisodeDirWritesEachTrajectoryAsItsEpisodeEnds) {
+  const Experiment e = load_experiment(kSrc + "/tests/experiments/tiny.yaml", {"episodes=2", "seed=7", "sim.t_max=2"});
+  RunOptions opt;
+  opt.trajectories = true;
+  opt.progress = false;
+  auto p = make_policy(e, e.policy);
+  const RunOutput kept = run_episodes(e, *p, opt);
+  const fs::path out = temp_dir("episode_dir");
+  opt.episode_dir = out.string();
+  p = make_policy(e, e.policy);
+  const RunOutput written = run_episodes(e, *p, opt);
+  EXPECT_EQ(written.digest, kept.digest);
+  for (std::size_t k = 0; k < 2; ++k) {
+    ASSERT_GT(kept.trajectories[k].size(), 100u);
+    EXPECT_TRUE(written.trajectories[k].empty());
+    EXPECT_EQ(read(out / ("traj_" + std::to_string(7 + k) + ".csv")), kept.trajectories[k]);
+  }
+}
 
 TEST(Cli, RunWritesConfigMetricsDigestAndTrajectories) {
   const auto out = temp_dir("run");
