@@ -58,9 +58,9 @@ RunEstimate estimate_run(const Experiment& e) {
   r.bytes = parallel * episode_bytes(e);
   r.bytes_what = "frames and state of " + std::to_string(int(n)) + " drones x " + std::to_string(int(parallel)) +
                  " parallel episodes";
-  if (e.trajectories) {
-    r.bytes += double(e.episodes) * n * ticks * kTrajectoryRowBytes;
-    r.bytes_what += ", trajectories of " + std::to_string(e.episodes) + " episodes";
+  if (e.trajectories) {  // written as each episode ends: only the live episodes' are held
+    r.bytes += parallel * n * ticks * kTrajectoryRowBytes;
+    r.bytes_what += " and their trajectories";
   }
   const double agent_steps = double(e.episodes) * n * ticks;
   r.seconds = agent_steps * e.engine.sim.inner_steps * kInnerStepSeconds / std::max(1, omp_get_max_threads());
