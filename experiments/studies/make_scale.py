@@ -11,13 +11,18 @@ Each is experiments/{forest,street}.yaml with its scene inline. N = 5 is the pap
   extra width (the cross street keeps its place relative to the east side);
 - the waypoints: moved with the formation's centre; r_acc = max(3 m, half the formation width),
   since every drone has to pass within r_acc of every point;
-- the widened forests' expert separates only from drones not flying back at it (FOREST_TEACHER):
-  with the default, a group turning back at the far point pulled a drone still short of it home.
-  /usr/bin/python3 experiments/studies/make_scale.py     # rewrites the files, deterministic
+- the widened forests' expert (FOREST_TEACHER) separates only from drones not flying back at it
+  (with the default, a group turning back at the far point pulled a drone still short of it home),
+  and migrates at 1.5 m/s, |v_x|, |v_y| <= 1.8 m/s instead of 2.05 and 2.5 (at the paper's speeds
+  ten and twenty drones crowding a tree gap or a waypoint collided in 1-3 episodes of 20).
+  /usr/bin/python3 experiments/studies/make_scale.py           # rewrites the files, deterministic
+  /usr/bin/python3 experiments/studies/make_scale.py --check   # fails if a file differs (ctest)
 """
+import argparse
 import copy
 import math
 import pathlib
+import sys
 
 import yaml
 
@@ -25,8 +30,9 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 SIZES = [5, 10, 20, 50, 100]
 SPACING, ROW_GAP, PER_ROW = 2.5, 4.0, 10
-# Chosen on validation seeds 500-527 of forest_10 (experiments/results/robustness.md, session 23).
-FOREST_TEACHER = {"separation_same_way": True, "separation_away_speed": 0.5}
+# Chosen on validation seeds: the separation keys on forest_10's 500-527 (session 23), the speeds on
+# forest_20's 500-519 (session 41); experiments/results/robustness.md.
+FOREST_TEACHER = {"separation_same_way": True, "separation_away_speed": 0.5, "v_ref": 1.5, "v_max": 1.8}
 
 
 def formation(n, centre_x, front_y, z):
@@ -85,7 +91,9 @@ def scaled(scene, base, n, widen):
     return s
 
 
-def main():
+def files():
+    """{path: text} of every scale experiment."""
+    out = {}
     for scene, make in (("forest", forest), ("street", street)):
         experiment = yaml.safe_load((ROOT / "experiments" / f"{scene}.yaml").read_text())
         base = yaml.safe_load((ROOT / "scenes" / f"{scene}.yaml").read_text())
@@ -97,7 +105,24 @@ def main():
                 e["expert"] = dict(e.get("expert", {}), **FOREST_TEACHER)
             header = (f"# Scale study, {n} drones ({scene}): written by experiments/studies/make_scale.py "
                       f"from experiments/{scene}.yaml and scenes/{scene}.yaml; do not edit by hand.\n")
-            (HERE / "scale" / f"{scene}_{n}.yaml").write_text(header + yaml.safe_dump(e, sort_keys=False, default_flow_style=None, width=120))
+            out[HERE / "scale" / f"{scene}_{n}.yaml"] = header + yaml.safe_dump(
+                e, sort_keys=False, default_flow_style=None, width=120)
+    return out
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--check", action="store_true", help="compare with the files instead of writing them")
+    args = parser.parse_args()
+    stale = []
+    for path, text in files().items():
+        if not args.check:
+            path.write_text(text)
+        elif not path.exists() or path.read_text() != text:
+            stale.append(path.relative_to(ROOT))
+    if stale:
+        sys.exit("make_scale.py --check: out of date (rerun experiments/studies/make_scale.py): "
+                 + ", ".join(map(str, stale)))
 
 
 if __name__ == "__main__":

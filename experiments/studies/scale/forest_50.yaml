@@ -145,4 +145,4 @@ sensors:
   gray: {projection: equirectangular, hfov_deg: 360, width: 720, height: 360}
 reward: {w_sep: 0.005, w_u: 0.1, w_agent: 5, w_obstacle: 5, crash_penalty: 2000, waypoint_bonus: 10}
 parallel_episodes: 1
-expert: {separation_same_way: true, separation_away_speed: 0.5}
+expert: {separation_same_way: true, separation_away_speed: 0.5, v_ref: 1.5, v_max: 1.8}
