@@ -4,7 +4,8 @@ success, the Table 1 means and collisions per drone-minute.
 
 usage: /usr/bin/python3 experiments/studies/scale_table.py runs/scale [--out experiments/results]
 
-Reads every cell's metrics.json and config.yaml under the folder (finished cells only). The swarm
+Reads every cell's metrics.json and config.yaml under the folder (finished cells only; a cell flown
+in chunks of seeds, in folders of their own, makes one row). The swarm
 size is the scene's number of starts; the scene's family is its name before the size (forest_20 ->
 forest). Collisions per drone-minute = crashes / (drones * simulated minutes), over every episode
 of the cell (an episode ends at its first crash). Wall time per agent-step is `swarmsim bench`'s
@@ -26,14 +27,27 @@ PANELS = [("success", "success"), ("d_min_uav", "d_min_uav (m)"), ("d_min_obs", 
           ("phi_order", "phi_order"), ("collisions", "collisions per drone-minute")]
 
 
-def cell_row(cell):
-    """One finished cell as {family, policy, drones, episodes, success, means..., collisions}."""
-    config = yaml.safe_load((cell / "config.yaml").read_text())
-    episodes = json.loads((cell / "metrics.json").read_text())["episodes"]
+def seed_span(seeds):
+    """'0-19', or '0-3, 8' for seeds that are not one run; '—' when the cells do not say."""
+    seeds = sorted(set(seeds))
+    if not seeds:
+        return "—"
+    runs, start = [], seeds[0]
+    for a, b in zip(seeds, seeds[1:] + [None]):
+        if b != a + 1:
+            runs.append(str(start) if start == a else f"{start}-{a}")
+            start = b
+    return ", ".join(runs)
+
+
+def row_of(config, episodes):
+    """One (scene family, policy, size) as {family, policy, drones, seeds, episodes, success, means...,
+    collisions}."""
     drones = len(config["scene"]["starts"])
     sim_s = sum(e["sim_time_s"] for e in episodes)
     row = {"family": config["scene"]["name"].rsplit("_", 1)[0], "policy": policy_label(config["policy"]),
-           "drones": drones, "episodes": len(episodes), "success": sum(bool(e["success"]) for e in episodes),
+           "drones": drones, "seeds": seed_span(e["seed"] for e in episodes if "seed" in e),
+           "episodes": len(episodes), "success": sum(bool(e["success"]) for e in episodes),
            "collisions": sum(e["crashes"] for e in episodes) / (drones * sim_s / 60.0)}
     for m in MEANS:
         values = [e[m] for e in episodes if e[m] is not None]
@@ -42,17 +56,30 @@ def cell_row(cell):
 
 
 def rows_of(root):
-    rows = [cell_row(m.parent) for m in sorted(Path(root).rglob("metrics.json"))
-            if (m.parent / "config.yaml").exists()]
+    """Every finished cell under root; cells of one scene, policy and size (an eval run in chunks of
+    seeds) are one row, and must differ in nothing but `seed` and `episodes`."""
+    groups = {}
+    for m in sorted(Path(root).rglob("metrics.json")):
+        if not (m.parent / "config.yaml").exists():
+            continue
+        config = yaml.safe_load((m.parent / "config.yaml").read_text())
+        episodes = json.loads(m.read_text())["episodes"]
+        same = {k: v for k, v in config.items() if k not in ("seed", "episodes")}
+        key = (config["scene"]["name"], policy_label(config["policy"]))
+        if key in groups and groups[key][0] != same:
+            sys.exit(f"scale_table.py: {m.parent} and {groups[key][2]} fly {key[0]} with {key[1]} "
+                     "under different configs; give them separate folders")
+        groups.setdefault(key, (same, [], m.parent))[1].extend(episodes)
+    rows = [row_of(same, episodes) for same, episodes, _ in groups.values()]
     return sorted(rows, key=lambda r: (r["family"], r["policy"], r["drones"]))
 
 
 def markdown(rows):
-    head = ["scene", "policy", "drones", "success", *MEANS, "collisions / drone-min"]
+    head = ["scene", "policy", "drones", "seeds", "success", *MEANS, "collisions / drone-min"]
     lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
     for r in rows:
         means = ["—" if r[m] is None else f"{r[m]:.3f}" for m in MEANS]
-        lines.append(f"| {r['family']} | {r['policy']} | {r['drones']} | {r['success']}/{r['episodes']} | "
+        lines.append(f"| {r['family']} | {r['policy']} | {r['drones']} | {r['seeds']} | {r['success']}/{r['episodes']} | "
                      + " | ".join(means) + f" | {r['collisions']:.4f} |")
     return "\n".join(lines)
 
