@@ -24,7 +24,7 @@ import yaml  # noqa: E402
 
 MEANS = ["d_min_obs", "d_min_uav", "d_g", "phi_order", "speed"]
 PANELS = [("success", "success"), ("d_min_uav", "d_min_uav (m)"), ("d_min_obs", "d_min_obs (m)"),
-          ("phi_order", "phi_order"), ("collisions", "collisions per drone-minute")]
+          ("phi_order", "phi_order"), ("speed", "V (m/s)"), ("collisions", "collisions per drone-minute")]
 
 
 def seed_span(seeds):
