@@ -3,6 +3,7 @@ widened forests carry the teacher it names."""
 import os
 import sys
 
+import pytest
 import yaml
 
 SRC = os.environ["SWARMSIM_SOURCE_DIR"]
@@ -25,17 +26,13 @@ def test_only_the_widened_forests_get_the_scale_teacher():
             assert (expert.get(key) == value) == widened_forest, f"{path.name}: expert.{key}"
 
 
-def test_check_names_a_stale_file(tmp_path, monkeypatch, capsys):
+def test_check_names_a_stale_file(tmp_path, monkeypatch):
     path, text = next(iter(make_scale.files().items()))
     fake = tmp_path / path.name
     fake.write_text(text + "# edited by hand\n")
     monkeypatch.setattr(make_scale, "files", lambda: {fake: text})
     monkeypatch.setattr(make_scale, "ROOT", tmp_path)
     monkeypatch.setattr(sys, "argv", ["make_scale.py", "--check"])
-    try:
+    with pytest.raises(SystemExit, match=path.name):
         make_scale.main()
-    except SystemExit as stop:
-        assert path.name in str(stop.code)
-    else:
-        raise AssertionError("--check accepted a file edited by hand")
     assert fake.read_text() == text + "# edited by hand\n"  # --check never writes
