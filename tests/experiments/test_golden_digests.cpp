@@ -77,6 +77,14 @@ TEST(GoldenDigests, ForestStudent) {
                 {{"avx512", "9ba2a867a772b2bdabdf63f4d5591aa3"}, {"avx2", "72381e30dd586d25916f861b495b9ba2"}});
 }
 
+// The random-forest student (it reads its altitude) over forests drawn per episode.
+TEST(GoldenDigests, ForestRandomStudent) {
+  std::vector<std::string> drawn = kTwo;
+  drawn.push_back("scene=../scenes/forest_random.yaml");
+  expect_golden(digest_of("forest.yaml", "student:" + kSrc + "/policies/models/forest_random.weights", drawn),
+                {{"avx512", "008b3c0f99a8a28597440cb914a4c94d"}});
+}
+
 // The paper's forward cameras: yaw glances, fov.memory's known set in the expert, pinhole frames.
 TEST(GoldenDigests, ExpertStreetForward) {
   expect_golden(digest_of("street_forward.yaml", "expert", kOne), {{"none", "8a00cf154983dcf928d4f3b74e7ccc7b"}});
