@@ -19,8 +19,8 @@
 # - mix.xi 100: the student flies its own mistakes, and the expert takes over only where it
 #   predicts a collision. Algorithm 1's 0.5 m/s switch keeps collection on the expert's states, and
 #   its students plateaued at 0-2 of 20 validation forests, losing most to drones meeting; without
-#   it round 3 flew 8 of 20 with no crash.
-# A round costs about 25-35 min on 2 cores, growing with the aggregate (training); collection of
+#   it rounds 3 and 4 flew 8 and 15 of 20.
+# Rounds 2-4 cost 28-31 min each on 2 cores, growing with the aggregate (training); collection of
 # the student's own flights runs to the 150 s time limit more often than the expert's.
 experiment: forest.yaml
 # Frames as in the experiment (gray 720x360 panorama; depth 224x224, pooled to 32x32).
